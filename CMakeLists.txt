@@ -1,0 +1,111 @@
+cmake_minimum_required(VERSION 3.20)
+project(inkmat VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(INKMAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (test configuration)" OFF)
+option(INKMAT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(INKMAT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Warnings as an interface target so that every inkmat target gets the same set.
+add_library(inkmat_warnings INTERFACE)
+target_compile_options(inkmat_warnings INTERFACE -Wall -Wextra -Wpedantic -Wdouble-promotion -Wshadow)
+
+add_library(inkmat_sanitizers INTERFACE)
+if(INKMAT_SANITIZE)
+  target_compile_options(inkmat_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(inkmat_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+
+# Debian splits OpenCV into per-module packages; only the full libopencv-dev ships the CMake
+# config, and it drags in every module. We need three, so we find them directly.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(module core imgproc imgcodecs)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  add_library(opencv::${module} UNKNOWN IMPORTED)
+  set_target_properties(opencv::${module} PROPERTIES IMPORTED_LOCATION "${OPENCV_${module}_LIBRARY}"
+                                                     INTERFACE_INCLUDE_DIRECTORIES "${OPENCV_INCLUDE_DIR}")
+endforeach()
+
+# The library, folder by folder in pipeline order (see docs/ARCHITECTURE.md).
+add_library(inkmat STATIC
+  # core: images, maths, errors, parallel-for, progress, JSON reading
+  src/inkmat/core/error.cpp
+  src/inkmat/core/image.cpp
+  src/inkmat/core/image_io.cpp
+  src/inkmat/core/parallel.cpp
+  src/inkmat/core/progress.cpp
+  src/inkmat/core/json_reader.cpp
+  # 1. scene: the JSON scene and what it names
+  src/inkmat/scene/geometry.cpp
+  src/inkmat/scene/mesh.cpp
+  src/inkmat/scene/camera.cpp
+  src/inkmat/scene/environment.cpp
+  src/inkmat/scene/scene_reader.cpp
+  src/inkmat/scene/default_scene.cpp
+  # materials: BRDF, normal maps, procedural maps, presets
+  src/inkmat/material/lafortune.cpp
+  src/inkmat/material/merl_fits.cpp
+  src/inkmat/material/procedural.cpp
+  src/inkmat/material/presets.cpp
+  # 2. render: single-pass ray tracer → G-buffer and the maps of §4.1
+  src/inkmat/render/env_lighting.cpp
+  src/inkmat/render/renderer.cpp
+  src/inkmat/render/gbuffer_io.cpp
+)
+add_library(inkmat::inkmat ALIAS inkmat)
+target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(inkmat PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(inkmat
+  PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
+  PRIVATE OpenEXR::OpenEXR embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
+
+add_executable(inkmat_cli apps/inkmat/main.cpp)
+set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
+target_link_libraries(inkmat_cli PRIVATE inkmat::inkmat CLI11::CLI11)
+
+if(INKMAT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_executable(inkmat_tests
+    tests/test_support.cpp
+    tests/core_test.cpp
+    tests/image_io_test.cpp
+    tests/geometry_test.cpp
+    tests/mesh_test.cpp
+    tests/environment_test.cpp
+    tests/lafortune_test.cpp
+    tests/scene_reader_test.cpp
+    tests/bad_scene_test.cpp
+    tests/env_lighting_test.cpp
+    tests/renderer_test.cpp
+    tests/cli_test.cpp
+  )
+  target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main)
+  target_compile_definitions(inkmat_tests PRIVATE
+    INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
+    INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
+    INKMAT_CLI="$<TARGET_FILE:inkmat_cli>")
+  add_dependencies(inkmat_tests inkmat_cli)
+  include(GoogleTest)
+  gtest_discover_tests(inkmat_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
+
+if(INKMAT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(inkmat_bench bench/render_bench.cpp)
+  target_link_libraries(inkmat_bench PRIVATE inkmat::inkmat benchmark::benchmark)
+endif()

@@ -1,0 +1,38 @@
+# inkmat — the two commands of a fresh machine are `make demo` and `make test`.
+BUILD      ?= build
+BUILD_ASAN ?= build-asan
+JOBS       ?= $(shell nproc)
+DEMO_OUT   ?= out/demo
+
+.PHONY: deps build demo test test-asan bench clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@rm -rf $(DEMO_OUT)
+	@./$(BUILD)/inkmat photoreal --default -o $(DEMO_OUT)/photoreal.png
+	@./$(BUILD)/inkmat gbuffer --default --out $(DEMO_OUT)/gbuffer
+	@echo ""
+	@echo "demo: photoreal image  $(DEMO_OUT)/photoreal.png"
+	@echo "demo: G-buffer + maps  $(DEMO_OUT)/gbuffer/ (mask, depth, uv, normals, tone, specular maps; .png and .exr)"
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@$(MAKE) --no-print-directory test-asan
+
+# The same suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+test-asan: deps
+	@cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINKMAT_SANITIZE=ON -DINKMAT_BUILD_BENCH=OFF >/dev/null
+	@cmake --build $(BUILD_ASAN) -j $(JOBS)
+	@cd $(BUILD_ASAN) && INKMAT_SANITIZED=1 ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	@./$(BUILD)/inkmat_bench --benchmark_min_time=1
+
+clean:
+	rm -rf $(BUILD) $(BUILD_ASAN) out

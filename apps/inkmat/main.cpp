@@ -1,0 +1,107 @@
+// The inkmat command line: a thin layer that parses flags into options and calls the library.
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include <inkmat/core/error.h>
+#include <inkmat/core/image_io.h>
+#include <inkmat/render/gbuffer.h>
+#include <inkmat/scene/scene.h>
+
+namespace {
+
+constexpr int kInputErrorExit = 2;
+
+struct SceneArgs {
+  std::string scene_path;
+  bool use_default = false;
+  bool quiet = false;
+  int supersample = 0;
+};
+
+void add_scene_args(CLI::App& cmd, SceneArgs& a) {
+  cmd.add_option("scene", a.scene_path, "scene file (JSON, see docs/SCENE.md)");
+  cmd.add_flag("--default", a.use_default, "use the built-in default scene instead of a file");
+  cmd.add_flag("-q,--quiet", a.quiet, "print no progress");
+  cmd.add_option("--supersample", a.supersample, "k: k x k stratified samples per pixel for the photoreal image")
+      ->check(CLI::Range(1, 16));
+}
+
+inkmat::Scene load(const SceneArgs& a) {
+  if (a.use_default == !a.scene_path.empty())
+    throw inkmat::InputError("", "command line", a.use_default ? "give either a scene file or --default, not both"
+                                                               : "expected a scene file (or --default for the built-in scene)");
+  return a.use_default ? inkmat::default_scene() : inkmat::load_scene(a.scene_path);
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"inkmat — pen-and-ink drawings of physically described materials"};
+  app.set_version_flag("--version", std::string("inkmat ") + INKMAT_VERSION);
+  app.require_subcommand(1);
+
+  SceneArgs photo_args;
+  std::string photo_out;
+  CLI::App* photoreal = app.add_subcommand("photoreal", "render the photoreal image of a scene (PNG or EXR)");
+  add_scene_args(*photoreal, photo_args);
+  photoreal->add_option("-o,--output", photo_out, "output image (.png: sRGB 8-bit; .exr: linear float)")->required();
+
+  SceneArgs gb_args;
+  std::string gb_out;
+  CLI::App* gbuffer = app.add_subcommand("gbuffer", "render the G-buffer and the maps of paper §4.1 into a folder");
+  add_scene_args(*gbuffer, gb_args);
+  gbuffer->add_option("--out", gb_out, "output folder (NAME.png and NAME.exr per buffer)")->required();
+
+  CLI::App* scene_cmd = app.add_subcommand("default-scene", "print the built-in default scene as JSON (a starting point)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kInputErrorExit;
+  }
+
+  try {
+    if (*scene_cmd) {
+      std::cout << inkmat::default_scene_json();
+      return 0;
+    }
+    SceneArgs& args = *photoreal ? photo_args : gb_args;
+    if (*photoreal) {
+      const std::string ext = lower_extension(photo_out);
+      if (ext != ".png" && ext != ".exr") throw inkmat::InputError(photo_out, "-o", "expected a .png or .exr output file");
+    }
+    const inkmat::Scene scene = load(args);
+    inkmat::StderrProgress progress(args.quiet ? inkmat::StderrProgress::Mode::quiet : inkmat::StderrProgress::Mode::automatic);
+    inkmat::RenderOptions options;
+    options.supersample = args.supersample;
+    options.progress = &progress;
+    const inkmat::GBuffer g = inkmat::render_gbuffer(scene, options);
+    if (*photoreal) {
+      if (lower_extension(photo_out) == ".exr") inkmat::write_exr(g.photoreal, photo_out);
+      else inkmat::write_photoreal_png(g, photo_out);
+      if (!args.quiet) std::cerr << "wrote " << photo_out << " (exposure " << g.exposure << ")\n";
+    } else {
+      inkmat::write_gbuffer(g, gb_out);
+      if (!args.quiet) std::cerr << "wrote " << g.named().size() << " buffers to " << gb_out << " (exposure " << g.exposure << ")\n";
+    }
+    return 0;
+  } catch (const inkmat::InputError& e) {
+    std::cerr << "inkmat: error: " << e.what() << "\n";
+    return kInputErrorExit;
+  } catch (const std::exception& e) {
+    std::cerr << "inkmat: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,57 @@
+#pragma once
+// The one image type of inkmat (STYLE practice 7): planar float channels with names.
+//
+// Conventions, fixed here once:
+//  * pixel (0,0) is the top-left corner; x grows to the right, y grows downwards;
+//  * channel c of pixel (x,y) is data[(c*height + y)*width + x];
+//  * values are linear (never sRGB-encoded) unless a function says otherwise;
+//  * colour images name their channels "R","G","B"; single-channel images "Y".
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <inkmat/core/vec.h>
+
+namespace inkmat {
+
+class Image {
+ public:
+  Image() = default;
+  Image(int width, int height, std::vector<std::string> channel_names, float fill = 0.0f);
+  static Image gray(int width, int height, float fill = 0.0f) { return Image(width, height, {"Y"}, fill); }
+  static Image rgb(int width, int height, float fill = 0.0f) { return Image(width, height, {"R", "G", "B"}, fill); }
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int channels() const { return static_cast<int>(names_.size()); }
+  const std::vector<std::string>& channel_names() const { return names_; }
+  bool empty() const { return width_ == 0 || height_ == 0; }
+  std::size_t pixel_count() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
+
+  float& at(int x, int y, int c = 0) { return data_[index(x, y, c)]; }
+  float at(int x, int y, int c = 0) const { return data_[index(x, y, c)]; }
+  float* plane(int c) { return data_.data() + static_cast<std::size_t>(c) * pixel_count(); }
+  const float* plane(int c) const { return data_.data() + static_cast<std::size_t>(c) * pixel_count(); }
+  std::vector<float>& data() { return data_; }
+  const std::vector<float>& data() const { return data_; }
+
+  Vec3 rgb_at(int x, int y) const;  // channels 0..2 (a gray image repeats channel 0)
+  void set_rgb(int x, int y, const Vec3& v);
+
+  /// Bilinear sample at continuous coordinates (u,v) in [0,1)^2, u to the right, v *upwards*
+  /// (texture convention: v = 0 is the bottom row). Wraps around (tileable maps).
+  Vec3 sample_rgb_wrap(double u, double v) const;
+
+  bool operator==(const Image& o) const = default;
+
+ private:
+  std::size_t index(int x, int y, int c) const {
+    return (static_cast<std::size_t>(c) * static_cast<std::size_t>(height_) + static_cast<std::size_t>(y)) *
+               static_cast<std::size_t>(width_) + static_cast<std::size_t>(x);
+  }
+  int width_ = 0, height_ = 0;
+  std::vector<std::string> names_;
+  std::vector<float> data_;
+};
+
+}  // namespace inkmat

@@ -1,0 +1,42 @@
+#pragma once
+// Image files in and out. Inputs: PNG (8/16-bit), JPEG, OpenEXR (scanline or tiled; a
+// mip-mapped file is read at level 0) and Radiance .hdr. Outputs: PNG and OpenEXR, always
+// written atomically (a temporary beside the target, then rename), so a failure never leaves
+// a partial file.
+//
+// Values: read_image returns the file's numbers as stored, scaled to [0,1] for integer
+// formats (8-bit /255, 16-bit /65535) and untouched for float formats. No colour decoding
+// happens here; callers that hold sRGB data (diffuse maps) call srgb_to_linear().
+// Channels: a gray file gives one channel "Y", a colour file "R","G","B"; alpha is dropped.
+#include <functional>
+#include <string>
+
+#include <inkmat/core/image.h>
+
+namespace inkmat {
+
+/// Reads an image; any problem (missing, unreadable, unknown format, corrupt or truncated
+/// data, zero size) throws InputError naming `path` and what went wrong.
+Image read_image(const std::string& path);
+
+struct PngWriteOptions {
+  int bit_depth = 8;         // 8 or 16
+  bool encode_srgb = false;  // apply the sRGB transfer curve before quantising
+};
+/// Writes 1 or 3 channels (others: the first 3) clamped to [0,1].
+void write_png(const Image& image, const std::string& path, const PngWriteOptions& options = {});
+
+/// Writes every channel as 32-bit float under the image's channel names.
+void write_exr(const Image& image, const std::string& path);
+
+/// Runs write(temp_path) and renames the temporary onto `path`; on any exception the
+/// temporary is removed and the exception passes on. The temporary keeps the extension of
+/// `path` (encoders choose the format from it).
+void write_atomically(const std::string& path, const std::function<void(const std::string& temp_path)>& write);
+
+double srgb_to_linear(double encoded);
+double linear_to_srgb(double linear);
+/// Applies srgb_to_linear to channels 0..2 in place.
+void decode_srgb(Image& image);
+
+}  // namespace inkmat

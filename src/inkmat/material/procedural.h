@@ -1,0 +1,26 @@
+#pragma once
+// Procedural, tileable material maps, generated deterministically from a seed.
+//
+// Normal maps are tangent-space unit vectors stored as 3-channel images "X","Y","Z" in the
+// OpenGL convention: +X along +u (image right), +Y along +v (image *up*), +Z out of the surface.
+#include <cstdint>
+
+#include <inkmat/core/image.h>
+
+namespace inkmat {
+
+/// Tileable fractal value noise in [0,1]: `octaves` octaves starting at `base_frequency`
+/// cells across the image, each octave twice the frequency and `gain` times the amplitude.
+Image fbm_noise(int size, int base_frequency, int octaves, double gain, std::uint64_t seed);
+
+/// Tileable "bumps": `count` smooth round domes of radius `radius_px` at random places, heights in [0,1].
+Image dome_bumps(int size, int count, double radius_px, std::uint64_t seed);
+
+/// Tangent-space normals of a height field h (in pixels of height per pixel of distance, scaled
+/// by `amplitude`), central differences with wrap-around: n = normalize(-dh/dx, -dh/dy_up, 1).
+Image normals_from_height(const Image& height, double amplitude);
+
+/// The flat normal map (0,0,1) of the given size.
+Image flat_normals(int width, int height);
+
+}  // namespace inkmat

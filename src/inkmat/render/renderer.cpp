@@ -1,0 +1,249 @@
+// The single-pass ray tracer of paper §4.1: one primary ray per pixel (k x k stratified rays
+// for the photoreal image when asked), no recursion, no shadows (the paper's scenes are one
+// convex-ish object; see docs/ARCHITECTURE.md).
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <inkmat/core/parallel.h>
+#include <inkmat/render/env_lighting.h>
+#include <inkmat/render/gbuffer.h>
+
+namespace inkmat {
+
+std::vector<std::pair<std::string, const Image*>> GBuffer::named() const {
+  return {{"mask", &mask},
+          {"depth", &depth},
+          {"uv", &uv},
+          {"normal_geometric", &normal_geometric},
+          {"normal_shading", &normal_shading},
+          {"tone", &tone},
+          {"specular_textured", &specular_textured},
+          {"specular_untextured", &specular_untextured},
+          {"photoreal", &photoreal}};
+}
+
+namespace {
+
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+double hash01(std::uint64_t a, std::uint64_t b) { return static_cast<double>(mix64(a ^ mix64(b)) >> 11) * (1.0 / 9007199254740992.0); }
+
+// Reflected radiance split into the part that scales with the diffuse albedo and the lobes.
+struct Reflected {
+  Vec3 irradiance;  // W/m^2 arriving, cosine-weighted (diffuse radiance = rho_d/pi * this)
+  Vec3 lobes;       // radiance reflected by the specular lobes
+};
+
+class Shader {
+ public:
+  explicit Shader(const Scene& scene) : scene_(scene), brdf_(scene.material.brdf) {
+    const Camera& cam = scene.camera;
+    std::optional<Vec3> fixed_view;
+    if (cam.projection == Camera::Projection::orthographic) fixed_view = cam.back();
+    for (const auto& light : scene.lights)
+      if (const auto* env = std::get_if<EnvironmentLight>(&light))
+        envs_.push_back(std::make_unique<EnvironmentIntegrator>(env->map, brdf_, fixed_view, cam.right(), cam.true_up()));
+  }
+
+  Reflected shade(const Vec3& n, const Vec3& wo, const Vec3& position) const {
+    Reflected r;
+    for (const auto& env : envs_) {
+      r.irradiance += env->irradiance(n);
+      if (brdf_.has_lobes()) r.lobes += env->lobe_radiance(n, wo);
+    }
+    for (const auto& light : scene_.lights) {
+      Vec3 to_light, e;
+      if (const auto* d = std::get_if<DirectionalLight>(&light)) {
+        to_light = d->to_light;
+        e = d->irradiance;
+      } else if (const auto* p = std::get_if<PointLight>(&light)) {
+        const Vec3 v = p->position - position;
+        const double d2 = dot(v, v);
+        if (d2 <= 0) continue;
+        to_light = v / std::sqrt(d2);
+        e = p->intensity / d2;
+      } else {
+        continue;
+      }
+      const double c = dot(n, to_light);
+      if (c <= 0) continue;
+      r.irradiance += e * c;
+      for (const auto& lobe : brdf_.lobes()) r.lobes += mul(lobe.scaled_power(dot(to_light, lobe.axis_world(n, wo))), e) * c;
+    }
+    return r;
+  }
+
+  Vec3 background(const Vec3& dir) const {
+    Vec3 sum;
+    for (const auto& light : scene_.lights)
+      if (const auto* env = std::get_if<EnvironmentLight>(&light)) sum += env->map->radiance(dir);
+    return sum;
+  }
+
+ private:
+  const Scene& scene_;
+  const LafortuneBrdf& brdf_;
+  std::vector<std::unique_ptr<EnvironmentIntegrator>> envs_;
+};
+
+class Tracer {
+ public:
+  explicit Tracer(const Scene& scene) {
+    if (const auto* m = std::get_if<MeshObject>(&scene.object.shape)) mesh_ = std::make_unique<MeshIntersector>(m->mesh);
+    else sphere_ = std::get<Sphere>(scene.object.shape);
+  }
+  std::optional<SurfaceHit> trace(const Ray& ray) const { return mesh_ ? mesh_->intersect(ray) : intersect(sphere_, ray); }
+
+ private:
+  Sphere sphere_;
+  std::unique_ptr<MeshIntersector> mesh_;
+};
+
+struct SurfaceSample {
+  Vec3 geometric, shading;  // world space unit normals
+  Vec3 albedo;              // rho_d times the diffuse map
+};
+
+SurfaceSample surface(const Material& m, const SurfaceHit& hit) {
+  SurfaceSample s;
+  s.geometric = hit.normal;
+  s.shading = hit.normal;
+  const double u = hit.u * m.uv_scale_u, v = hit.v * m.uv_scale_v;
+  if (m.normal_map) {
+    const Vec3 t = m.normal_map->sample_rgb_wrap(u, v);
+    const Vec3 n = normalize(hit.tangent * t.x + hit.bitangent * t.y + hit.normal * t.z);
+    if (length(n) > 0) s.shading = n;
+  }
+  s.albedo = m.brdf.rho_d();
+  if (m.diffuse_map) s.albedo = mul(s.albedo, m.diffuse_map->sample_rgb_wrap(u, v));
+  return s;
+}
+
+constexpr double kDiffuseWhite = 0.8;  // tone of the brightest diffuse light under automatic exposure
+
+double percentile(std::vector<float> values, double p) {
+  if (values.empty()) return 0;
+  const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(p * static_cast<double>(values.size() - 1) + 0.5));
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+  return values[k];
+}
+
+}  // namespace
+
+GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
+  NullProgress null_progress;
+  Progress& progress = options.progress ? *options.progress : null_progress;
+  const Camera& cam = scene.camera;
+  const int W = cam.width, H = cam.height;
+  const int k = options.supersample > 0 ? options.supersample : scene.render.supersample;
+
+  progress.report("preparing lighting", 0.0);
+  const Tracer tracer(scene);
+  const Shader shader(scene);
+  progress.report("preparing lighting", 1.0);
+
+  GBuffer g;
+  g.mask = Image::gray(W, H);
+  g.depth = Image::gray(W, H);
+  g.uv = Image(W, H, {"U", "V"});
+  g.normal_geometric = Image(W, H, {"X", "Y", "Z"});
+  g.normal_shading = Image(W, H, {"X", "Y", "Z"});
+  g.tone = Image::gray(W, H, 1.0f);
+  g.specular_textured = Image::gray(W, H);
+  g.specular_untextured = Image::gray(W, H);
+  g.photoreal = Image::rgb(W, H);
+  Image tone_raw = Image::gray(W, H);
+  Image diffuse_lum = Image::gray(W, H);  // photoreal without the lobes, for the exposure
+
+  const Material& mat = scene.material;
+  const Vec3 view_axis = -cam.back();
+  ProgressCounter counter(progress, "rendering", static_cast<std::size_t>(H));
+  parallel_for_rows(H, 4, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y) {
+      for (int x = 0; x < W; ++x) {
+        const Ray ray = cam.ray(x + 0.5, y + 0.5);
+        const auto hit = tracer.trace(ray);
+        Vec3 photo;
+        if (hit) {
+          const SurfaceSample s = surface(mat, *hit);
+          const Vec3 wo = -ray.direction;
+          const Reflected rg = shader.shade(s.geometric, wo, hit->position);
+          const Reflected rs = shader.shade(s.shading, wo, hit->position);
+          g.mask.at(x, y) = 1;
+          g.depth.at(x, y) = static_cast<float>(dot(hit->position - cam.eye, view_axis));
+          g.uv.at(x, y, 0) = static_cast<float>(hit->u);
+          g.uv.at(x, y, 1) = static_cast<float>(hit->v);
+          const Vec3 ng = cam.to_camera(s.geometric), ns = cam.to_camera(s.shading);
+          for (int c = 0; c < 3; ++c) {
+            g.normal_geometric.at(x, y, c) = static_cast<float>(ng[c]);
+            g.normal_shading.at(x, y, c) = static_cast<float>(ns[c]);
+          }
+          tone_raw.at(x, y) = static_cast<float>(luminance(mul(s.albedo, rg.irradiance) / kPi + rg.lobes));
+          g.specular_untextured.at(x, y) = static_cast<float>(luminance(rg.lobes));
+          g.specular_textured.at(x, y) = static_cast<float>(luminance(rs.lobes));
+          photo = mul(s.albedo, rs.irradiance) / kPi + rs.lobes;
+          diffuse_lum.at(x, y) = static_cast<float>(luminance(mul(s.albedo, rs.irradiance) / kPi));
+        } else {
+          photo = shader.background(ray.direction);
+        }
+        if (k > 1) {
+          // Stratified k x k jittered rays; the centre ray above feeds the G-buffer only.
+          photo = {};
+          const std::uint64_t pixel = (static_cast<std::uint64_t>(y) << 32) | static_cast<std::uint32_t>(x);
+          for (int j = 0; j < k * k; ++j) {
+            const double jx = ((j % k) + hash01(scene.seed * 2 + 1, pixel * 64 + static_cast<std::uint64_t>(j) * 2)) / k;
+            const double jy = ((j / k) + hash01(scene.seed * 2 + 1, pixel * 64 + static_cast<std::uint64_t>(j) * 2 + 1)) / k;
+            const Ray r = cam.ray(x + jx, y + jy);
+            if (const auto h = tracer.trace(r)) {
+              const SurfaceSample s = surface(mat, *h);
+              const Reflected rs = shader.shade(s.shading, -r.direction, h->position);
+              photo += mul(s.albedo, rs.irradiance) / kPi + rs.lobes;
+            } else {
+              photo += shader.background(r.direction);
+            }
+          }
+          photo = photo / static_cast<double>(k * k);
+        }
+        g.photoreal.set_rgb(x, y, photo);
+      }
+      counter.add(1);
+    }
+  });
+  counter.done();
+
+  // One exposure for every map (docs/ARCHITECTURE.md, "Exposure"): the 99.5th percentile of
+  // the diffusely reflected luminance maps to 0.8, or the 95th percentile of the photoreal
+  // luminance to 1, whichever needs the smaller exposure. The first keeps a matte object's
+  // shading in range and leaves headroom so that highlights stay the only paper-white; the
+  // second keeps a mirror-like object (little diffuse light) from going black, while a small
+  // sun highlight, which a drawing leaves white anyway, does not darken everything else.
+  if (scene.render.exposure) {
+    g.exposure = *scene.render.exposure;
+  } else {
+    std::vector<float> photo_lum, diffuse;
+    photo_lum.reserve(g.mask.pixel_count());
+    diffuse.reserve(g.mask.pixel_count());
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (g.mask.at(x, y) > 0) {
+          photo_lum.push_back(static_cast<float>(luminance(g.photoreal.rgb_at(x, y))));
+          diffuse.push_back(diffuse_lum.at(x, y));
+        }
+    const double p = std::max(percentile(std::move(diffuse), 0.995) / kDiffuseWhite, percentile(std::move(photo_lum), 0.95));
+    g.exposure = p > 0 ? 1.0 / p : 1.0;
+  }
+  const auto e = static_cast<float>(g.exposure);
+  for (float& v : g.photoreal.data()) v *= e;
+  for (float& v : g.specular_textured.data()) v *= e;
+  for (float& v : g.specular_untextured.data()) v *= e;
+  for (std::size_t i = 0; i < g.tone.pixel_count(); ++i)
+    if (g.mask.data()[i] > 0) g.tone.data()[i] = std::clamp(tone_raw.data()[i] * e, 0.0f, 1.0f);
+  return g;
+}
+
+}  // namespace inkmat

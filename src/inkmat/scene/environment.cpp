@@ -1,0 +1,208 @@
+#include <inkmat/scene/environment.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include <inkmat/core/parallel.h>
+
+namespace inkmat {
+
+void latlong_coords(const Vec3& d, double& s, double& t) {
+  const double lon = std::atan2(d.x, d.z);
+  const double lat = std::asin(std::clamp(d.y, -1.0, 1.0));
+  s = (kPi - lon) / (2 * kPi);
+  t = (kPi / 2 - lat) / kPi;
+}
+
+Vec3 latlong_direction(double s, double t) {
+  const double lon = kPi - 2 * kPi * s;
+  const double lat = kPi / 2 - kPi * t;
+  return {std::cos(lat) * std::sin(lon), std::sin(lat), std::cos(lat) * std::cos(lon)};
+}
+
+void angular_coords(const Vec3& d, double& s, double& t) {
+  const double theta = std::acos(std::clamp(-d.z, -1.0, 1.0));  // angle from -z
+  const double r2d = std::sqrt(d.x * d.x + d.y * d.y);
+  const double r = theta / kPi;  // 0 at the centre, 1 on the rim
+  const double cx = r2d > 0 ? d.x / r2d * r : 0, cy = r2d > 0 ? d.y / r2d * r : 0;
+  s = 0.5 * (1 + cx);
+  t = 0.5 * (1 - cy);
+}
+
+bool angular_direction(double s, double t, Vec3& d) {
+  const double cx = 2 * s - 1, cy = 1 - 2 * t;
+  const double r = std::sqrt(cx * cx + cy * cy);
+  if (r > 1) return false;
+  const double theta = r * kPi;
+  const double k = r > 0 ? std::sin(theta) / r : 0;
+  d = {cx * k, cy * k, -std::cos(theta)};
+  return true;
+}
+
+namespace {
+
+Image to_latlong(const Image& src, EnvMapping mapping) {
+  if (mapping == EnvMapping::latlong) {
+    Image out = Image::rgb(src.width(), src.height());
+    for (int y = 0; y < src.height(); ++y)
+      for (int x = 0; x < src.width(); ++x) out.set_rgb(x, y, src.rgb_at(x, y));
+    return out;
+  }
+  // Angular → lat-long at twice the disc diameter in width, 2x2 supersampled.
+  const int w = std::max(8, 2 * src.width()), h = w / 2;
+  Image out = Image::rgb(w, h);
+  parallel_for_rows(h, 8, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        Vec3 sum;
+        for (int sy = 0; sy < 2; ++sy)
+          for (int sx = 0; sx < 2; ++sx) {
+            const Vec3 d = latlong_direction((x + 0.25 + 0.5 * sx) / w, (y + 0.25 + 0.5 * sy) / h);
+            double s, t;
+            angular_coords(d, s, t);
+            const int px = std::clamp(static_cast<int>(s * src.width()), 0, src.width() - 1);
+            const int py = std::clamp(static_cast<int>(t * src.height()), 0, src.height() - 1);
+            sum += src.rgb_at(px, py);
+          }
+        out.set_rgb(x, y, sum * 0.25);
+      }
+  });
+  return out;
+}
+
+Image downsample(const Image& src) {
+  const int w = std::max(1, src.width() / 2), h = std::max(1, src.height() / 2);
+  Image out = Image::rgb(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int x0 = std::min(2 * x, src.width() - 1), x1 = std::min(2 * x + 1, src.width() - 1);
+      const int y0 = std::min(2 * y, src.height() - 1), y1 = std::min(2 * y + 1, src.height() - 1);
+      // Lat-long texels shrink towards the poles: weight rows by their solid angle.
+      auto row_w = [&](int yy) { return std::cos(kPi * ((yy + 0.5) / src.height() - 0.5)); };
+      const double w0 = row_w(y0), w1 = row_w(y1), ws = w0 + w1;
+      const Vec3 top = (src.rgb_at(x0, y0) + src.rgb_at(x1, y0)) * 0.5;
+      const Vec3 bottom = (src.rgb_at(x0, y1) + src.rgb_at(x1, y1)) * 0.5;
+      out.set_rgb(x, y, ws > 0 ? (top * w0 + bottom * w1) / ws : (top + bottom) * 0.5);
+    }
+  return out;
+}
+
+}  // namespace
+
+EnvironmentMap::EnvironmentMap(const Image& image, EnvMapping mapping, double rotation_deg, double intensity)
+    : rotation_deg_(rotation_deg) {
+  if (image.empty()) throw std::invalid_argument("the environment image is empty");
+  for (float v : image.data())
+    if (!std::isfinite(v) || v < 0) throw std::invalid_argument("the environment image has negative or non-finite values");
+  Image base = to_latlong(image, mapping);
+  for (float& v : base.data()) v = static_cast<float>(static_cast<double>(v) * intensity);
+  pyramid_.push_back(std::move(base));
+  while (pyramid_.back().width() > 1 || pyramid_.back().height() > 1) pyramid_.push_back(downsample(pyramid_.back()));
+  const double r = rotation_deg * kPi / 180;
+  cos_r_ = std::cos(r);
+  sin_r_ = std::sin(r);
+}
+
+Vec3 EnvironmentMap::to_world(const Vec3& m) const {
+  return {cos_r_ * m.x + sin_r_ * m.z, m.y, -sin_r_ * m.x + cos_r_ * m.z};
+}
+Vec3 EnvironmentMap::to_map(const Vec3& w) const {
+  return {cos_r_ * w.x - sin_r_ * w.z, w.y, sin_r_ * w.x + cos_r_ * w.z};
+}
+
+Vec3 EnvironmentMap::bilinear(const Image& img, double s, double t) const {
+  const int w = img.width(), h = img.height();
+  const double fx = s * w - 0.5, fy = t * h - 0.5;
+  const double x0f = std::floor(fx), y0f = std::floor(fy);
+  const double tx = fx - x0f, ty = fy - y0f;
+  auto wrap = [w](long x) { long m = x % w; return static_cast<int>(m < 0 ? m + w : m); };
+  const int xa = wrap(static_cast<long>(x0f)), xb = wrap(static_cast<long>(x0f) + 1);
+  const int ya = std::clamp(static_cast<int>(y0f), 0, h - 1), yb = std::clamp(static_cast<int>(y0f) + 1, 0, h - 1);
+  const float* r = img.plane(0);
+  const float* g = img.plane(1);
+  const float* b = img.plane(2);
+  const std::size_t ia = static_cast<std::size_t>(ya) * static_cast<std::size_t>(w);
+  const std::size_t ib = static_cast<std::size_t>(yb) * static_cast<std::size_t>(w);
+  const double w00 = (1 - tx) * (1 - ty), w10 = tx * (1 - ty), w01 = (1 - tx) * ty, w11 = tx * ty;
+  auto mix = [&](const float* p) {
+    auto px = [&](std::size_t i) { return static_cast<double>(p[i]); };
+    return w00 * px(ia + static_cast<std::size_t>(xa)) + w10 * px(ia + static_cast<std::size_t>(xb)) +
+           w01 * px(ib + static_cast<std::size_t>(xa)) + w11 * px(ib + static_cast<std::size_t>(xb));
+  };
+  return {mix(r), mix(g), mix(b)};
+}
+
+Vec3 EnvironmentMap::radiance(const Vec3& dir) const {
+  double s, t;
+  latlong_coords(to_map(dir), s, t);
+  return bilinear(pyramid_[0], s, t);
+}
+
+Vec3 EnvironmentMap::radiance_nearest(const Vec3& dir) const {
+  double s, t;
+  latlong_coords(to_map(dir), s, t);
+  const Image& img = pyramid_[0];
+  const int x = std::clamp(static_cast<int>(s * img.width()), 0, img.width() - 1);
+  const int y = std::clamp(static_cast<int>(t * img.height()), 0, img.height() - 1);
+  return img.rgb_at(x, y);
+}
+
+Vec3 EnvironmentMap::radiance_filtered(const Vec3& dir, double solid_angle) const {
+  double s, t;
+  latlong_coords(to_map(dir), s, t);
+  const Image& base = pyramid_[0];
+  // Level where one texel covers `solid_angle` (texels at the equator; the pole rows are
+  // narrower, which only makes the filter a little sharper there).
+  const double texel = (2 * kPi / base.width()) * (kPi / base.height());
+  const double level = std::clamp(0.5 * std::log2(std::max(solid_angle, 1e-30) / texel), 0.0, levels() - 1.0);
+  const int l0 = static_cast<int>(level);
+  const int l1 = std::min(l0 + 1, levels() - 1);
+  const double f = level - l0;
+  const Vec3 a = bilinear(pyramid_[static_cast<std::size_t>(l0)], s, t);
+  if (f <= 1e-6 || l1 == l0) return a;
+  return a * (1 - f) + bilinear(pyramid_[static_cast<std::size_t>(l1)], s, t) * f;
+}
+
+double EnvironmentMap::mean_luminance() const {
+  const Image& img = pyramid_[0];
+  double sum = 0, wsum = 0;
+  for (int y = 0; y < img.height(); ++y) {
+    const double w = std::cos(kPi * ((y + 0.5) / img.height() - 0.5));
+    for (int x = 0; x < img.width(); ++x) sum += w * luminance(img.rgb_at(x, y));
+    wsum += w * img.width();
+  }
+  return wsum > 0 ? sum / wsum : 0;
+}
+
+Image make_sky_image(const SkyParams& p) {
+  const int w = std::max(16, p.width), h = w / 2;
+  Image img = Image::rgb(w, h);
+  const Vec3 sun = normalize(p.to_sun);
+  const double sun_r = p.sun_radius_deg * kPi / 180;
+  const Vec3 zenith{0.35, 0.55, 1.0}, horizon{1.0, 1.0, 1.0}, ground{0.30, 0.26, 0.22};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      // Average 4x4 sub-samples so that the sun's edge is antialiased into the texels.
+      Vec3 sum;
+      for (int sy = 0; sy < 4; ++sy)
+        for (int sx = 0; sx < 4; ++sx) {
+          const Vec3 d = latlong_direction((x + (sx + 0.5) / 4) / w, (y + (sy + 0.5) / 4) / h);
+          Vec3 c;
+          if (d.y >= 0) {
+            const double k = std::pow(d.y, 0.45);
+            c = (horizon * (1 - k) + zenith * k) * 1.0;
+          } else {
+            const double k = std::min(1.0, -d.y * 6);
+            c = horizon * 0.55 * (1 - k) + ground * k;
+          }
+          const double ang = std::acos(std::clamp(dot(d, sun), -1.0, 1.0));
+          if (ang < sun_r) c = Vec3{1.0, 0.97, 0.9} * p.sun_radiance;
+          else c += Vec3{1.0, 0.9, 0.7} * (0.6 * std::exp(-(ang - sun_r) / 0.12));  // glow
+          sum += c;
+        }
+      img.set_rgb(x, y, sum / 16.0);
+    }
+  return img;
+}
+
+}  // namespace inkmat

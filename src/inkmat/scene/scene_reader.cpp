@@ -1,0 +1,350 @@
+// Scene file → Scene. Every field is documented in docs/SCENE.md; keep the two in step.
+#include <cmath>
+#include <filesystem>
+
+#include <inkmat/core/error.h>
+#include <inkmat/core/image_io.h>
+#include <inkmat/core/json_reader.h>
+#include <inkmat/material/presets.h>
+#include <inkmat/material/procedural.h>
+#include <inkmat/scene/scene.h>
+
+namespace inkmat {
+
+namespace {
+
+constexpr int kMaxResolution = 16384;
+constexpr int kMaxMapSize = 8192;
+
+struct Reader {
+  std::string file;
+  std::string base_dir;
+
+  std::string resolve(const std::string& relative) const {
+    const std::filesystem::path p(relative);
+    if (p.is_absolute() || base_dir.empty()) return p.lexically_normal().string();
+    return (std::filesystem::path(base_dir) / p).lexically_normal().string();
+  }
+
+  // Reads an image a field names; a failure becomes an error at that field.
+  Image read_named_image(const JsonNode& node, std::string& resolved) const {
+    const std::string name = node.as_string();
+    if (name.empty()) node.fail("expected a file name, got an empty string");
+    resolved = resolve(name);
+    try {
+      Image img = read_image(resolved);
+      if (img.width() > kMaxMapSize || img.height() > kMaxMapSize)
+        node.fail("image '" + resolved + "' is " + std::to_string(img.width()) + "x" + std::to_string(img.height()) +
+                  ", larger than the " + std::to_string(kMaxMapSize) + " pixels per side inkmat accepts");
+      return img;
+    } catch (const InputError& e) {
+      if (e.file() == file) throw;
+      node.fail("cannot read image '" + resolved + "': " + e.expected());
+    }
+  }
+
+  Camera camera(const JsonNode& n) const {
+    Camera c;
+    const std::string proj = n.enum_or("projection", "orthographic", {"orthographic", "perspective"});
+    c.projection = proj == "orthographic" ? Camera::Projection::orthographic : Camera::Projection::perspective;
+    if (c.projection == Camera::Projection::orthographic) {
+      c.extent = n.number_or("extent", c.extent, NumberRange::positive());
+      if (n.has("fov_deg")) n.at("fov_deg").fail("'fov_deg' applies to a perspective camera; this one is orthographic (use 'extent')");
+    } else {
+      c.fov_deg = n.number_or("fov_deg", c.fov_deg, {0, 180, true, true});
+      if (n.has("extent")) n.at("extent").fail("'extent' applies to an orthographic camera; this one is perspective (use 'fov_deg')");
+    }
+    c.eye = n.vec3_or("eye", c.eye);
+    c.target = n.vec3_or("target", c.target);
+    if (length(c.eye - c.target) < 1e-12) n.at(n.has("target") ? "target" : "eye").fail("expected 'eye' and 'target' to differ");
+    if (const auto up = n.get("up")) {
+      c.up = up->as_direction();
+      if (length(cross(c.up, normalize(c.eye - c.target))) < 1e-6) up->fail("expected 'up' not parallel to the viewing direction");
+    }
+    if (const auto res = n.get("resolution")) {
+      if (!res->raw().is_array() || res->raw().size() != 2) res->fail("expected [width, height], got " + describe_json(res->raw()));
+      c.width = res->element(0).as_int(1, kMaxResolution);
+      c.height = res->element(1).as_int(1, kMaxResolution);
+    }
+    n.finish();
+    return c;
+  }
+
+  Object object(const JsonNode& n) const {
+    Object o;
+    n.require_object();
+    const bool sphere = n.has("sphere"), mesh = n.has("mesh");
+    if (sphere == mesh) n.fail(sphere ? "expected exactly one of 'sphere' or 'mesh', got both" : "expected one of 'sphere' or 'mesh'");
+    if (sphere) {
+      const JsonNode s = n.at("sphere");
+      Sphere sp;
+      sp.center = s.vec3_or("center", sp.center);
+      sp.radius = s.number_or("radius", sp.radius, NumberRange::positive());
+      s.finish();
+      o.shape = sp;
+    } else {
+      const JsonNode m = n.at("mesh");
+      const std::string name = m.as_string();
+      if (name.empty()) m.fail("expected an OBJ file name, got an empty string");
+      MeshObject mo;
+      mo.path = resolve(name);
+      try {
+        mo.mesh = std::make_shared<TriangleMesh>(load_obj(mo.path));
+      } catch (const InputError& e) {
+        m.fail("cannot load mesh '" + mo.path + "'" + (e.where().empty() ? "" : " (" + e.where() + ")") + ": " + e.expected());
+      }
+      o.shape = mo;
+    }
+    n.finish();
+    return o;
+  }
+
+  LafortuneBrdf brdf(const JsonNode& n) const {
+    n.at("model").as_enum({"lafortune"});
+    LafortuneParams p;
+    const std::string form = n.at("form").as_enum({"classic", "ngan"});
+    p.form = form == "classic" ? LafortuneForm::classic : LafortuneForm::ngan;
+    p.rho_d = n.color_or("rho_d", Vec3{0, 0, 0}, NumberRange::unit());
+    if (const auto lobes = n.get("lobes")) {
+      for (const JsonNode& l : lobes->elements()) {
+        l.require_object();
+        LafortuneLobeParams lp;
+        const NumberRange coefficient = NumberRange::any();
+        lp.n = l.at("n").as_number({0, 1e6, false, false});
+        if (p.form == LafortuneForm::classic) {
+          lp.cxy = l.at("cxy").as_color(coefficient);
+          lp.cz = l.at("cz").as_color(coefficient);
+          if (l.has("rho_s")) l.at("rho_s").fail("'rho_s' belongs to the \"ngan\" form; a \"classic\" lobe's strength is in its coefficients");
+        } else {
+          const double cxy = l.at("cxy").as_number(coefficient), cz = l.at("cz").as_number(coefficient);
+          if (std::max(std::abs(cxy), std::abs(cz)) == 0) l.at("cz").fail("expected 'cxy' and 'cz' not both zero (the lobe has no direction)");
+          lp.cxy = {cxy, cxy, cxy};
+          lp.cz = {cz, cz, cz};
+          lp.rho_s = l.at("rho_s").as_color(NumberRange::closed(0, 100));
+        }
+        l.finish();
+        p.lobes.push_back(lp);
+      }
+    }
+    n.finish();
+    return LafortuneBrdf(p);
+  }
+
+  // Either a file name or {"procedural": kind, ...} (SCENE.md lists the kinds).
+  Image map_image(const JsonNode& n, bool normal_map, std::string& source) const {
+    if (n.raw().is_string()) {
+      Image img = read_named_image(n, source);
+      if (normal_map && img.channels() < 3) n.fail("a normal map needs 3 channels (RGB); '" + source + "' has 1");
+      return img;
+    }
+    if (!n.is_object()) n.fail("expected a file name or a {\"procedural\": ...} object, got " + describe_json(n.raw()));
+    const std::string kind = n.at("procedural").as_enum({"fbm", "bumps", "flat"});
+    source = "procedural:" + kind;
+    const int size = n.int_or("size", 512, 8, kMaxMapSize);
+    const std::uint64_t seed = n.get("seed") ? n.at("seed").as_uint64() : 1;
+    Image height;
+    if (kind == "fbm") {
+      const int freq = n.int_or("frequency", 8, 1, size);
+      const int octaves = n.int_or("octaves", 4, 1, 12);
+      const double gain = n.number_or("gain", 0.5, NumberRange::closed(0, 1));
+      height = fbm_noise(size, freq, octaves, gain, seed);
+    } else if (kind == "bumps") {
+      const int count = n.int_or("count", 200, 1, 1000000);
+      const double radius = n.number_or("radius_px", 12, {0.5, 1e6, false, false});
+      height = dome_bumps(size, count, radius, seed);
+    } else {
+      height = Image::gray(size, size, 0.5f);
+    }
+    Image out;
+    if (normal_map) {
+      const double amplitude = n.number_or("amplitude", 8, NumberRange::non_negative());
+      out = normals_from_height(height, amplitude);
+    } else {
+      const Vec3 low = n.color_or("low", Vec3{0.3, 0.3, 0.3}, NumberRange::unit());
+      const Vec3 high = n.color_or("high", Vec3{0.9, 0.9, 0.9}, NumberRange::unit());
+      out = Image::rgb(size, size);
+      for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+          const double t = height.at(x, y);
+          out.set_rgb(x, y, low * (1 - t) + high * t);
+        }
+    }
+    n.finish();
+    return out;
+  }
+
+  // Decodes a normal-map image to unit tangent-space vectors in the OpenGL convention.
+  static Image decode_normals(const Image& img, bool stored_raw, bool directx, double strength) {
+    Image n(img.width(), img.height(), {"X", "Y", "Z"});
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x) {
+        Vec3 v = img.rgb_at(x, y);
+        if (!stored_raw) v = v * 2.0 - Vec3{1, 1, 1};
+        if (directx) v.y = -v.y;
+        v.x *= strength;
+        v.y *= strength;
+        v.z = std::max(v.z, 1e-3);
+        v = normalize(v);
+        n.at(x, y, 0) = static_cast<float>(v.x);
+        n.at(x, y, 1) = static_cast<float>(v.y);
+        n.at(x, y, 2) = static_cast<float>(v.z);
+      }
+    return n;
+  }
+
+  Material material(const JsonNode& given) const {
+    given.require_object();
+    // A preset is a material section of its own; the scene's keys override it (merge patch).
+    nlohmann::json merged = given.raw();
+    std::string preset;
+    if (given.has("preset")) {
+      preset = given.at("preset").as_string();
+      const MaterialPreset* p = find_material_preset(preset);
+      if (!p) {
+        std::string msg = "unknown preset \"" + preset + "\"";
+        const std::string s = closest_match(preset, material_preset_names());
+        msg += s.empty() ? "; `inkmat materials` lists them" : " (did you mean \"" + s + "\"?)";
+        given.at("preset").fail(msg);
+      }
+      merged = p->material;
+      nlohmann::json overrides = given.raw();
+      overrides.erase("preset");
+      merged.merge_patch(overrides);
+      merged["preset"] = preset;
+    }
+    const JsonNode n(merged, file, given.path());
+    Material m;
+    m.preset = preset;
+    if (n.has("preset")) n.at("preset");
+    m.brdf = brdf(n.at("brdf"));
+    m.normal_map_convention = n.enum_or("normal_map_convention", "opengl", {"opengl", "directx"});
+    m.normal_strength = n.number_or("normal_strength", 1.0, NumberRange::closed(0, 100));
+    if (const auto uv = n.get("uv_scale")) {
+      if (uv->raw().is_array()) {
+        if (uv->raw().size() != 2) uv->fail("expected a positive number or [u, v], got " + describe_json(uv->raw()));
+        m.uv_scale_u = uv->element(0).as_number(NumberRange::positive());
+        m.uv_scale_v = uv->element(1).as_number(NumberRange::positive());
+      } else {
+        m.uv_scale_u = m.uv_scale_v = uv->as_number(NumberRange::positive());
+      }
+    }
+    if (const auto nm = n.get("normal_map")) {
+      const Image img = map_image(*nm, true, m.normal_map_source);
+      const bool procedural = m.normal_map_source.rfind("procedural:", 0) == 0;
+      const std::string ext = std::filesystem::path(m.normal_map_source).extension().string();
+      const bool raw = procedural || ext == ".exr" || ext == ".EXR" || ext == ".hdr" || ext == ".HDR";
+      m.normal_map = decode_normals(img, raw, !procedural && m.normal_map_convention == "directx", m.normal_strength);
+    }
+    if (const auto dm = n.get("diffuse_map")) {
+      Image img = map_image(*dm, false, m.diffuse_map_source);
+      if (m.diffuse_map_source.rfind("procedural:", 0) != 0) decode_srgb(img);
+      for (float v : img.data())
+        if (!std::isfinite(v) || v < 0) dm->fail("expected diffuse values in [0, 1], the image has negative or non-finite values");
+      for (float& v : img.data()) v = std::min(v, 1.0f);
+      m.diffuse_map = std::move(img);
+    }
+    n.finish();
+    return m;
+  }
+
+  Light light(const JsonNode& n) const {
+    const std::string type = n.at("type").as_enum({"directional", "point", "environment"});
+    Light result;
+    if (type == "directional") {
+      DirectionalLight d;
+      d.to_light = n.at("to_light").as_direction();
+      d.irradiance = n.color_or("irradiance", d.irradiance, NumberRange::non_negative());
+      result = d;
+    } else if (type == "point") {
+      PointLight p;
+      p.position = n.at("position").as_vec3();
+      p.intensity = n.color_or("intensity", p.intensity, NumberRange::non_negative());
+      result = p;
+    } else {
+      EnvironmentLight e;
+      const bool has_file = n.has("file"), has_builtin = n.has("builtin");
+      if (has_file == has_builtin) n.fail(has_file ? "expected one of 'file' or 'builtin', got both" : "expected 'file' (an .hdr or .exr image) or 'builtin' (\"sky\")");
+      const std::string mapping = n.enum_or("mapping", "latlong", {"latlong", "angular"});
+      const double rotation = n.number_or("rotation_deg", 0.0);
+      const double intensity = n.number_or("intensity", 1.0, NumberRange::non_negative());
+      Image img;
+      if (has_file) {
+        img = read_named_image(n.at("file"), e.source);
+        if (mapping == "latlong" && img.width() != 2 * img.height())
+          n.at("file").fail("a lat-long map must be twice as wide as it is high; '" + e.source + "' is " +
+                            std::to_string(img.width()) + "x" + std::to_string(img.height()) + " (is it an angular map? say \"mapping\": \"angular\")");
+        if (mapping == "angular" && img.width() != img.height())
+          n.at("file").fail("an angular map must be square; '" + e.source + "' is " + std::to_string(img.width()) + "x" +
+                            std::to_string(img.height()));
+        for (float v : img.data())
+          if (!std::isfinite(v) || v < 0) n.at("file").fail("expected non-negative finite radiance in '" + e.source + "'");
+      } else {
+        n.at("builtin").as_enum({"sky"});
+        if (mapping != "latlong") n.at("mapping").fail("built-in environments are lat-long");
+        SkyParams sky;
+        if (const auto s = n.get("to_sun")) sky.to_sun = s->as_direction();
+        e.source = "builtin:sky";
+        img = make_sky_image(sky);
+      }
+      if (img.channels() < 3) {
+        Image rgb = Image::rgb(img.width(), img.height());
+        for (int y = 0; y < img.height(); ++y)
+          for (int x = 0; x < img.width(); ++x) rgb.set_rgb(x, y, img.rgb_at(x, y));
+        img = std::move(rgb);
+      }
+      e.map = std::make_shared<EnvironmentMap>(img, mapping == "latlong" ? EnvMapping::latlong : EnvMapping::angular,
+                                               rotation, intensity);
+      result = e;
+    }
+    n.finish();
+    return result;
+  }
+
+  RenderSettings render(const JsonNode& n) const {
+    RenderSettings r;
+    if (const auto e = n.get("exposure")) {
+      if (e->raw().is_string()) e->as_enum({"auto"});
+      else r.exposure = e->as_number(NumberRange::positive());
+    }
+    r.supersample = n.int_or("supersample", 1, 1, 16);
+    n.finish();
+    return r;
+  }
+
+  Scene scene(const nlohmann::json& root) const {
+    const JsonNode n(root, file, "");
+    n.require_object();
+    Scene s;
+    s.file = file;
+    s.base_dir = base_dir;
+    s.camera = camera(n.at("camera"));
+    s.object = object(n.at("object"));
+    s.material = material(n.at("material"));
+    const JsonNode lights = n.at("lights");
+    if (lights.size() == 0) lights.fail("expected at least one light");
+    for (const JsonNode& l : lights.elements()) s.lights.push_back(light(l));
+    if (const auto r = n.get("render")) s.render = render(*r);
+    if (const auto st = n.get("style")) {
+      st->require_object();
+      s.style = st->raw();
+    }
+    if (const auto seed = n.get("seed")) s.seed = seed->as_uint64();
+    n.finish();
+    return s;
+  }
+};
+
+}  // namespace
+
+Scene load_scene_json(const std::string& text, const std::string& file_label, const std::string& base_dir) {
+  const nlohmann::json root = parse_json_text(text, file_label);
+  return Reader{file_label, base_dir}.scene(root);
+}
+
+Scene load_scene(const std::string& path) {
+  const nlohmann::json root = parse_json_file(path);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return Reader{path, dir}.scene(root);
+}
+
+}  // namespace inkmat

@@ -1,0 +1,48 @@
+#pragma once
+// Shared helpers for the test suite: where ../shared/data is, temporary folders, running the CLI.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace inkmat::testing {
+
+/// ../shared/data beside the clone, or "" when absent.
+std::string shared_data_dir();
+
+/// Path of a file under ../shared/data; calls GTEST_SKIP (via the macro below) when absent.
+#define INKMAT_REQUIRE_SHARED(var, relative)                                                  \
+  const std::string var = ::inkmat::testing::shared_data_dir().empty()                        \
+                              ? std::string()                                                 \
+                              : ::inkmat::testing::shared_data_dir() + "/" + (relative);      \
+  if (var.empty() || !std::filesystem::exists(var))                                           \
+  GTEST_SKIP() << "../shared/data/" << (relative) << " is absent: skipping this test"
+
+/// A fresh, empty temporary directory, removed when the object dies.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void write_text(const std::string& path, const std::string& text);
+std::string read_text(const std::string& path);
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+/// Runs the built inkmat CLI with the given argument string (shell syntax).
+CommandResult run_cli(const std::string& args);
+
+/// True when the suite runs under ASan/UBSan (tests that are slow there use smaller sizes).
+bool sanitized();
+
+}  // namespace inkmat::testing
