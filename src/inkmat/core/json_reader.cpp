@@ -10,21 +10,60 @@
 
 namespace inkmat {
 
+namespace {
+
+std::string line_column(const std::string& text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// Finds where the parser gave up: nlohmann reports a number too large for a double
+// (e.g. 1e999) as out_of_range without a position, but hands the position to a SAX handler.
+struct ErrorLocator : nlohmann::json::json_sax_t {
+  std::size_t position = 0;
+  std::string token;
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t pos, const std::string& last_token, const nlohmann::detail::exception&) override {
+    position = pos;
+    token = last_token;
+    return false;
+  }
+};
+
+}  // namespace
+
 nlohmann::json parse_json_text(const std::string& text, const std::string& file_label) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // Turn the byte offset into a line and column a person can find.
-    const std::size_t offset = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < offset; ++i) {
-      if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
-    }
+    const std::size_t offset = e.byte == 0 ? 0 : e.byte - 1;
     std::string detail = e.what();
     const auto pos = detail.find("syntax error");
     if (pos != std::string::npos) detail = detail.substr(pos);
-    throw InputError(file_label, "line " + std::to_string(line) + ", column " + std::to_string(column),
-                     "malformed JSON: " + detail);
+    throw InputError(file_label, line_column(text, offset), "malformed JSON: " + detail);
+  } catch (const nlohmann::json::out_of_range&) {
+    // A number literal that overflows a double (JSON has no infinity): point at its start.
+    ErrorLocator locator;
+    nlohmann::json::sax_parse(text, &locator);
+    const std::size_t start = locator.position >= locator.token.size() ? locator.position - locator.token.size() : 0;
+    throw InputError(file_label, line_column(text, start),
+                     "malformed JSON: the number " + locator.token + " does not fit in a double (expected a finite number)");
   }
 }
 
@@ -110,7 +149,18 @@ bool JsonNode::has(const std::string& key) const {
 }
 
 JsonNode JsonNode::at(const std::string& key) const {
-  if (!has(key)) fail("missing required key '" + key + "'");
+  if (!has(key)) {
+    // A misspelt required key would otherwise never reach finish()'s did-you-mean. Keys read
+    // later are not known yet, so only a close spelling counts (not any short key).
+    std::string msg = "missing required key '" + key + "'";
+    const std::size_t limit = key.size() <= 3 ? 1 : std::max<std::size_t>(2, key.size() / 3);
+    for (const auto& item : value_->items())
+      if (!known_->count(item.key()) && edit_distance(item.key(), key) <= limit) {
+        msg += " (found '" + item.key() + "': did you mean '" + key + "'?)";
+        break;
+      }
+    fail(msg);
+  }
   return JsonNode((*value_)[key], file_, child_path(key));
 }
 

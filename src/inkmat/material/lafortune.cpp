@@ -25,14 +25,16 @@ void compile_classic(const LafortuneLobeParams& p, std::vector<SpecularLobe>& ou
   };
   double cxy[3], cz[3], k[3];
   for (int c = 0; c < 3; ++c) shape(c, cxy[c], cz[c], k[c]);
+  // Compare every active channel with the first active one (not with channel 0, which may
+  // be switched off: then the other two channels would share a shape without a check).
+  const int ref = k[0] > 0 ? 0 : (k[1] > 0 ? 1 : 2);
   bool shared = true;
-  for (int c = 1; c < 3; ++c) {
-    if (k[c] == 0 || k[0] == 0) continue;
-    if (std::abs(cxy[c] - cxy[0]) > 1e-9 || std::abs(cz[c] - cz[0]) > 1e-9) shared = false;
+  for (int c = 0; c < 3; ++c) {
+    if (k[c] == 0) continue;
+    if (std::abs(cxy[c] - cxy[ref]) > 1e-9 || std::abs(cz[c] - cz[ref]) > 1e-9) shared = false;
   }
   if (shared) {
     SpecularLobe lobe;
-    int ref = k[0] > 0 ? 0 : (k[1] > 0 ? 1 : 2);
     lobe.cxy = cxy[ref];
     lobe.cz = cz[ref];
     lobe.n = p.n;

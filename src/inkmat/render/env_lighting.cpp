@@ -1,5 +1,6 @@
 #include <inkmat/render/env_lighting.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -12,6 +13,7 @@ namespace {
 constexpr int kWideSamples = 160;    // filtered-importance samples per wide-lobe evaluation
 constexpr int kSharpSamples = 48;    // samples per texel of a pre-convolved sharp-lobe map
 constexpr double kFilterBias = 0.5;  // extra mip level (in log2 of solid angle) against aliasing
+constexpr double kSharpTexelsPerSigma = 0.5;  // pre-convolved map texel size over the lobe width
 
 // A stratified set of directions distributed as cos^n about +z: Fibonacci lattice in
 // (cos^(n+1) theta, phi), so the radial density is uniform in the lobe's CDF.
@@ -60,6 +62,62 @@ Vec3 bilinear_clamped(const Image& img, double s, double t, bool wrap_x) {
   const int ya = std::clamp(static_cast<int>(y0f), 0, h - 1), yb = std::clamp(static_cast<int>(y0f) + 1, 0, h - 1);
   const Vec3 a = img.rgb_at(xa, ya), b = img.rgb_at(xb, ya), c = img.rgb_at(xa, yb), d = img.rgb_at(xb, yb);
   return (a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty;
+}
+
+// What a pre-convolved sharp-lobe map stores per texel r: the lobe-weighted mean radiance
+// P = ∫ L (w·r)^n dw / (2pi/(n+1)) and, per colour channel, the first moment
+// M = ∫ L w (w·r)^n dw / (2pi/(n+1)) (map space). Then ∫ L (w·r)^n (w·n) dw = (2pi/(n+1)) n·M
+// exactly, whatever the radiance inside the lobe: a bright source off the lobe's axis gets its
+// own cosine, not the lobe's mean.
+struct LobeMoments {
+  Vec3 radiance;
+  Vec3 moment[3];
+  void add(const Vec3& L, const Vec3& dir) {
+    radiance += L;
+    moment[0] += dir * L.x;
+    moment[1] += dir * L.y;
+    moment[2] += dir * L.z;
+  }
+  void scale(double k) {
+    radiance *= k;
+    for (auto& m : moment) m *= k;
+  }
+  void store(Image& img, int x, int y) const {
+    for (int c = 0; c < 3; ++c) img.at(x, y, c) = static_cast<float>(radiance[c]);
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 3; ++k) img.at(x, y, 3 + 3 * c + k) = static_cast<float>(moment[c][k]);
+  }
+  static LobeMoments load(const Image& img, int x, int y) {
+    LobeMoments m;
+    m.radiance = {img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2)};
+    for (int c = 0; c < 3; ++c) m.moment[c] = {img.at(x, y, 3 + 3 * c), img.at(x, y, 4 + 3 * c), img.at(x, y, 5 + 3 * c)};
+    return m;
+  }
+  // Bilinear in a lat-long image (wrapping in longitude, clamped in latitude).
+  static LobeMoments bilinear(const Image& img, double s, double t) {
+    const int w = img.width(), h = img.height();
+    const double fx = s * w - 0.5, fy = t * h - 0.5;
+    const double x0f = std::floor(fx), y0f = std::floor(fy);
+    const double tx = fx - x0f, ty = fy - y0f;
+    auto wrap = [w](long x) { long m = x % w; return static_cast<int>(m < 0 ? m + w : m); };
+    const int xs[2] = {wrap(static_cast<long>(x0f)), wrap(static_cast<long>(x0f) + 1)};
+    const int ys[2] = {std::clamp(static_cast<int>(y0f), 0, h - 1), std::clamp(static_cast<int>(y0f) + 1, 0, h - 1)};
+    const double wx[2] = {1 - tx, tx}, wy[2] = {1 - ty, ty};
+    double acc[12] = {};
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        const double wgt = wx[i] * wy[j];
+        for (int c = 0; c < 12; ++c) acc[c] += wgt * static_cast<double>(img.at(xs[i], ys[j], c));
+      }
+    LobeMoments m;
+    m.radiance = {acc[0], acc[1], acc[2]};
+    for (int c = 0; c < 3; ++c) m.moment[c] = {acc[3 + 3 * c], acc[4 + 3 * c], acc[5 + 3 * c]};
+    return m;
+  }
+};
+
+Image moment_image(int w, int h) {
+  return Image(w, h, {"P.R", "P.G", "P.B", "MR.x", "MR.y", "MR.z", "MG.x", "MG.y", "MG.z", "MB.x", "MB.y", "MB.z"});
 }
 
 }  // namespace
@@ -111,11 +169,14 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
       }
     }
     for (auto& c : centroid) c = normalize(c);
-    irradiance_table_ = Image::rgb(64, 32);
-    parallel_for_rows(32, 2, [&](int y0, int y1, int) {
+    // Rows are vertex-centred (row 0 is the north pole, the last row the south pole) so that
+    // normals near the poles interpolate instead of clamping to the nearest row.
+    constexpr int kTableW = 64, kTableH = 33;
+    irradiance_table_ = Image::rgb(kTableW, kTableH);
+    parallel_for_rows(kTableH, 2, [&](int y0, int y1, int) {
       for (int y = y0; y < y1; ++y)
-        for (int x = 0; x < 64; ++x) {
-          const Vec3 n = latlong_direction((x + 0.5) / 64, (y + 0.5) / 32);
+        for (int x = 0; x < kTableW; ++x) {
+          const Vec3 n = latlong_direction((x + 0.5) / kTableW, static_cast<double>(y) / (kTableH - 1));
           Vec3 e;
           for (std::size_t k = 0; k < power.size(); ++k) {
             const double c = dot(centroid[k], n);
@@ -125,6 +186,8 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
         }
     });
   }
+
+  extract_spikes();
 
   // --- lobes
   double max_wide_n = 0;
@@ -142,24 +205,32 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
     if (sigma < 0.5 * texel) {
       s.direct = true;
     } else {
-      int w = static_cast<int>(std::ceil(2 * kPi / (0.5 * sigma)));
-      w = std::clamp(w + (w & 1), 16, base.width());
+      int w = static_cast<int>(std::ceil(2 * kPi / (kSharpTexelsPerSigma * sigma)));
+      w = std::clamp(w + (w & 1), 16, std::max(16, std::min(2048, 2 * base.width())));
       const int h = std::max(8, w / 2);
-      s.convolved = Image::rgb(w, h);
+      s.convolved = moment_image(w, h);
       const LobeSamples samples(l.n, kSharpSamples);
       parallel_for_rows(h, 4, [&](int y0, int y1, int) {
         for (int y = y0; y < y1; ++y)
           for (int x = 0; x < w; ++x) {
             const Vec3 r = latlong_direction((x + 0.5) / w, (y + 0.5) / h);  // map space
             const Frame f = Frame::around(r);
-            Vec3 sum;
+            LobeMoments m;
             for (std::size_t i = 0; i < samples.local.size(); ++i) {
-              const Vec3 d = env_->to_world(f.to_world(samples.local[i]));
-              sum += env_->radiance_filtered(d, samples.solid_angle[i] * std::exp2(kFilterBias));
+              const Vec3 d = f.to_world(samples.local[i]);
+              m.add(residual_->radiance_filtered(env_->to_world(d), samples.solid_angle[i] * std::exp2(kFilterBias)), d);
             }
-            s.convolved.set_rgb(x, y, sum / static_cast<double>(samples.local.size()));
+            m.scale(1.0 / static_cast<double>(samples.local.size()));
+            m.store(s.convolved, x, y);
           }
       });
+      if (!spikes_.empty()) {
+        // The spikes' part is as sharp as the lobe itself: twice the resolution, so that
+        // bilinear interpolation stays within ~1% of the peak.
+        const int ws = std::clamp(2 * w, 16, 4096);
+        s.spike_map = moment_image(ws, ws / 2);
+        splat_spikes(l, s.spike_map);
+      }
     }
     sharp_.push_back(std::move(s));
   }
@@ -179,10 +250,102 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
   }
 }
 
+void EnvironmentIntegrator::extract_spikes() {
+  const Image& base = env_->level(0);
+  const int w = base.width(), h = base.height();
+  const double threshold = 8 * env_->mean_luminance();
+  Image residual = Image::rgb(w, h);
+  constexpr int kClusterW = 32, kClusterH = 16;
+  std::vector<Spike> bins(kClusterW * kClusterH);
+  std::vector<Vec3> centroid(bins.size());
+  for (int y = 0; y < h; ++y) {
+    const double lat_top = kPi / 2 - kPi * y / h, lat_bottom = kPi / 2 - kPi * (y + 1) / h;
+    const double d_omega = (2 * kPi / w) * (std::sin(lat_top) - std::sin(lat_bottom));
+    for (int x = 0; x < w; ++x) {
+      const Vec3 L = base.rgb_at(x, y);
+      const double lum = luminance(L);
+      if (threshold > 0 && lum > threshold) {
+        const Vec3 kept = L * (threshold / lum);
+        residual.set_rgb(x, y, kept);
+        Spike sp;
+        sp.direction = latlong_direction((x + 0.5) / w, (y + 0.5) / h);
+        sp.power = (L - kept) * d_omega;
+        sp.x = x;
+        sp.y = y;
+        spikes_.push_back(sp);
+        const std::size_t b = static_cast<std::size_t>(std::min(kClusterH - 1, y * kClusterH / h) * kClusterW +
+                                                       std::min(kClusterW - 1, x * kClusterW / w));
+        bins[b].power += sp.power;
+        centroid[b] += sp.direction * luminance(sp.power);
+      } else {
+        residual.set_rgb(x, y, L);
+      }
+    }
+  }
+  for (std::size_t b = 0; b < bins.size(); ++b)
+    if (luminance(bins[b].power) > 0) {
+      bins[b].direction = normalize(centroid[b]);
+      bins[b].x = bins[b].y = -1;
+      clusters_.push_back(bins[b]);
+    }
+  residual_ = std::make_shared<EnvironmentMap>(residual, EnvMapping::latlong, env_->rotation_deg(), 1.0);
+}
+
+void EnvironmentIntegrator::splat_spikes(const SpecularLobe& lobe, Image& convolved) const {
+  if (spikes_.empty()) return;
+  // P(r) holds the lobe-averaged radiance, ∫ L (w·r)^n dw / (2pi/(n+1)); each spike adds its
+  // power times (w·r)^n over that normalisation, at a few sub-texel points so that a texel
+  // about as wide as the lobe spreads as a patch, not as a point.
+  const Image& base = env_->level(0);
+  const int W = convolved.width(), H = convolved.height();
+  const double n = lobe.n;
+  const double support = std::acos(std::pow(1e-6, 1 / n));  // angle where cos^n falls to 1e-6
+  const double texel = kPi / base.height();
+  const int sub = std::clamp(static_cast<int>(std::ceil(3 * texel * std::sqrt(n))), 1, 4);
+  const double norm = (n + 1) / (2 * kPi);
+  parallel_for_rows(H, 2, [&](int y0, int y1, int) {
+    for (const Spike& sp : spikes_) {
+      const double lat_s = std::asin(std::clamp(sp.direction.y, -1.0, 1.0));
+      for (int y = y0; y < y1; ++y) {
+        const double lat = kPi / 2 - kPi * (y + 0.5) / H;
+        if (std::abs(lat - lat_s) > support + texel) continue;
+        // Longitude window of this row, widened towards the poles.
+        const double cos_lat = std::max(std::cos(lat), 1e-6);
+        const double half = std::min(kPi, (support + texel) / cos_lat);
+        double s_centre, t_centre;
+        latlong_coords(sp.direction, s_centre, t_centre);
+        const int xc = static_cast<int>(s_centre * W);
+        const int span = std::min(W / 2, static_cast<int>(std::ceil(half / (2 * kPi) * W)) + 1);
+        for (int dx = -span; dx <= span - (2 * span + 1 > W ? 1 : 0); ++dx) {
+          const int x = ((xc + dx) % W + W) % W;
+          const Vec3 r = latlong_direction((x + 0.5) / W, (y + 0.5) / H);
+          LobeMoments add;
+          for (int j = 0; j < sub; ++j)
+            for (int i = 0; i < sub; ++i) {
+              const Vec3 d = latlong_direction((sp.x + (i + 0.5) / sub) / base.width(), (sp.y + (j + 0.5) / sub) / base.height());
+              const double c = dot(r, d);
+              if (c > 0) add.add(sp.power * std::pow(c, n), d);
+            }
+          if (luminance(add.radiance) > 0) {
+            add.scale(norm / (sub * sub));
+            LobeMoments cur = LobeMoments::load(convolved, x, y);
+            cur.radiance += add.radiance;
+            for (int c = 0; c < 3; ++c) cur.moment[c] += add.moment[c];
+            cur.store(convolved, x, y);
+          }
+        }
+      }
+    }
+  });
+}
+
 Vec3 EnvironmentIntegrator::irradiance(const Vec3& n) const {
   double s, t;
   latlong_coords(env_->to_map(n), s, t);
-  return bilinear_clamped(irradiance_table_, s, t, true);
+  // Map the vertex-centred rows onto bilinear_clamped's texel-centred convention.
+  const int h = irradiance_table_.height();
+  const double t_texel = (t * (h - 1) + 0.5) / h;
+  return bilinear_clamped(irradiance_table_, s, t_texel, true);
 }
 
 Vec3 EnvironmentIntegrator::wide_lobes_sampled(const Vec3& n, const Vec3& wo) const {
@@ -205,9 +368,14 @@ Vec3 EnvironmentIntegrator::wide_lobes_sampled(const Vec3& n, const Vec3& wo) co
       const Vec3 w = f.to_world(samples->local[i]);
       const double c = dot(w, n);
       if (c <= 0) continue;
-      sum += env_->radiance_filtered(w, samples->solid_angle[i] * std::exp2(kFilterBias)) * c;
+      sum += residual_->radiance_filtered(w, samples->solid_angle[i] * std::exp2(kFilterBias)) * c;
     }
     total += mul(l.scaled_power(dl), sum) * (2 * kPi / (l.n + 1) / static_cast<double>(samples->local.size()));
+    for (const Spike& sp : clusters_) {
+      const Vec3 w = env_->to_world(sp.direction);
+      const double c = dot(w, n);
+      if (c > 0) total += mul(l.scaled_power(dot(w, d)), sp.power) * c;
+    }
   }
   return total;
 }
@@ -219,15 +387,23 @@ Vec3 EnvironmentIntegrator::sharp_lobe(const SharpLobe& s, const Vec3& n, const 
   const Vec3 axis = d / dl;
   const double mean_cos = lobe_mean_cosine(dot(axis, n), s.lobe.n);
   if (mean_cos <= 0) return {};
-  Vec3 L;
-  if (s.direct) {
-    L = env_->radiance(axis);
-  } else {
-    double u, v;
-    latlong_coords(env_->to_map(axis), u, v);
-    L = bilinear_clamped(s.convolved, u, v, true);
+  const double norm = 2 * kPi / (s.lobe.n + 1);
+  if (s.direct) return mul(s.lobe.scaled_power(dl), env_->radiance(axis)) * (norm * mean_cos);
+  double u, v;
+  latlong_coords(env_->to_map(axis), u, v);
+  LobeMoments m = LobeMoments::bilinear(s.convolved, u, v);
+  if (!s.spike_map.empty()) {
+    const LobeMoments sm = LobeMoments::bilinear(s.spike_map, u, v);
+    m.radiance += sm.radiance;
+    for (int c = 0; c < 3; ++c) m.moment[c] += sm.moment[c];
   }
-  return mul(s.lobe.scaled_power(dl), L) * (2 * kPi / (s.lobe.n + 1) * mean_cos);
+  // Exact linear part n·M, plus the horizon's clipping as if L were uniform over the lobe.
+  const Vec3 n_map = env_->to_map(n);
+  const double clip = mean_cos - dot(axis, n) * (s.lobe.n + 1) / (s.lobe.n + 2);
+  const Vec3 reflected{std::max(0.0, dot(n_map, m.moment[0]) + m.radiance.x * clip),
+                       std::max(0.0, dot(n_map, m.moment[1]) + m.radiance.y * clip),
+                       std::max(0.0, dot(n_map, m.moment[2]) + m.radiance.z * clip)};
+  return mul(s.lobe.scaled_power(dl), reflected) * norm;
 }
 
 Vec3 EnvironmentIntegrator::lobe_radiance(const Vec3& n, const Vec3& wo) const {
@@ -245,38 +421,107 @@ Vec3 EnvironmentIntegrator::lobe_radiance(const Vec3& n, const Vec3& wo) const {
   return total;
 }
 
-Vec3 reference_irradiance(const EnvironmentMap& env, const Vec3& n, int samples, std::uint64_t seed) {
+MonteCarloReference::MonteCarloReference(std::shared_ptr<const EnvironmentMap> env) : env_(std::move(env)) {
+  const Image& b = env_->level(0);
+  width_ = b.width();
+  height_ = b.height();
+  cdf_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
+  texel_solid_angle_.resize(static_cast<std::size_t>(height_));
+  double total = 0;
+  const double floor = 1e-3 * env_->mean_luminance() + 1e-12;
+  for (int y = 0; y < height_; ++y) {
+    const double lat_top = kPi / 2 - kPi * y / height_, lat_bottom = kPi / 2 - kPi * (y + 1) / height_;
+    texel_solid_angle_[static_cast<std::size_t>(y)] = (2 * kPi / width_) * (std::sin(lat_top) - std::sin(lat_bottom));
+    for (int x = 0; x < width_; ++x) {
+      // A floor keeps dark texels reachable, so the mixture stays unbiased everywhere.
+      const double w = (luminance(b.rgb_at(x, y)) + floor) *
+                       texel_solid_angle_[static_cast<std::size_t>(y)];
+      total += w;
+      cdf_[static_cast<std::size_t>(y * width_ + x)] = total;
+    }
+  }
+  for (double& c : cdf_) c /= total;
+}
+
+double MonteCarloReference::env_pdf(const Vec3& world_dir) const {
+  double s, t;
+  latlong_coords(env_->to_map(world_dir), s, t);
+  const int x = std::clamp(static_cast<int>(s * width_), 0, width_ - 1);
+  const int y = std::clamp(static_cast<int>(t * height_), 0, height_ - 1);
+  const std::size_t k = static_cast<std::size_t>(y * width_ + x);
+  const double p = cdf_[k] - (k > 0 ? cdf_[k - 1] : 0.0);
+  return p / texel_solid_angle_[static_cast<std::size_t>(y)];
+}
+
+Vec3 MonteCarloReference::sample_env(double u1, double u2, double u3) const {
+  const auto it = std::lower_bound(cdf_.begin(), cdf_.end(), u1);
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(it - cdf_.begin()), cdf_.size() - 1);
+  const int y = static_cast<int>(k) / width_, x = static_cast<int>(k) % width_;
+  // Uniform in solid angle inside the texel: uniform longitude and uniform sin(latitude).
+  const double lat_top = kPi / 2 - kPi * y / height_, lat_bottom = kPi / 2 - kPi * (y + 1) / height_;
+  const double z = std::sin(lat_bottom) + u3 * (std::sin(lat_top) - std::sin(lat_bottom));
+  const double lat = std::asin(std::clamp(z, -1.0, 1.0));
+  const double s = (x + u2) / width_;
+  return env_->to_world(latlong_direction(s, (kPi / 2 - lat) / kPi));
+}
+
+// Both estimators combine env-map importance sampling with sampling of the integrand's own
+// shape (cosine, or the lobe) by the balance heuristic, half the samples from each.
+Vec3 MonteCarloReference::irradiance(const Vec3& n, int samples, std::uint64_t seed) const {
   std::mt19937_64 rng(seed);
   const Frame f = Frame::around(n);
   Vec3 sum;
-  for (int i = 0; i < samples; ++i) {
-    // Cosine-weighted hemisphere: estimate = pi * mean L.
-    const double u = uniform01(rng), v = uniform01(rng);
-    const double r = std::sqrt(u), phi = 2 * kPi * v;
-    const Vec3 w = f.to_world({r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u))});
-    sum += env.radiance_nearest(w);
+  const int half = std::max(1, samples / 2);
+  for (int i = 0; i < half; ++i) {
+    {  // cosine sample
+      const double u = uniform01(rng), v = uniform01(rng);
+      const double r = std::sqrt(u), phi = 2 * kPi * v;
+      const Vec3 w = f.to_world({r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u))});
+      const double c = dot(w, n);
+      if (c > 0) sum += env_->radiance_nearest(w) * (c / (c / kPi + env_pdf(w)));
+    }
+    {  // environment sample
+      const double u1 = uniform01(rng), u2 = uniform01(rng), u3 = uniform01(rng);
+      const Vec3 w = sample_env(u1, u2, u3);
+      const double c = dot(w, n);
+      if (c > 0) sum += env_->radiance_nearest(w) * (c / (c / kPi + env_pdf(w)));
+    }
   }
-  return sum * (kPi / samples);
+  return sum / static_cast<double>(half);
 }
 
-Vec3 reference_lobe_radiance(const EnvironmentMap& env, const LafortuneBrdf& brdf, const Vec3& n, const Vec3& wo,
-                             int samples, std::uint64_t seed) {
+Vec3 MonteCarloReference::lobe_radiance(const LafortuneBrdf& brdf, const Vec3& n, const Vec3& wo, int samples,
+                                        std::uint64_t seed) const {
   std::mt19937_64 rng(seed);
   Vec3 total;
+  const int half = std::max(1, samples / 2);
   for (const auto& l : brdf.lobes()) {
     const Vec3 d = l.axis_world(n, wo);
     const double dl = length(d);
     if (dl <= 0) continue;
-    const Frame f = Frame::around(d / dl);
+    const Vec3 axis = d / dl;
+    const Frame f = Frame::around(axis);
+    const Vec3 peak = l.scaled_power(dl);
+    auto lobe_pdf = [&](const Vec3& w) {
+      const double c = dot(w, axis);
+      return c > 0 ? (l.n + 1) / (2 * kPi) * std::pow(c, l.n) : 0.0;
+    };
+    auto contribution = [&](const Vec3& w) {
+      const double c = dot(w, n), ca = dot(w, axis);
+      if (c <= 0 || ca <= 0) return Vec3{};
+      const double value = std::pow(ca, l.n) * c;  // lobe shape times cosine (peak applied below)
+      const double pdf = lobe_pdf(w) + env_pdf(w);
+      return pdf > 0 ? env_->radiance_nearest(w) * (value / pdf) : Vec3{};
+    };
     Vec3 sum;
-    for (int i = 0; i < samples; ++i) {
+    for (int i = 0; i < half; ++i) {
       const double u = uniform01(rng), v = uniform01(rng);
       const double cos_t = std::pow(u, 1.0 / (l.n + 1)), sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
-      const Vec3 w = f.to_world({sin_t * std::cos(2 * kPi * v), sin_t * std::sin(2 * kPi * v), cos_t});
-      const double c = dot(w, n);
-      if (c > 0) sum += env.radiance_nearest(w) * c;
+      sum += contribution(f.to_world({sin_t * std::cos(2 * kPi * v), sin_t * std::sin(2 * kPi * v), cos_t}));
+      const double u1 = uniform01(rng), u2 = uniform01(rng), u3 = uniform01(rng);
+      sum += contribution(sample_env(u1, u2, u3));
     }
-    total += mul(l.scaled_power(dl), sum) * (2 * kPi / (l.n + 1) / samples);
+    total += mul(peak, sum) / static_cast<double>(half);
   }
   return total;
 }

@@ -10,6 +10,9 @@
 // against brute-force Monte Carlo on the level-0 texels):
 //  * irradiance: a 64x32 lat-long table of exact sums over a <=256-wide level of the map,
 //    bilinear in between (the cosine kernel is smooth, so this is accurate to ~0.1%).
+//  * small bright sources: texels brighter than 8x the mean luminance are cut off at that level
+//    and handled as exact point lights (merged into clusters for wide lobes, splatted with
+//    sub-texel samples into sharp lobes' maps); the filtered methods below see the residual.
 //  * wide lobes (n < kSharpExponent): filtered importance sampling (Colbert & Krivanek 2007):
 //    a fixed stratified set of directions distributed as cos^n about the lobe axis, each
 //    looked up in the mip level whose texel matches the sample's solid angle. It handles the
@@ -46,13 +49,26 @@ class EnvironmentIntegrator {
  private:
   struct SharpLobe {
     SpecularLobe lobe;
-    Image convolved;  // lat-long P(r), map space (no rotation)
+    Image convolved;  // lat-long P(r) of the residual map, map space (no rotation)
+    Image spike_map;  // the spikes' part of P(r), at twice the resolution (empty: no spikes)
     bool direct = false;  // narrower than a texel: P = L * 2pi/(n+1)
   };
+  // A small bright source cut out of the map (a sun, a window): exact point lights instead of
+  // filtered samples, whose wide footprints would smear it into lobes that miss it.
+  struct Spike {
+    Vec3 direction;  // map space, unit
+    Vec3 power;      // radiance times solid angle (W/m^2 at normal incidence)
+    int x = 0, y = 0;  // the level-0 texel (for sub-texel splatting), or -1 for a merged cluster
+  };
+  void extract_spikes();
+  void splat_spikes(const SpecularLobe& lobe, Image& convolved) const;
   Vec3 wide_lobes_sampled(const Vec3& n, const Vec3& wo) const;
   Vec3 sharp_lobe(const SharpLobe& s, const Vec3& n, const Vec3& wo) const;
 
   std::shared_ptr<const EnvironmentMap> env_;
+  std::shared_ptr<const EnvironmentMap> residual_;  // env_ with the spikes clipped off
+  std::vector<Spike> spikes_;    // level-0 texels above the threshold
+  std::vector<Spike> clusters_;  // the same merged on a coarse grid (for wide lobes)
   Image irradiance_table_;  // lat-long 64x32, map space
   std::vector<SpecularLobe> wide_;
   std::vector<SharpLobe> sharp_;
@@ -66,10 +82,23 @@ class EnvironmentIntegrator {
 void octahedral_coords(const Vec3& n, double& s, double& t);
 Vec3 octahedral_direction(double s, double t);
 
-/// Brute-force Monte Carlo references (slow; tests and validation only). Radiance comes from
-/// the level-0 texel that contains each direction.
-Vec3 reference_irradiance(const EnvironmentMap& env, const Vec3& n, int samples, std::uint64_t seed);
-Vec3 reference_lobe_radiance(const EnvironmentMap& env, const LafortuneBrdf& brdf, const Vec3& n, const Vec3& wo,
-                             int samples, std::uint64_t seed);
+/// Brute-force Monte Carlo references (slow; tests and validation only): unbiased estimates of
+/// the same integrals over the piecewise-constant level-0 map (the texel that contains each
+/// direction), by multiple importance sampling of the map's luminance and the integrand's own
+/// shape, so that small bright sources (a sun, a window) converge.
+class MonteCarloReference {
+ public:
+  explicit MonteCarloReference(std::shared_ptr<const EnvironmentMap> env);
+  Vec3 irradiance(const Vec3& n, int samples, std::uint64_t seed) const;
+  Vec3 lobe_radiance(const LafortuneBrdf& brdf, const Vec3& n, const Vec3& wo, int samples, std::uint64_t seed) const;
+
+ private:
+  double env_pdf(const Vec3& world_dir) const;
+  Vec3 sample_env(double u1, double u2, double u3) const;
+  std::shared_ptr<const EnvironmentMap> env_;
+  int width_ = 0, height_ = 0;
+  std::vector<double> cdf_;                // over texels, row-major
+  std::vector<double> texel_solid_angle_;  // per row
+};
 
 }  // namespace inkmat

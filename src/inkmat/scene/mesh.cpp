@@ -1,0 +1,655 @@
+#include <inkmat/scene/mesh.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <unordered_map>
+
+#include <embree3/rtcore.h>
+#include <tiny_obj_loader.h>
+
+#include <inkmat/core/error.h>
+
+namespace inkmat {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Reading and validating the OBJ text.
+//
+// tinyobjloader is lenient where we must not be: a coordinate it cannot parse silently becomes
+// 0, an index is read with atoi, and out-of-range indices are only reported once, with the
+// number of the file's last line. So the text is checked here first, line by line, with the
+// same line splitting and keyword rules as tinyobj (so line numbers agree), and only a text
+// that passes is handed to tinyobj for triangulation and grouping.
+// ---------------------------------------------------------------------------------------------
+
+std::string read_whole_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a directory, not an OBJ file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file (missing or unreadable)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "cannot read the file");
+  return ss.str();
+}
+
+std::string line_where(std::size_t line) { return "line " + std::to_string(line); }
+
+bool is_space(char c) { return c == ' ' || c == '\t'; }
+
+/// Splits at spaces and tabs (tinyobj's separators; '\r' is already trimmed). `out` is reused
+/// from line to line so that large files do not allocate per line.
+void split_fields(std::string_view s, std::vector<std::string_view>& out) {
+  out.clear();
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && is_space(s[i])) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && !is_space(s[i])) ++i;
+    if (i > start) out.push_back(s.substr(start, i - start));
+  }
+}
+
+/// Strict decimal syntax: [+-] digits [. digits] [e [+-] digits], at least one mantissa digit.
+/// (tinyobj accepts a prefix such as "1.5abc" and turns "abc" into 0.)
+bool is_decimal(std::string_view s) {
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t digits = 0;
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++digits;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    std::size_t exp_digits = 0;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++exp_digits;
+    if (exp_digits == 0) return false;
+  }
+  return i == s.size();
+}
+
+bool looks_non_finite(std::string_view s) {
+  std::string lower;
+  for (char c : s) lower += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  if (!lower.empty() && (lower[0] == '+' || lower[0] == '-')) lower.erase(0, 1);
+  return lower.rfind("nan", 0) == 0 || lower.rfind("inf", 0) == 0;
+}
+
+/// One coordinate of a v/vn/vt line; tinyobj stores single precision, so larger values would
+/// become infinite there.
+void check_number(const std::string& path, std::size_t line, std::string_view field) {
+  const auto shown = [&] { return "'" + std::string(field) + "'"; };  // built only to throw
+  if (!is_decimal(field)) {
+    if (looks_non_finite(field)) throw InputError(path, line_where(line), "non-finite coordinate " + shown());
+    throw InputError(path, line_where(line), "expected a number, found " + shown());
+  }
+  std::string_view digits = field;
+  if (digits.front() == '+') digits.remove_prefix(1);  // from_chars takes no '+'
+  double value = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (ec == std::errc::result_out_of_range) {
+    // Either overflow (non-finite) or an underflow to 0, which is harmless. The decimal
+    // magnitude tells which: significant integer digits plus the exponent.
+    long long magnitude = 0;
+    std::size_t i = digits.front() == '-' ? 1 : 0;
+    while (i < digits.size() && digits[i] == '0') ++i;
+    while (i < digits.size() && digits[i] >= '0' && digits[i] <= '9') ++i, ++magnitude;
+    if (const auto epos = digits.find_first_of("eE"); epos != std::string_view::npos) {
+      long long e = 0;
+      std::size_t k = epos + 1;
+      const bool negative = digits[k] == '-';
+      if (digits[k] == '+' || digits[k] == '-') ++k;
+      for (; k < digits.size(); ++k) e = std::min<long long>(e * 10 + (digits[k] - '0'), 1000000);
+      magnitude += negative ? -e : e;
+    }
+    if (magnitude > 0) throw InputError(path, line_where(line), "non-finite coordinate " + shown() + " (too large)");
+    return;
+  }
+  if (ec != std::errc() || end != digits.data() + digits.size()) {
+    throw InputError(path, line_where(line), "expected a number, found " + shown());
+  }
+  if (!(std::fabs(value) <= static_cast<double>(std::numeric_limits<float>::max()))) {
+    throw InputError(path, line_where(line),
+                     "non-finite coordinate " + shown() + " (too large for single precision)");
+  }
+}
+
+/// Largest positive (absolute) index seen for one attribute kind, checked once the whole file
+/// is read, because positive indices may refer forward (tinyobj accepts that).
+struct ForwardRef {
+  long long max_index = 0;
+  std::size_t line = 0;
+};
+
+struct Counts {
+  long long v = 0, vn = 0, vt = 0;
+};
+
+/// One index of an f-line corner: nonzero integer, negative = relative to the count so far.
+void check_index(const std::string& path, std::size_t line, std::string_view text, const char* kind,
+                 long long count_so_far, ForwardRef& forward) {
+  const auto shown = [&] { return std::string(text); };  // built only to throw
+  std::string_view digits = text;
+  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+  long long value = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (digits.empty() || ec == std::errc::invalid_argument || end != digits.data() + digits.size()) {
+    throw InputError(path, line_where(line),
+                     std::string("expected an integer ") + kind + " index, found '" + shown() + "'");
+  }
+  if (ec == std::errc::result_out_of_range || value == 0) {
+    throw InputError(path, line_where(line), std::string("face ") + kind + " index " + shown() + " is out of range");
+  }
+  if (value < 0) {
+    if (value < -count_so_far) {  // (not -value: LLONG_MIN has no negation)
+      throw InputError(path, line_where(line),
+                       std::string("face ") + kind + " index " + shown() + " is out of range (only " +
+                           std::to_string(count_so_far) + " defined so far)");
+    }
+  } else if (value > forward.max_index) {
+    forward.max_index = value;
+    forward.line = line;
+  }
+}
+
+/// "v", "v/vt", "v//vn" or "v/vt/vn".
+void check_corner(const std::string& path, std::size_t line, std::string_view corner, const Counts& counts,
+                  std::array<ForwardRef, 3>& forward) {
+  std::array<std::string_view, 3> parts{};
+  std::size_t n = 0;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= corner.size(); ++i) {
+    if (i == corner.size() || corner[i] == '/') {
+      if (n == 3) {
+        throw InputError(path, line_where(line), "bad face corner '" + std::string(corner) +
+                                                     "' (expected v, v/vt, v//vn or v/vt/vn)");
+      }
+      parts[n++] = corner.substr(start, i - start);
+      start = i + 1;
+    }
+  }
+  if (corner.front() == '#') {
+    throw InputError(path, line_where(line), "a comment after the corners of a face is not supported");
+  }
+  const bool ok_shape = !parts[0].empty() && !(n == 2 && parts[1].empty()) && !(n == 3 && parts[2].empty());
+  if (!ok_shape) {
+    throw InputError(path, line_where(line),
+                     "bad face corner '" + std::string(corner) + "' (expected v, v/vt, v//vn or v/vt/vn)");
+  }
+  check_index(path, line, parts[0], "vertex", counts.v, forward[0]);
+  if (n >= 2 && !parts[1].empty()) check_index(path, line, parts[1], "texcoord", counts.vt, forward[1]);
+  if (n == 3) check_index(path, line, parts[2], "normal", counts.vn, forward[2]);
+}
+
+void validate_obj_text(const std::string& path, const std::string& text) {
+  Counts counts;
+  std::array<ForwardRef, 3> forward{};  // vertex, texcoord, normal
+  std::vector<std::string_view> fields;
+  std::size_t line_no = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    // Lines end at "\n", "\r\n" or "\r", as in tinyobj's safeGetline.
+    std::size_t end = pos;
+    while (end < text.size() && text[end] != '\n' && text[end] != '\r') ++end;
+    std::string_view line(text.data() + pos, end - pos);
+    pos = end;
+    if (pos < text.size()) {
+      if (text[pos] == '\r' && pos + 1 < text.size() && text[pos + 1] == '\n') ++pos;
+      ++pos;
+    }
+    ++line_no;
+
+    // tinyobj reads each line as a C string.
+    if (const auto nul = line.find('\0'); nul != std::string_view::npos) line = line.substr(0, nul);
+    std::size_t first = 0;
+    while (first < line.size() && is_space(line[first])) ++first;
+    line.remove_prefix(first);
+    if (line.empty() || line[0] == '#') continue;
+
+    const auto keyword_is = [&](std::string_view kw) {
+      return line.size() > kw.size() && line.substr(0, kw.size()) == kw && is_space(line[kw.size()]);
+    };
+    if (keyword_is("v") || keyword_is("vn") || keyword_is("vt")) {
+      const bool is_v = keyword_is("v");
+      const bool is_vn = keyword_is("vn");
+      std::string_view rest = line.substr(is_v ? 2 : 3);
+      if (const auto hash = rest.find('#'); hash != std::string_view::npos) rest = rest.substr(0, hash);
+      split_fields(rest, fields);
+      // v: x y z [w] or x y z r g b (tinyobj's colour extension); vn: x y z; vt: u [v [w]].
+      const std::size_t lo = is_v ? 3 : (is_vn ? 3 : 1);
+      const std::size_t hi = is_v ? 7 : 3;
+      if (fields.size() < lo || fields.size() > hi) {
+        const char* kw = is_v ? "v" : (is_vn ? "vn" : "vt");
+        const char* expect = is_v ? "3 coordinates" : (is_vn ? "3 components" : "1 to 3 texture coordinates");
+        throw InputError(path, line_where(line_no), std::string("'") + kw + "' line needs " + expect +
+                                                        ", found " + std::to_string(fields.size()));
+      }
+      for (const auto f : fields) check_number(path, line_no, f);
+      (is_v ? counts.v : (is_vn ? counts.vn : counts.vt)) += 1;
+    } else if (keyword_is("f")) {
+      split_fields(line.substr(2), fields);
+      if (fields.size() < 3) {
+        throw InputError(path, line_where(line_no),
+                         "a face needs at least 3 vertices, found " + std::to_string(fields.size()));
+      }
+      if (fields.size() > 255) {
+        throw InputError(path, line_where(line_no), "a face may have at most 255 vertices");  // tinyobj's limit
+      }
+      for (const auto f : fields) check_corner(path, line_no, f, counts, forward);
+    }
+    // Every other statement (o, g, s, usemtl, mtllib, l, p, ...) does not concern us.
+  }
+  const std::array<std::pair<long long, const char*>, 3> totals{
+      {{counts.v, "vertex"}, {counts.vt, "texcoord"}, {counts.vn, "normal"}}};
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (forward[k].max_index > totals[k].first) {
+      throw InputError(path, line_where(forward[k].line),
+                       std::string("face ") + totals[k].second + " index " + std::to_string(forward[k].max_index) +
+                           " is out of range (the file defines " + std::to_string(totals[k].first) + ")");
+    }
+  }
+}
+
+/// "line N" from a tinyobj message such as "Failed parse `f' line(... line 12.)", else "".
+std::string where_from_tinyobj(const std::string& message) {
+  for (std::size_t at = message.find("line"); at != std::string::npos; at = message.find("line", at + 4)) {
+    std::size_t i = at + 4;
+    if (i < message.size() && message[i] == ':') ++i;
+    while (i < message.size() && message[i] == ' ') ++i;
+    const std::size_t start = i;
+    while (i < message.size() && message[i] >= '0' && message[i] <= '9') ++i;
+    if (i > start) return "line " + message.substr(start, i - start);
+  }
+  return "";
+}
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ' || s.back() == '.')) s.pop_back();
+  return s;
+}
+
+/// Warnings that mean the geometry is wrong (the rest are about materials, which we ignore).
+bool is_data_warning(const std::string& warning) {
+  return warning.find("out of bounds") != std::string::npos || warning.find("Degenerated face") != std::string::npos ||
+         warning.find("invalid vertex index") != std::string::npos;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Building the mesh.
+// ---------------------------------------------------------------------------------------------
+
+struct CornerKey {
+  int v, n, t;
+  bool operator==(const CornerKey&) const = default;
+};
+struct CornerKeyHash {
+  std::size_t operator()(const CornerKey& k) const {
+    std::size_t h = std::hash<int>()(k.v);
+    h = h * 1000003u ^ std::hash<int>()(k.n);
+    h = h * 1000003u ^ std::hash<int>()(k.t);
+    return h;
+  }
+};
+
+/// Sphere mapping of geometry.h about `centre`.
+void spherical_uv(const Vec3& p, const Vec3& centre, double& u, double& v) {
+  const Vec3 d = normalize(p - centre);
+  if (!(length(d) > 0.5)) {
+    u = v = 0.5;
+    return;
+  }
+  u = 0.5 + std::atan2(d.x, d.z) / (2 * kPi);
+  v = 0.5 + std::asin(std::clamp(d.y, -1.0, 1.0)) / kPi;
+}
+
+/// Unwraps automatic u's across the longitude seam so that a triangle spanning it does not
+/// interpolate through the whole texture: u's more than 0.5 apart are brought together by +1.
+void unwrap_seam(std::array<double, 3>& u) {
+  const double lo = std::min({u[0], u[1], u[2]});
+  const double hi = std::max({u[0], u[1], u[2]});
+  if (hi - lo <= 0.5) return;
+  for (double& x : u)
+    if (x < 0.5) x += 1.0;
+}
+
+Vec3 orthogonal_tangent(const Vec3& t, const Vec3& n) {
+  const Vec3 g = t - n * dot(n, t);
+  const double len = length(g);
+  if (len > 1e-12 * std::max(1.0, length(t)) && std::isfinite(len)) return g / len;
+  return Frame::around(n).t;
+}
+
+/// A triangle counts as zero-area when its sine is at rounding level.
+bool degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 e1 = b - a, e2 = c - a;
+  const double cr = length(cross(e1, e2));
+  return !(cr > 1e-12 * length(e1) * length(e2));
+}
+
+TriangleMesh build_mesh(const std::string& path, const tinyobj::attrib_t& attrib,
+                        const std::vector<tinyobj::shape_t>& shapes) {
+  const long long nv = static_cast<long long>(attrib.vertices.size() / 3);
+  const long long nn = static_cast<long long>(attrib.normals.size() / 3);
+  const long long nt = static_cast<long long>(attrib.texcoords.size() / 2);
+
+  // All shapes and groups form one object; fan-triangulate anything tinyobj left as a polygon.
+  std::vector<tinyobj::index_t> corners;
+  for (const auto& shape : shapes) {
+    std::size_t offset = 0;
+    for (const unsigned char fv_raw : shape.mesh.num_face_vertices) {
+      const std::size_t fv = fv_raw;
+      if (offset + fv > shape.mesh.indices.size()) {
+        throw InputError(path, "", "face index out of range (inconsistent face list)");
+      }
+      for (std::size_t k = 1; k + 1 < fv; ++k) {
+        corners.push_back(shape.mesh.indices[offset]);
+        corners.push_back(shape.mesh.indices[offset + k]);
+        corners.push_back(shape.mesh.indices[offset + k + 1]);
+      }
+      offset += fv;
+    }
+  }
+  if (corners.empty()) throw InputError(path, "", "the mesh has no triangles");
+
+  bool all_normals = true, all_uvs = true;
+  for (const auto& c : corners) {
+    if (c.vertex_index < 0 || c.vertex_index >= nv) {
+      throw InputError(path, "", "face vertex index " + std::to_string(c.vertex_index + 1) + " is out of range");
+    }
+    if (c.normal_index >= nn) throw InputError(path, "", "face normal index out of range");
+    if (c.texcoord_index >= nt) throw InputError(path, "", "face texcoord index out of range");
+    all_normals = all_normals && c.normal_index >= 0;
+    all_uvs = all_uvs && c.texcoord_index >= 0;
+  }
+
+  const auto file_position = [&](int i) {
+    const auto k = static_cast<std::size_t>(i) * 3;
+    return Vec3{static_cast<double>(attrib.vertices[k]), static_cast<double>(attrib.vertices[k + 1]),
+                static_cast<double>(attrib.vertices[k + 2])};
+  };
+
+  // De-index the per-corner (vertex, normal, texcoord) triples. Attributes we do not take from
+  // the file are left out of the key, so vertices stay shared (and smooth) by position.
+  TriangleMesh mesh;
+  mesh.automatic_normals = !all_normals;
+  mesh.automatic_uvs = !all_uvs;
+  std::unordered_map<CornerKey, std::uint32_t, CornerKeyHash> unique;
+  std::vector<int> position_of;  // per output vertex: the file's position index
+  std::vector<int> file_normal_of, file_uv_of;
+  mesh.indices.reserve(corners.size());
+  for (const auto& c : corners) {
+    const CornerKey key{c.vertex_index, all_normals ? c.normal_index : -1, all_uvs ? c.texcoord_index : -1};
+    auto [it, inserted] = unique.try_emplace(key, static_cast<std::uint32_t>(position_of.size()));
+    if (inserted) {
+      if (position_of.size() >= std::numeric_limits<std::uint32_t>::max()) {
+        throw InputError(path, "", "the mesh has too many vertices");
+      }
+      const Vec3 p = file_position(c.vertex_index);
+      if (!all_finite(p)) throw InputError(path, "", "non-finite vertex coordinate");
+      position_of.push_back(c.vertex_index);
+      file_normal_of.push_back(key.n);
+      file_uv_of.push_back(key.t);
+      mesh.positions.push_back(p);
+    }
+    mesh.indices.push_back(it->second);
+  }
+  const std::size_t vertex_count = mesh.positions.size();
+  const std::size_t tri_count = mesh.indices.size() / 3;
+
+  // Smooth area-weighted normals per file position (so UV seams do not crease them); the
+  // cross product's length is twice the area, which is the weight.
+  std::vector<Vec3> smooth(static_cast<std::size_t>(nv));
+  std::vector<Vec3> best_face(static_cast<std::size_t>(nv));  // fallback where the sum cancels
+  std::vector<double> best_area(static_cast<std::size_t>(nv), 0.0);
+  bool any_area = false;
+  for (std::size_t t = 0; t < tri_count; ++t) {
+    const std::uint32_t* idx = &mesh.indices[3 * t];
+    const Vec3& a = mesh.positions[idx[0]];
+    const Vec3& b = mesh.positions[idx[1]];
+    const Vec3& c = mesh.positions[idx[2]];
+    if (degenerate_triangle(a, b, c)) continue;
+    any_area = true;
+    const Vec3 w = cross(b - a, c - a);
+    const double area = length(w);
+    for (int k = 0; k < 3; ++k) {
+      const auto p = static_cast<std::size_t>(position_of[idx[k]]);
+      smooth[p] += w;
+      if (area > best_area[p]) {
+        best_area[p] = area;
+        best_face[p] = w / area;
+      }
+    }
+  }
+  if (!any_area) throw InputError(path, "", "the mesh is degenerate: every triangle has zero area");
+
+  mesh.normals.resize(vertex_count);
+  for (std::size_t i = 0; i < vertex_count; ++i) {
+    const auto p = static_cast<std::size_t>(position_of[i]);
+    Vec3 n = normalize(smooth[p]);
+    if (!(length(n) > 0.5)) n = best_area[p] > 0 ? best_face[p] : Vec3{0, 1, 0};
+    if (all_normals) {
+      const auto k = static_cast<std::size_t>(file_normal_of[i]) * 3;
+      const Vec3 f{static_cast<double>(attrib.normals[k]), static_cast<double>(attrib.normals[k + 1]),
+                   static_cast<double>(attrib.normals[k + 2])};
+      if (!all_finite(f)) throw InputError(path, "", "non-finite normal coordinate");
+      const Vec3 fn = normalize(f);
+      if (length(fn) > 0.5) n = fn;  // a zero file normal keeps the smooth one
+    }
+    mesh.normals[i] = n;
+  }
+
+  // Texture coordinates.
+  mesh.us.resize(vertex_count);
+  mesh.vs.resize(vertex_count);
+  if (all_uvs) {
+    for (std::size_t i = 0; i < vertex_count; ++i) {
+      const auto k = static_cast<std::size_t>(file_uv_of[i]) * 2;
+      mesh.us[i] = static_cast<double>(attrib.texcoords[k]);
+      mesh.vs[i] = static_cast<double>(attrib.texcoords[k + 1]);
+      if (!std::isfinite(mesh.us[i]) || !std::isfinite(mesh.vs[i])) {
+        throw InputError(path, "", "non-finite texture coordinate");
+      }
+    }
+  } else {
+    Vec3 lo = mesh.positions[0], hi = mesh.positions[0];
+    for (const Vec3& p : mesh.positions) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    const Vec3 centre = (lo + hi) * 0.5;
+    for (std::size_t i = 0; i < vertex_count; ++i) spherical_uv(mesh.positions[i], centre, mesh.us[i], mesh.vs[i]);
+  }
+
+  // Tangents: per-triangle dP/du and dP/dv from the UV deltas (Lengyel), summed per vertex.
+  std::vector<Vec3> tan_sum(vertex_count), bitan_sum(vertex_count);
+  for (std::size_t t = 0; t < tri_count; ++t) {
+    const std::uint32_t* idx = &mesh.indices[3 * t];
+    std::array<double, 3> u{mesh.us[idx[0]], mesh.us[idx[1]], mesh.us[idx[2]]};
+    if (mesh.automatic_uvs) unwrap_seam(u);
+    const Vec3 e1 = mesh.positions[idx[1]] - mesh.positions[idx[0]];
+    const Vec3 e2 = mesh.positions[idx[2]] - mesh.positions[idx[0]];
+    const double du1 = u[1] - u[0], du2 = u[2] - u[0];
+    const double dv1 = mesh.vs[idx[1]] - mesh.vs[idx[0]], dv2 = mesh.vs[idx[2]] - mesh.vs[idx[0]];
+    const double det = du1 * dv2 - du2 * dv1;
+    if (det == 0 || !std::isfinite(det)) continue;  // UVs collapse: no derivative
+    const Vec3 dpdu = (e1 * dv2 - e2 * dv1) / det;
+    const Vec3 dpdv = (e2 * du1 - e1 * du2) / det;
+    if (!all_finite(dpdu) || !all_finite(dpdv)) continue;
+    for (int k = 0; k < 3; ++k) {
+      tan_sum[idx[k]] += dpdu;
+      bitan_sum[idx[k]] += dpdv;
+    }
+  }
+  mesh.tangents.resize(vertex_count);
+  mesh.tangent_signs.resize(vertex_count);
+  for (std::size_t i = 0; i < vertex_count; ++i) {
+    const Vec3& n = mesh.normals[i];
+    const Vec3 t = orthogonal_tangent(tan_sum[i], n);
+    mesh.tangents[i] = t;
+    mesh.tangent_signs[i] = dot(cross(n, t), bitan_sum[i]) < 0 ? -1.0 : 1.0;
+  }
+  return mesh;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Embree.
+// ---------------------------------------------------------------------------------------------
+
+[[noreturn]] void embree_failed(RTCDevice device, const char* what) {
+  const RTCError code = rtcGetDeviceError(device);
+  throw std::runtime_error(std::string("Embree: ") + what + " failed (error code " +
+                           std::to_string(static_cast<int>(code)) + ")");
+}
+
+}  // namespace
+
+TriangleMesh load_obj(const std::string& path) {
+  const std::string text = read_whole_file(path);
+  validate_obj_text(path, text);
+
+  // Parse from the text we validated (not the file again), so both see the same bytes.
+  // Materials are not used: the mtl text is empty and its warnings are ignored.
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromString(text, "", config)) {
+    const std::string message = trimmed(reader.Error());
+    throw InputError(path, where_from_tinyobj(message),
+                     message.empty() ? std::string("the OBJ parser failed") : message);
+  }
+  if (is_data_warning(reader.Warning())) {
+    const std::string message = trimmed(reader.Warning());
+    throw InputError(path, where_from_tinyobj(message), message);
+  }
+  return build_mesh(path, reader.GetAttrib(), reader.GetShapes());
+}
+
+struct MeshIntersector::EmbreeState {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  ~EmbreeState() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+MeshIntersector::MeshIntersector(std::shared_ptr<const TriangleMesh> mesh)
+    : mesh_(std::move(mesh)), state_(std::make_unique<EmbreeState>()) {
+  INKMAT_CHECK(mesh_ != nullptr, "MeshIntersector needs a mesh");
+  const TriangleMesh& m = *mesh_;
+  const std::size_t nv = m.positions.size();
+  INKMAT_CHECK(m.indices.size() % 3 == 0, m.indices.size() << " indices");
+  INKMAT_CHECK(m.normals.size() == nv && m.us.size() == nv && m.vs.size() == nv && m.tangents.size() == nv &&
+                   m.tangent_signs.size() == nv,
+               "per-vertex arrays of different sizes");
+  for (const std::uint32_t i : m.indices) INKMAT_CHECK(i < nv, "index " << i << " of " << nv << " vertices");
+
+  state_->device = rtcNewDevice(nullptr);
+  if (!state_->device) embree_failed(nullptr, "rtcNewDevice");
+  state_->scene = rtcNewScene(state_->device);
+  if (!state_->scene) embree_failed(state_->device, "rtcNewScene");
+  // Robust mode: watertight traversal, so rays through shared edges do not slip between triangles.
+  rtcSetSceneFlags(state_->scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(state_->scene, RTC_BUILD_QUALITY_HIGH);
+
+  RTCGeometry geom = rtcNewGeometry(state_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  if (!geom) embree_failed(state_->device, "rtcNewGeometry");
+  // rtcSetNewGeometryBuffer pads the allocation as Embree's SIMD loads require.
+  auto* vertices = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+  auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), m.triangle_count()));
+  if (!vertices || !indices) {
+    rtcReleaseGeometry(geom);
+    embree_failed(state_->device, "rtcSetNewGeometryBuffer");
+  }
+  for (std::size_t i = 0; i < nv; ++i) {
+    vertices[3 * i + 0] = static_cast<float>(m.positions[i].x);
+    vertices[3 * i + 1] = static_cast<float>(m.positions[i].y);
+    vertices[3 * i + 2] = static_cast<float>(m.positions[i].z);
+  }
+  std::copy(m.indices.begin(), m.indices.end(), indices);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(state_->scene, geom);
+  rtcReleaseGeometry(geom);  // the scene holds its own reference
+  rtcCommitScene(state_->scene);
+  if (rtcGetDeviceError(state_->device) != RTC_ERROR_NONE) embree_failed(state_->device, "building the scene");
+}
+
+MeshIntersector::~MeshIntersector() = default;
+
+std::optional<SurfaceHit> MeshIntersector::intersect(const Ray& ray, double t_min) const {
+  if (!all_finite(ray.origin) || !all_finite(ray.direction) || !(dot(ray.direction, ray.direction) > 0)) {
+    return std::nullopt;
+  }
+  // A context per call: rtcIntersect1 on a committed scene is then safe from many threads.
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh{};
+  rh.ray.org_x = static_cast<float>(ray.origin.x);
+  rh.ray.org_y = static_cast<float>(ray.origin.y);
+  rh.ray.org_z = static_cast<float>(ray.origin.z);
+  rh.ray.dir_x = static_cast<float>(ray.direction.x);
+  rh.ray.dir_y = static_cast<float>(ray.direction.y);
+  rh.ray.dir_z = static_cast<float>(ray.direction.z);
+  rh.ray.tnear = static_cast<float>(std::max(0.0, t_min));
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.ray.time = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(state_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+
+  const TriangleMesh& m = *mesh_;
+  const std::uint32_t* idx = &m.indices[3 * static_cast<std::size_t>(rh.hit.primID)];
+  const std::uint32_t i0 = idx[0], i1 = idx[1], i2 = idx[2];
+  const double b1 = static_cast<double>(rh.hit.u);
+  const double b2 = static_cast<double>(rh.hit.v);
+  const double b0 = 1.0 - b1 - b2;
+  const auto lerp = [&](const Vec3& a, const Vec3& b, const Vec3& c) { return a * b0 + b * b1 + c * b2; };
+
+  SurfaceHit hit;
+  // Embree's t is single precision; re-intersect the hit triangle's plane in double.
+  const Vec3& p0 = m.positions[i0];
+  const Vec3 ng = cross(m.positions[i1] - p0, m.positions[i2] - p0);
+  const double denom = dot(ng, ray.direction);
+  double t = static_cast<double>(rh.ray.tfar);
+  if (denom != 0) {
+    const double refined = dot(p0 - ray.origin, ng) / denom;
+    if (std::isfinite(refined) && refined > t_min) t = refined;
+  }
+  hit.t = t;
+  hit.position = ray.origin + ray.direction * t;
+
+  Vec3 n = normalize(lerp(m.normals[i0], m.normals[i1], m.normals[i2]));
+  if (!(length(n) > 0.5)) n = normalize(ng);  // opposite vertex normals cancelled
+  hit.normal = n;
+
+  std::array<double, 3> u{m.us[i0], m.us[i1], m.us[i2]};
+  if (m.automatic_uvs) unwrap_seam(u);
+  hit.u = u[0] * b0 + u[1] * b1 + u[2] * b2;
+  if (m.automatic_uvs) hit.u -= std::floor(hit.u);  // back into [0, 1) after unwrapping
+  hit.v = m.vs[i0] * b0 + m.vs[i1] * b1 + m.vs[i2] * b2;
+
+  hit.tangent = orthogonal_tangent(lerp(m.tangents[i0], m.tangents[i1], m.tangents[i2]), n);
+  const double sign = m.tangent_signs[i0] * b0 + m.tangent_signs[i1] * b1 + m.tangent_signs[i2] * b2;
+  hit.bitangent = cross(n, hit.tangent) * (sign < 0 ? -1.0 : 1.0);
+  return hit;
+}
+
+}  // namespace inkmat
