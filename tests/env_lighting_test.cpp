@@ -96,7 +96,9 @@ void check_environment(const std::shared_ptr<const EnvironmentMap>& env, const c
       std::printf("  %-10s %-13s %-9s tone error %.4f  specular error %.4f\n", env_name, c.name,
                   table ? "table" : "per-pixel", e.tone, e.specular);
       EXPECT_LE(e.tone, 0.02) << env_name << " " << c.name;
-      if (c.rho_s > 0) EXPECT_LE(e.specular, 0.02) << env_name << " " << c.name;
+      if (c.rho_s > 0) {
+        EXPECT_LE(e.specular, 0.02) << env_name << " " << c.name;
+      }
     }
   }
 }

@@ -15,8 +15,10 @@ std::string shared_data_dir();
   const std::string var = ::inkmat::testing::shared_data_dir().empty()                        \
                               ? std::string()                                                 \
                               : ::inkmat::testing::shared_data_dir() + "/" + (relative);      \
-  if (var.empty() || !std::filesystem::exists(var))                                           \
-  GTEST_SKIP() << "../shared/data/" << (relative) << " is absent: skipping this test"
+  if (var.empty() || !std::filesystem::exists(var)) {                                         \
+    GTEST_SKIP() << "../shared/data/" << (relative) << " is absent: skipping this test";       \
+  }                                                                                           \
+  static_assert(true, "")
 
 /// A fresh, empty temporary directory, removed when the object dies.
 class TempDir {

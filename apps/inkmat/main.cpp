@@ -1,4 +1,5 @@
 // The inkmat command line: a thin layer that parses flags into options and calls the library.
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -20,6 +21,7 @@ struct SceneArgs {
   std::string scene_path;
   bool use_default = false;
   bool quiet = false;
+  bool timings = false;
   int supersample = 0;
 };
 
@@ -27,6 +29,7 @@ void add_scene_args(CLI::App& cmd, SceneArgs& a) {
   cmd.add_option("scene", a.scene_path, "scene file (JSON, see docs/SCENE.md)");
   cmd.add_flag("--default", a.use_default, "use the built-in default scene instead of a file");
   cmd.add_flag("-q,--quiet", a.quiet, "print no progress");
+  cmd.add_flag("--timings", a.timings, "print where the time went, stage by stage, on stderr");
   cmd.add_option("--supersample", a.supersample, "k: k x k stratified samples per pixel for the photoreal image")
       ->check(CLI::Range(1, 16));
 }
@@ -82,12 +85,17 @@ int main(int argc, char** argv) {
       const std::string ext = lower_extension(photo_out);
       if (ext != ".png" && ext != ".exr") throw inkmat::InputError(photo_out, "-o", "expected a .png or .exr output file");
     }
+    const auto t0 = std::chrono::steady_clock::now();
     const inkmat::Scene scene = load(args);
+    inkmat::StageTimings timings;
+    timings.emplace_back("scene: read and validate", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     inkmat::StderrProgress progress(args.quiet ? inkmat::StderrProgress::Mode::quiet : inkmat::StderrProgress::Mode::automatic);
     inkmat::RenderOptions options;
     options.supersample = args.supersample;
     options.progress = &progress;
+    options.timings = &timings;
     const inkmat::GBuffer g = inkmat::render_gbuffer(scene, options);
+    const auto t_write = std::chrono::steady_clock::now();
     if (*photoreal) {
       if (lower_extension(photo_out) == ".exr") inkmat::write_exr(g.photoreal, photo_out);
       else inkmat::write_photoreal_png(g, photo_out);
@@ -96,6 +104,9 @@ int main(int argc, char** argv) {
       inkmat::write_gbuffer(g, gb_out);
       if (!args.quiet) std::cerr << "wrote " << g.named().size() << " buffers to " << gb_out << " (exposure " << g.exposure << ")\n";
     }
+    timings.emplace_back("output: write files", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count());
+    if (args.timings)
+      for (const auto& [stage, seconds] : timings) std::fprintf(stderr, "%-36s %8.1f ms\n", stage.c_str(), seconds * 1e3);
     return 0;
   } catch (const inkmat::InputError& e) {
     std::cerr << "inkmat: error: " << e.what() << "\n";

@@ -54,4 +54,29 @@ struct Frame {
 
 inline constexpr double kPi = 3.14159265358979323846;
 
+// atan2 to ~1e-9 rad without libm's slow path: this runs several times per pixel. Range
+// reduction to [0, 1] then to |x| <= tan(pi/12), where an odd polynomial of degree 11 is exact
+// to double rounding for our purposes (texels are ~1e-3 rad).
+inline double fast_atan01(double x) {  // x in [0, 1]
+  constexpr double kTan15 = 0.26794919243112270, kPi6 = 0.52359877559829887, kInvSqrt3 = 0.57735026918962576;
+  double offset = 0;
+  if (x > kTan15) {  // atan(x) = pi/6 + atan((x - 1/sqrt3) / (1 + x/sqrt3))
+    x = (x - kInvSqrt3) / (1 + x * kInvSqrt3);
+    offset = kPi6;
+  }
+  const double x2 = x * x;
+  const double p = x * (1 + x2 * (-1.0 / 3 + x2 * (1.0 / 5 + x2 * (-1.0 / 7 + x2 * (1.0 / 9 + x2 * (-1.0 / 11 + x2 * (1.0 / 13)))))));
+  return offset + p;
+}
+
+/// atan2(y, x) for the per-pixel paths, within 1e-10 rad of std::atan2.
+inline double fast_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (ax == 0 && ay == 0) return 0;
+  double a = ax >= ay ? fast_atan01(ay / ax) : kPi / 2 - fast_atan01(ax / ay);
+  if (x < 0) a = kPi - a;
+  return y < 0 ? -a : a;
+}
+
+
 }  // namespace inkmat

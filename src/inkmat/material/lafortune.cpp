@@ -100,6 +100,11 @@ struct GaussLegendre {
 Vec3 SpecularLobe::scaled_power(double base) const {
   if (!(base > 0)) return {0, 0, 0};
   const double t = n * std::log(base);
+  // One exp when the channels share a scale (the usual grey or single-strength lobe).
+  if (log_scale.x == log_scale.y && log_scale.y == log_scale.z) {
+    const double v = std::exp(log_scale.x + t);
+    return {v, v, v};
+  }
   return {std::exp(log_scale.x + t), std::exp(log_scale.y + t), std::exp(log_scale.z + t)};
 }
 

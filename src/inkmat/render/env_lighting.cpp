@@ -11,7 +11,7 @@ namespace inkmat {
 namespace {
 
 constexpr int kWideSamples = 160;    // filtered-importance samples per wide-lobe evaluation
-constexpr int kSharpSamples = 48;    // samples per texel of a pre-convolved sharp-lobe map
+constexpr int kSharpSamples = 32;    // samples per texel of a pre-convolved sharp-lobe map
 constexpr double kFilterBias = 0.5;  // extra mip level (in log2 of solid angle) against aliasing
 constexpr double kSharpTexelsPerSigma = 0.5;  // pre-convolved map texel size over the lobe width
 
@@ -40,6 +40,7 @@ struct LobeSamples {
 double lobe_mean_cosine(double c, double n) {
   const double mu = c * (n + 1) / (n + 2);
   const double s = std::sqrt(std::max(0.0, 1 - c * c) / (n + 3));
+  if (mu > 7 * s) return mu;  // the lobe is wholly above the horizon (erfc < 1e-12)
   if (s < 1e-12) return std::max(0.0, mu);
   const double z = mu / s;
   const double cdf = 0.5 * std::erfc(-z / std::sqrt(2.0));
@@ -303,36 +304,54 @@ void EnvironmentIntegrator::splat_spikes(const SpecularLobe& lobe, Image& convol
   const double texel = kPi / base.height();
   const int sub = std::clamp(static_cast<int>(std::ceil(3 * texel * std::sqrt(n))), 1, 4);
   const double norm = (n + 1) / (2 * kPi);
+  const double cos_support = std::cos(support);
+  // Texel directions from per-row and per-column tables (no trigonometry per texel).
+  std::vector<double> sin_lon(static_cast<std::size_t>(W)), cos_lon(static_cast<std::size_t>(W));
+  for (int x = 0; x < W; ++x) {
+    const double lon = kPi - 2 * kPi * (x + 0.5) / W;
+    sin_lon[static_cast<std::size_t>(x)] = std::sin(lon);
+    cos_lon[static_cast<std::size_t>(x)] = std::cos(lon);
+  }
+  // Sub-texel points of every spike, computed once.
+  const std::size_t per = static_cast<std::size_t>(sub * sub);
+  std::vector<Vec3> points(spikes_.size() * per);
+  for (std::size_t k = 0; k < spikes_.size(); ++k)
+    for (int j = 0; j < sub; ++j)
+      for (int i = 0; i < sub; ++i)
+        points[k * per + static_cast<std::size_t>(j * sub + i)] = latlong_direction(
+            (spikes_[k].x + (i + 0.5) / sub) / base.width(), (spikes_[k].y + (j + 0.5) / sub) / base.height());
   parallel_for_rows(H, 2, [&](int y0, int y1, int) {
-    for (const Spike& sp : spikes_) {
+    for (std::size_t k = 0; k < spikes_.size(); ++k) {
+      const Spike& sp = spikes_[k];
+      const Vec3* pts = &points[k * per];
       const double lat_s = std::asin(std::clamp(sp.direction.y, -1.0, 1.0));
+      double s_centre, t_centre;
+      latlong_coords(sp.direction, s_centre, t_centre);
+      const int xc = static_cast<int>(s_centre * W);
       for (int y = y0; y < y1; ++y) {
         const double lat = kPi / 2 - kPi * (y + 0.5) / H;
         if (std::abs(lat - lat_s) > support + texel) continue;
+        const double sin_lat = std::sin(lat), cos_lat = std::cos(lat);
         // Longitude window of this row, widened towards the poles.
-        const double cos_lat = std::max(std::cos(lat), 1e-6);
-        const double half = std::min(kPi, (support + texel) / cos_lat);
-        double s_centre, t_centre;
-        latlong_coords(sp.direction, s_centre, t_centre);
-        const int xc = static_cast<int>(s_centre * W);
+        const double half = std::min(kPi, (support + texel) / std::max(cos_lat, 1e-6));
         const int span = std::min(W / 2, static_cast<int>(std::ceil(half / (2 * kPi) * W)) + 1);
         for (int dx = -span; dx <= span - (2 * span + 1 > W ? 1 : 0); ++dx) {
           const int x = ((xc + dx) % W + W) % W;
-          const Vec3 r = latlong_direction((x + 0.5) / W, (y + 0.5) / H);
+          const Vec3 r{cos_lat * sin_lon[static_cast<std::size_t>(x)], sin_lat, cos_lat * cos_lon[static_cast<std::size_t>(x)]};
           LobeMoments add;
-          for (int j = 0; j < sub; ++j)
-            for (int i = 0; i < sub; ++i) {
-              const Vec3 d = latlong_direction((sp.x + (i + 0.5) / sub) / base.width(), (sp.y + (j + 0.5) / sub) / base.height());
-              const double c = dot(r, d);
-              if (c > 0) add.add(sp.power * std::pow(c, n), d);
-            }
-          if (luminance(add.radiance) > 0) {
-            add.scale(norm / (sub * sub));
-            LobeMoments cur = LobeMoments::load(convolved, x, y);
-            cur.radiance += add.radiance;
-            for (int c = 0; c < 3; ++c) cur.moment[c] += add.moment[c];
-            cur.store(convolved, x, y);
+          bool any = false;
+          for (std::size_t q = 0; q < per; ++q) {
+            const double c = dot(r, pts[q]);
+            if (c <= cos_support) continue;
+            add.add(sp.power * std::exp(n * std::log(c)), pts[q]);
+            any = true;
           }
+          if (!any) continue;
+          add.scale(norm / static_cast<double>(per));
+          LobeMoments cur = LobeMoments::load(convolved, x, y);
+          cur.radiance += add.radiance;
+          for (int c = 0; c < 3; ++c) cur.moment[c] += add.moment[c];
+          cur.store(convolved, x, y);
         }
       }
     }

@@ -36,9 +36,13 @@ struct GBuffer {
   std::vector<std::pair<std::string, const Image*>> named() const;
 };
 
+/// Wall-clock seconds per stage, in order (for `--timings`).
+using StageTimings = std::vector<std::pair<std::string, double>>;
+
 struct RenderOptions {
-  int supersample = 0;          // k x k samples per pixel for photoreal; 0 = the scene's setting
-  Progress* progress = nullptr; // optional
+  int supersample = 0;            // k x k samples per pixel for photoreal; 0 = the scene's setting
+  Progress* progress = nullptr;   // optional
+  StageTimings* timings = nullptr;  // optional: filled with the stages' times
 };
 
 GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options = {});

@@ -2,6 +2,7 @@
 // for the photoreal image when asked), no recursion, no shadows (the paper's scenes are one
 // convex-ish object; see docs/ARCHITECTURE.md).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 
@@ -142,10 +143,18 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   const int W = cam.width, H = cam.height;
   const int k = options.supersample > 0 ? options.supersample : scene.render.supersample;
 
+  using Clock = std::chrono::steady_clock;
+  auto stage_start = Clock::now();
+  auto lap = [&](const char* name) {
+    const auto now = Clock::now();
+    if (options.timings) options.timings->emplace_back(name, std::chrono::duration<double>(now - stage_start).count());
+    stage_start = now;
+  };
   progress.report("preparing lighting", 0.0);
   const Tracer tracer(scene);
   const Shader shader(scene);
   progress.report("preparing lighting", 1.0);
+  lap("render: lighting precomputation");
 
   GBuffer g;
   g.mask = Image::gray(W, H);
@@ -161,12 +170,13 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   Image diffuse_lum = Image::gray(W, H);  // photoreal without the lobes, for the exposure
 
   const Material& mat = scene.material;
-  const Vec3 view_axis = -cam.back();
+  const Camera::Rays rays = cam.rays();
+  const Vec3 view_axis = -rays.back;
   ProgressCounter counter(progress, "rendering", static_cast<std::size_t>(H));
   parallel_for_rows(H, 4, [&](int y0, int y1, int) {
     for (int y = y0; y < y1; ++y) {
       for (int x = 0; x < W; ++x) {
-        const Ray ray = cam.ray(x + 0.5, y + 0.5);
+        const Ray ray = rays.ray(x + 0.5, y + 0.5);
         const auto hit = tracer.trace(ray);
         Vec3 photo;
         if (hit) {
@@ -178,7 +188,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
           g.depth.at(x, y) = static_cast<float>(dot(hit->position - cam.eye, view_axis));
           g.uv.at(x, y, 0) = static_cast<float>(hit->u);
           g.uv.at(x, y, 1) = static_cast<float>(hit->v);
-          const Vec3 ng = cam.to_camera(s.geometric), ns = cam.to_camera(s.shading);
+          const Vec3 ng = rays.to_camera(s.geometric), ns = rays.to_camera(s.shading);
           for (int c = 0; c < 3; ++c) {
             g.normal_geometric.at(x, y, c) = static_cast<float>(ng[c]);
             g.normal_shading.at(x, y, c) = static_cast<float>(ns[c]);
@@ -198,7 +208,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
           for (int j = 0; j < k * k; ++j) {
             const double jx = ((j % k) + hash01(scene.seed * 2 + 1, pixel * 64 + static_cast<std::uint64_t>(j) * 2)) / k;
             const double jy = ((j / k) + hash01(scene.seed * 2 + 1, pixel * 64 + static_cast<std::uint64_t>(j) * 2 + 1)) / k;
-            const Ray r = cam.ray(x + jx, y + jy);
+            const Ray r = rays.ray(x + jx, y + jy);
             if (const auto h = tracer.trace(r)) {
               const SurfaceSample s = surface(mat, *h);
               const Reflected rs = shader.shade(s.shading, -r.direction, h->position);
@@ -215,6 +225,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
     }
   });
   counter.done();
+  lap("render: ray tracing and shading");
 
   // One exposure for every map (docs/ARCHITECTURE.md, "Exposure"): the 99.5th percentile of
   // the diffusely reflected luminance maps to 0.8, or the 95th percentile of the photoreal
@@ -243,6 +254,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   for (float& v : g.specular_untextured.data()) v *= e;
   for (std::size_t i = 0; i < g.tone.pixel_count(); ++i)
     if (g.mask.data()[i] > 0) g.tone.data()[i] = std::clamp(tone_raw.data()[i] * e, 0.0f, 1.0f);
+  lap("render: exposure");
   return g;
 }
 

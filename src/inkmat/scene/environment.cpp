@@ -8,8 +8,9 @@
 namespace inkmat {
 
 void latlong_coords(const Vec3& d, double& s, double& t) {
-  const double lon = std::atan2(d.x, d.z);
-  const double lat = std::asin(std::clamp(d.y, -1.0, 1.0));
+  const double lon = fast_atan2(d.x, d.z);
+  const double y = std::clamp(d.y, -1.0, 1.0);
+  const double lat = fast_atan2(y, std::sqrt(std::max(0.0, 1 - y * y)));
   s = (kPi - lon) / (2 * kPi);
   t = (kPi / 2 - lat) / kPi;
 }

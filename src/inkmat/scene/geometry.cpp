@@ -11,8 +11,9 @@ namespace {
 /// along increasing longitude, (cos phi, 0, -sin phi), which is exactly orthogonal to +-y, so
 /// it stays well defined at the poles too (atan2(0, 0) = 0 there picks one longitude).
 void sphere_frame(const Vec3& n, Vec3& tangent, Vec3& bitangent) {
-  const double phi = std::atan2(n.x, n.z);
-  Vec3 t{std::cos(phi), 0.0, -std::sin(phi)};
+  // (cos phi, 0, -sin phi) with phi = atan2(n.x, n.z), without the trigonometry.
+  const double r = std::sqrt(n.x * n.x + n.z * n.z);
+  Vec3 t = r > 0 ? Vec3{n.z / r, 0.0, -n.x / r} : Vec3{1.0, 0.0, 0.0};
   // Remove the rounding residue so that the frame is orthonormal to the last bit we can.
   t = normalize(t - n * dot(n, t));
   if (!(length(t) > 0.5)) t = Frame::around(n).t;
@@ -65,8 +66,9 @@ std::optional<SurfaceHit> intersect(const Sphere& sphere, const Ray& ray, double
   hit.normal = n;
   // Project onto the sphere: o + t d carries the rounding of t.
   hit.position = sphere.center + n * sphere.radius;
-  hit.u = 0.5 + std::atan2(n.x, n.z) / (2 * kPi);
-  hit.v = 0.5 + std::asin(std::clamp(n.y, -1.0, 1.0)) / kPi;
+  hit.u = 0.5 + fast_atan2(n.x, n.z) / (2 * kPi);
+  const double ny = std::clamp(n.y, -1.0, 1.0);
+  hit.v = 0.5 + fast_atan2(ny, std::sqrt(std::max(0.0, 1 - ny * ny))) / kPi;
   sphere_frame(n, hit.tangent, hit.bitangent);
   return hit;
 }

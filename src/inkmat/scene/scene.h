@@ -41,6 +41,17 @@ struct Camera {
   Vec3 to_camera(const Vec3& world_dir) const;
   /// The primary ray through image position (px, py) in pixels (0,0 = top-left corner).
   Ray ray(double px, double py) const;
+
+  /// The same with the basis computed once (the renderer's per-pixel path).
+  struct Rays {
+    Vec3 eye, right, up, back;
+    double aspect = 1, half_extent = 1, tan_half_fov = 1;
+    int width = 1, height = 1;
+    bool orthographic = true;
+    Ray ray(double px, double py) const;
+    Vec3 to_camera(const Vec3& d) const { return {dot(d, right), dot(d, up), dot(d, back)}; }
+  };
+  Rays rays() const;
 };
 
 struct MeshObject {
