@@ -11,7 +11,6 @@ packages=(
   libembree-dev libtinyobjloader-dev
   libfftw3-dev libeigen3-dev libcairo2-dev
   libgtest-dev libbenchmark-dev
-  python3
 )
 
 missing=()

@@ -228,7 +228,7 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
       if (!spikes_.empty()) {
         // The spikes' part is as sharp as the lobe itself: twice the resolution, so that
         // bilinear interpolation stays within ~1% of the peak.
-        const int ws = std::clamp(2 * w, 16, 4096);
+        const int ws = std::clamp(2 * w, 16, 1024);  // 1024 x 512 x 12 floats = 25 MB at most
         s.spike_map = moment_image(ws, ws / 2);
         splat_spikes(l, s.spike_map);
       }
