@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
     if (*photoreal) {
       const std::string ext = lower_extension(photo_out);
       if (ext != ".png" && ext != ".exr") throw inkmat::InputError(photo_out, "-o", "expected a .png or .exr output file");
+      // Fail before the render, not after it, when the file cannot be written there.
+      const std::filesystem::path parent = std::filesystem::absolute(photo_out).parent_path();
+      if (!std::filesystem::is_directory(parent))
+        throw inkmat::InputError(photo_out, "-o", "the folder '" + parent.string() + "' does not exist");
     }
     const auto t0 = std::chrono::steady_clock::now();
     const inkmat::Scene scene = load(args);

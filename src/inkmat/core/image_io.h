@@ -7,7 +7,9 @@
 // Values: read_image returns the file's numbers as stored, scaled to [0,1] for integer
 // formats (8-bit /255, 16-bit /65535) and untouched for float formats. No colour decoding
 // happens here; callers that hold sRGB data (diffuse maps) call srgb_to_linear().
-// Channels: a gray file gives one channel "Y", a colour file "R","G","B"; alpha is dropped.
+// Channels: a gray file gives one channel "Y", a colour file "R","G","B"; alpha is dropped —
+// except in EXR files written by write_exr, which record their channel order (attribute
+// `inkmatChannelOrder`) and read back with exactly the channels and names they were written with.
 #include <functional>
 #include <string>
 
