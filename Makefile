@@ -11,10 +11,10 @@ deps:
 
 build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DINKMAT_BUILD_TESTS=ON -DINKMAT_BUILD_BENCH=ON >/dev/null
-	@cmake --build $(BUILD) -j $(JOBS)
+	@cmake --build $(BUILD) -j $(JOBS) -- --no-print-directory
 
 demo: build
-	@rm -rf $(DEMO_OUT)
+	@rm -rf $(DEMO_OUT) && mkdir -p $(DEMO_OUT)
 	@./$(BUILD)/inkmat photoreal --default -o $(DEMO_OUT)/photoreal.png
 	@./$(BUILD)/inkmat gbuffer --default --out $(DEMO_OUT)/gbuffer
 	@echo ""
@@ -28,7 +28,7 @@ test: build
 # The same suite under AddressSanitizer + UndefinedBehaviorSanitizer.
 test-asan: deps
 	@cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINKMAT_SANITIZE=ON -DINKMAT_BUILD_BENCH=OFF >/dev/null
-	@cmake --build $(BUILD_ASAN) -j $(JOBS)
+	@cmake --build $(BUILD_ASAN) -j $(JOBS) -- --no-print-directory
 	@cd $(BUILD_ASAN) && INKMAT_SANITIZED=1 ctest --output-on-failure -j $(JOBS)
 
 bench: build
