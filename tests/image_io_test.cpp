@@ -505,7 +505,10 @@ TEST(ExrRoundTrip, OneToFourChannelsAnyNamesBitwise) {
   unsigned seed = 10;
   for (const auto& names : cases) {
     const Image image = random_bits_image(41, 23, names, seed++);
-    const std::string path = dir.file("t" + std::to_string(seed) + ".exr");
+    std::string name = "t";  // built by appending: GCC 12 warns falsely (-Wrestrict) on "t" + string
+    name += std::to_string(seed);
+    name += ".exr";
+    const std::string path = dir.file(name);
     write_exr(image, path);
     expect_bitwise_equal(image, read_image(path));
   }

@@ -249,11 +249,16 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
     g.exposure = p > 0 ? 1.0 / p : 1.0;
   }
   const auto e = static_cast<float>(g.exposure);
-  for (float& v : g.photoreal.data()) v *= e;
-  for (float& v : g.specular_textured.data()) v *= e;
-  for (float& v : g.specular_untextured.data()) v *= e;
-  for (std::size_t i = 0; i < g.tone.pixel_count(); ++i)
-    if (g.mask.data()[i] > 0) g.tone.data()[i] = std::clamp(tone_raw.data()[i] * e, 0.0f, 1.0f);
+  const std::size_t count = g.tone.pixel_count();
+  parallel_for(count, 1 << 16, [&](std::size_t b, std::size_t end, int) {
+    for (int c = 0; c < 3; ++c)
+      for (std::size_t i = b; i < end; ++i) g.photoreal.plane(c)[i] *= e;
+    for (std::size_t i = b; i < end; ++i) {
+      g.specular_textured.data()[i] *= e;
+      g.specular_untextured.data()[i] *= e;
+      if (g.mask.data()[i] > 0) g.tone.data()[i] = std::clamp(tone_raw.data()[i] * e, 0.0f, 1.0f);
+    }
+  });
   lap("render: exposure");
   return g;
 }
