@@ -4,25 +4,18 @@
 #include <random>
 #include <vector>
 
+#include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
 
 namespace inkmat {
 
 namespace {
 
-// SplitMix64: a small, well-mixed hash for lattice values (deterministic across platforms,
-// unlike std::uniform_real_distribution).
-std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 double lattice(std::uint64_t seed, int octave, int ix, int iy) {
   const std::uint64_t h = mix64(seed ^ mix64(static_cast<std::uint64_t>(octave) * 0x100000001b3ULL ^
                                              mix64(static_cast<std::uint64_t>(static_cast<std::uint32_t>(ix)) << 32 |
                                                    static_cast<std::uint32_t>(iy))));
-  return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
+  return unit_double(h);
 }
 double smooth(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
 #include <inkmat/render/env_lighting.h>
 #include <inkmat/render/gbuffer.h>
@@ -26,13 +27,7 @@ std::vector<std::pair<std::string, const Image*>> GBuffer::named() const {
 
 namespace {
 
-std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-double hash01(std::uint64_t a, std::uint64_t b) { return static_cast<double>(mix64(a ^ mix64(b)) >> 11) * (1.0 / 9007199254740992.0); }
+double hash01(std::uint64_t a, std::uint64_t b) { return unit_double(mix64(a ^ mix64(b))); }
 
 // Reflected radiance split into the part that scales with the diffuse albedo and the lobes.
 struct Reflected {
