@@ -29,6 +29,13 @@ find_package(CLI11 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
+find_library(FFTW3_LIBRARY fftw3 REQUIRED)
+add_library(fftw3::fftw3 UNKNOWN IMPORTED)
+set_target_properties(fftw3::fftw3 PROPERTIES IMPORTED_LOCATION "${FFTW3_LIBRARY}"
+                                              INTERFACE_INCLUDE_DIRECTORIES "${FFTW3_INCLUDE_DIR}")
 
 # Debian splits OpenCV into per-module packages; only the full libopencv-dev ships the CMake
 # config, and it drags in every module. We need three, so we find them directly.
@@ -65,13 +72,22 @@ add_library(inkmat STATIC
   src/inkmat/render/env_lighting.cpp
   src/inkmat/render/renderer.cpp
   src/inkmat/render/gbuffer_io.cpp
+  # 3. abstraction: the tone, gloss and texture parameters of §4 (the paper's contribution)
+  src/inkmat/abstraction/spherical_harmonics.cpp
+  src/inkmat/abstraction/gloss.cpp
+  src/inkmat/abstraction/texture.cpp
+  src/inkmat/abstraction/abstraction.cpp
+  src/inkmat/abstraction/abstraction_io.cpp
+  # output: pictures (plots, figure sheets) through cairo
+  src/inkmat/output/plot.cpp
+  src/inkmat/output/abstraction_figures.cpp
 )
 add_library(inkmat::inkmat ALIAS inkmat)
 target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(inkmat PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(inkmat
   PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenEXR::OpenEXR embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
+  PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
 
 add_executable(inkmat_cli apps/inkmat/main.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
@@ -93,8 +109,13 @@ if(INKMAT_BUILD_TESTS)
     tests/env_lighting_test.cpp
     tests/renderer_test.cpp
     tests/cli_test.cpp
+    tests/spherical_harmonics_test.cpp
+    tests/gloss_test.cpp
+    tests/texture_test.cpp
+    tests/plot_test.cpp
+    tests/abstraction_test.cpp
   )
-  target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main)
+  target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
     INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
@@ -106,6 +127,6 @@ endif()
 
 if(INKMAT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(inkmat_bench bench/render_bench.cpp)
+  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp)
   target_link_libraries(inkmat_bench PRIVATE inkmat::inkmat benchmark::benchmark)
 endif()

@@ -36,6 +36,20 @@ inline bool all_finite(const Vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+/// A point or vector in an image plane (pixels unless a comment says otherwise).
+struct Vec2 {
+  double x = 0, y = 0;
+  constexpr Vec2() = default;
+  constexpr Vec2(double x_, double y_) : x(x_), y(y_) {}
+  constexpr Vec2 operator+(const Vec2& o) const { return {x + o.x, y + o.y}; }
+  constexpr Vec2 operator-(const Vec2& o) const { return {x - o.x, y - o.y}; }
+  constexpr Vec2 operator*(double s) const { return {x * s, y * s}; }
+  constexpr Vec2& operator+=(const Vec2& o) { x += o.x; y += o.y; return *this; }
+  constexpr bool operator==(const Vec2&) const = default;
+};
+constexpr double dot(const Vec2& a, const Vec2& b) { return a.x * b.x + a.y * b.y; }
+inline double length(const Vec2& v) { return std::sqrt(dot(v, v)); }
+
 /// Rec. 709 luminance of a linear RGB triple (tone uses luminance, ARCHITECTURE).
 constexpr double luminance(const Vec3& rgb) { return 0.2126 * rgb.x + 0.7152 * rgb.y + 0.0722 * rgb.z; }
 

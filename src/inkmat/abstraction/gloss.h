@@ -1,0 +1,66 @@
+#pragma once
+// Gloss parameters of paper §4.2: specular contrast and specular sharpness.
+//
+//   input:  the material's Lafortune BRDF, its normal map (tangent space, procedural.h layout;
+//           none = flat) and the mean luminance of its diffuse map (1 without one)
+//   output: SpecularContrast, SpecularSharpness (with the spectra the figures plot)
+#include <string>
+#include <vector>
+
+#include <inkmat/core/image.h>
+#include <inkmat/material/lafortune.h>
+
+namespace inkmat {
+
+/// Pellacini et al. 2000's contrast c = cbrt(rho_s + rho_d/2) - cbrt(rho_d/2), on luminance.
+struct SpecularContrast {
+  double rho_d = 0;     // diffuse albedo: luminance(rho_d) x mean diffuse-map luminance
+  double rho_s = 0;     // lobes' directional albedo at normal incidence (numerical, luminance)
+  double contrast = 0;
+  bool operator==(const SpecularContrast&) const = default;
+};
+double pellacini_contrast(double rho_s, double rho_d);
+SpecularContrast specular_contrast(const LafortuneBrdf& brdf, double diffuse_map_mean_luminance = 1.0);
+
+/// Which distribution is convolved with the lobe. The paper convolves the distribution of
+/// *normals* (§4.2, Eq. 2) and we follow it by default so that figures compare with its numbers;
+/// `mirrored` takes the mirror directions of the view along +z instead, which turn twice as
+/// fast as the normals and so spread the highlight as a renderer would.
+enum class NormalDistribution { normals, mirrored };
+std::string to_string(NormalDistribution d);
+/// Throws std::invalid_argument for anything but "normals" or "mirrored".
+NormalDistribution normal_distribution_from_string(const std::string& s);
+
+struct SharpnessOptions {
+  double energy_fraction = 0.99;   // the paper's 99% cutoff
+  NormalDistribution distribution = NormalDistribution::normals;
+  /// Band limit L is the smallest band whose neglected energy of the flat lobe is at most
+  /// `truncation_tolerance` x the lobe's band-0 energy — a bound on the truncation error for any
+  /// normal distribution, since no distribution adds energy to a band — capped at `band_cap`.
+  double truncation_tolerance = 1e-3;
+  int band_cap = 512;
+  bool operator==(const SharpnessOptions&) const = default;
+};
+
+struct SpecularSharpness {
+  double sharpness = 0;       // interpolated 99% band of (P (x) rho); 0 without lobes
+  double lobe_cutoff = 0;     // the same for a flat normal map: the lobe's own cutoff
+  int band_limit = 0;         // L used
+  bool band_capped = false;   // true when L hit band_cap (sharp lobes then read as capped)
+  double truncation_bound = 0;  // bound on (neglected energy) / (total energy)
+  std::vector<double> normal_band_energy;     // sum_m P_lm^2, l = 0..L (before convolution)
+  std::vector<double> lobe_zonal;             // rho_l of the lobe mixture, l = 0..L
+  std::vector<double> convolved_band_energy;  // sum_m (P (x) rho)_lm^2, l = 0..L
+  bool operator==(const SpecularSharpness&) const = default;
+};
+
+/// The lobe mixture rho(t) = sum_k w_k (n_k+1)/(2 pi) max(0,t)^n_k: each Lafortune lobe becomes
+/// a cosine power around its axis (the paper's assumption that rho depends only on the angle to
+/// the mirror direction), weighted by its albedo at normal incidence (luminance).
+std::vector<double> lobe_zonal_coefficients(const LafortuneBrdf& brdf, int band_limit);
+
+/// `normal_map` may be null (flat). Normals are read as stored (unit, +z out of the surface).
+SpecularSharpness specular_sharpness(const LafortuneBrdf& brdf, const Image* normal_map,
+                                     const SharpnessOptions& options = {});
+
+}  // namespace inkmat
