@@ -8,9 +8,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/render/gbuffer.h>
+#include <inkmat/output/abstraction_figures.h>
 #include <inkmat/scene/scene.h>
 
 namespace {
@@ -66,6 +68,15 @@ int main(int argc, char** argv) {
   add_scene_args(*gbuffer, gb_args);
   gbuffer->add_option("--out", gb_out, "output folder (NAME.png and NAME.exr per buffer)")->required();
 
+  SceneArgs an_args;
+  std::string an_out;
+  bool an_no_figures = false;
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "extract the material abstraction of paper §4 (tone, gloss, texture) into a folder, with its figures");
+  add_scene_args(*analyze, an_args);
+  analyze->add_option("--out", an_out, "output folder: abstraction.json, float EXR maps, figure PNGs")->required();
+  analyze->add_flag("--no-figures", an_no_figures, "write abstraction.json and the maps only");
+
   CLI::App* scene_cmd = app.add_subcommand("default-scene", "print the built-in default scene as JSON (a starting point)");
 
   try {
@@ -80,7 +91,10 @@ int main(int argc, char** argv) {
       std::cout << inkmat::default_scene_json();
       return 0;
     }
-    SceneArgs& args = *photoreal ? photo_args : gb_args;
+    SceneArgs& args = *photoreal ? photo_args : (*gbuffer ? gb_args : an_args);
+    const std::string& out_dir = *gbuffer ? gb_out : an_out;
+    if ((*gbuffer || *analyze) && std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir))
+      throw inkmat::InputError(out_dir, "--out", "expected a folder, and this is a file");
     if (*photoreal) {
       const std::string ext = lower_extension(photo_out);
       if (ext != ".png" && ext != ".exr") throw inkmat::InputError(photo_out, "-o", "expected a .png or .exr output file");
@@ -104,9 +118,29 @@ int main(int argc, char** argv) {
       if (lower_extension(photo_out) == ".exr") inkmat::write_exr(g.photoreal, photo_out);
       else inkmat::write_photoreal_png(g, photo_out);
       if (!args.quiet) std::cerr << "wrote " << photo_out << " (exposure " << g.exposure << ")\n";
-    } else {
+    } else if (*gbuffer) {
       inkmat::write_gbuffer(g, gb_out);
       if (!args.quiet) std::cerr << "wrote " << g.named().size() << " buffers to " << gb_out << " (exposure " << g.exposure << ")\n";
+    } else {
+      inkmat::AnalysisTimings analysis_timings;
+      const inkmat::Abstraction a = inkmat::compute_abstraction(scene, g, &analysis_timings);
+      for (const auto& [stage, seconds] : analysis_timings) timings.emplace_back("analysis: " + stage, seconds);
+      const auto t_save = std::chrono::steady_clock::now();
+      inkmat::save_abstraction(a, an_out);
+      std::size_t figures = 0;
+      if (!an_no_figures) figures = inkmat::write_abstraction_figures(a, an_out).size();
+      timings.emplace_back("analysis: save + figures", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_save).count());
+      std::printf("specular_contrast   %.4f\n", a.contrast.contrast);
+      std::printf("specular_sharpness  %.3f (lobe alone %.3f, band limit %d)\n", a.sharpness.sharpness,
+                  a.sharpness.lobe_cutoff, a.sharpness.band_limit);
+      if (a.roughness.roughness_px) std::printf("roughness_px        %.2f\n", *a.roughness.roughness_px);
+      else std::printf("roughness_px        none (flat normal map)\n");
+      std::printf("dominant_orientations_rad ");
+      if (a.orientations.dominant_orientations_rad.empty()) std::printf("none");
+      for (double d : a.orientations.dominant_orientations_rad) std::printf("%.4f ", d);
+      std::printf("\nfeature_lines       %zu\n", a.feature_lines.size());
+      if (!args.quiet)
+        std::cerr << "wrote " << an_out << "/abstraction.json, its maps and " << figures << " pictures\n";
     }
     timings.emplace_back("output: write files", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count());
     if (args.timings)

@@ -1,1 +1,130 @@
-// placeholder: being written
+// Stage 3: computes the Abstraction from a Scene and its G-buffer (abstraction.h).
+#include <inkmat/abstraction/abstraction.h>
+
+#include <chrono>
+#include <future>
+
+#include <inkmat/core/error.h>
+
+namespace inkmat {
+
+namespace {
+
+nlohmann::json vec3_json(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+
+nlohmann::json brdf_json(const LafortuneParams& p) {
+  nlohmann::json lobes = nlohmann::json::array();
+  for (const LafortuneLobeParams& l : p.lobes)
+    lobes.push_back({{"cxy", vec3_json(l.cxy)}, {"cz", vec3_json(l.cz)}, {"n", l.n}, {"rho_s", vec3_json(l.rho_s)}});
+  return {{"model", "lafortune"},
+          {"form", p.form == LafortuneForm::ngan ? "ngan" : "classic"},
+          {"rho_d", vec3_json(p.rho_d)},
+          {"lobes", lobes}};
+}
+
+double mean_luminance(const Image& rgb) {
+  double sum = 0;
+  for (int y = 0; y < rgb.height(); ++y)
+    for (int x = 0; x < rgb.width(); ++x) sum += luminance(rgb.rgb_at(x, y));
+  return rgb.empty() ? 1.0 : sum / static_cast<double>(rgb.pixel_count());
+}
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(AnalysisTimings* t) : timings_(t) {}
+  void lap(const std::string& name) {
+    const auto now = std::chrono::steady_clock::now();
+    if (timings_) timings_->emplace_back(name, std::chrono::duration<double>(now - start_).count());
+    start_ = now;
+  }
+
+ private:
+  AnalysisTimings* timings_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+AnalysisParameters analysis_parameters(const AnalysisSettings& s) {
+  AnalysisParameters p;
+  if (s.sharpness_energy_fraction) p.sharpness.energy_fraction = *s.sharpness_energy_fraction;
+  if (s.sharpness_distribution) p.sharpness.distribution = normal_distribution_from_string(*s.sharpness_distribution);
+  if (s.sharpness_truncation_tolerance) p.sharpness.truncation_tolerance = *s.sharpness_truncation_tolerance;
+  if (s.sharpness_band_cap) p.sharpness.band_cap = *s.sharpness_band_cap;
+  if (s.orientation_bins) p.orientation.bins = *s.orientation_bins;
+  if (s.orientation_tophat_width_deg) p.orientation.tophat_width_rad = *s.orientation_tophat_width_deg * kPi / 180.0;
+  if (s.orientation_peak_threshold) p.orientation.peak_threshold = *s.orientation_peak_threshold;
+  if (s.orientation_smoothing_deg) p.orientation.smoothing_rad = *s.orientation_smoothing_deg * kPi / 180.0;
+  if (s.feature_line_smoothing_px) p.feature_lines.smoothing_px = *s.feature_line_smoothing_px;
+  if (s.feature_line_simplify_px) p.feature_lines.simplify_px = *s.feature_line_simplify_px;
+  if (s.feature_line_min_length_px) p.feature_lines.min_length_px = *s.feature_line_min_length_px;
+  return p;
+}
+
+Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, AnalysisTimings* timings) {
+  INKMAT_CHECK(g.width() == scene.camera.width && g.height() == scene.camera.height,
+               "G-buffer " << g.width() << "x" << g.height() << " is not of the scene's view");
+  Stopwatch watch(timings);
+  const Material& m = scene.material;
+  const Image* normal_map = m.normal_map ? &*m.normal_map : nullptr;
+
+  Abstraction a;
+  AbstractionInputs& in = a.inputs;
+  in.scene_file = scene.file;
+  in.material_preset = m.preset;
+  in.brdf_summary = m.brdf.summary();
+  in.brdf = brdf_json(m.brdf.params());
+  if (normal_map) {
+    in.normal_map_source = m.normal_map_source;
+    in.normal_map_width = normal_map->width();
+    in.normal_map_height = normal_map->height();
+  }
+  in.normal_strength = m.normal_strength;
+  if (m.diffuse_map) {
+    in.diffuse_map_source = m.diffuse_map_source;
+    in.diffuse_map_width = m.diffuse_map->width();
+    in.diffuse_map_height = m.diffuse_map->height();
+    in.diffuse_map_mean_luminance = mean_luminance(*m.diffuse_map);
+  }
+  in.uv_scale_u = m.uv_scale_u;
+  in.uv_scale_v = m.uv_scale_v;
+  in.view_width = g.width();
+  in.view_height = g.height();
+  a.parameters = analysis_parameters(scene.analysis);
+  const AnalysisParameters& p = a.parameters;
+
+  // Tone (§4.1): the G-buffer's maps as they are; one exposure for all three.
+  a.exposure = g.exposure;
+  a.tone = g.tone;
+  a.specular_textured = g.specular_textured;
+  a.specular_untextured = g.specular_untextured;
+  a.mask = g.mask;
+  a.normal = g.normal_geometric;
+  a.uv = g.uv;
+  watch.lap("tone maps");
+
+  // The two longest measures (sharpness and the texture chain) are independent; each is
+  // parallel inside, but only partly, so running them side by side keeps both cores busy.
+  a.contrast = specular_contrast(m.brdf, in.diffuse_map_mean_luminance);
+  auto sharpness = std::async(std::launch::async, [&] { return specular_sharpness(m.brdf, normal_map, p.sharpness); });
+
+  if (normal_map) a.roughness = measure_roughness(*normal_map);
+  if (m.diffuse_map) {
+    a.intensity_source = "diffuse map";
+    a.intensity = intensity_from_diffuse(*m.diffuse_map);
+  } else if (normal_map) {
+    a.intensity_source = "height from normal map";
+    a.intensity = intensity_from_normals(*normal_map);
+  } else {
+    a.intensity_source = "none";
+  }
+  if (!a.intensity.empty()) {
+    a.orientations = measure_orientations(a.intensity, p.orientation);
+    a.feature_lines = extract_feature_lines(a.intensity, p.feature_lines);
+  }
+  a.sharpness = sharpness.get();
+  watch.lap("gloss and texture");
+  return a;
+}
+
+}  // namespace inkmat

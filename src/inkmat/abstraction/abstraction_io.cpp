@@ -1,1 +1,294 @@
-// placeholder: being written
+// Saving and loading the Abstraction: DIR/abstraction.json + 32-bit float EXR images.
+// Doubles go through JSON with the shortest representation that reads back to the same bits
+// (nlohmann-json), floats through EXR unchanged, so load(save(a)) == a exactly.
+#include <filesystem>
+#include <fstream>
+
+#include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/error.h>
+#include <inkmat/core/image_io.h>
+#include <inkmat/core/json_reader.h>
+
+namespace inkmat {
+
+namespace {
+
+constexpr const char* kFormat = "inkmat-abstraction";
+constexpr int kVersion = 1;
+
+// The images, by file stem, in a fixed order.
+struct ImageSlot {
+  const char* name;
+  Image Abstraction::*member;
+  int channels;  // expected channel count (0 = any)
+};
+constexpr ImageSlot kImages[] = {
+    {"tone", &Abstraction::tone, 1},
+    {"specular_textured", &Abstraction::specular_textured, 1},
+    {"specular_untextured", &Abstraction::specular_untextured, 1},
+    {"intensity", &Abstraction::intensity, 1},
+    {"mask", &Abstraction::mask, 1},
+    {"normal", &Abstraction::normal, 3},
+    {"uv", &Abstraction::uv, 2},
+};
+
+nlohmann::json parameters_json(const AnalysisParameters& p) {
+  return {{"sharpness_energy_fraction", p.sharpness.energy_fraction},
+          {"sharpness_distribution", to_string(p.sharpness.distribution)},
+          {"sharpness_truncation_tolerance", p.sharpness.truncation_tolerance},
+          {"sharpness_band_cap", p.sharpness.band_cap},
+          {"orientation_bins", p.orientation.bins},
+          {"orientation_tophat_width_rad", p.orientation.tophat_width_rad},
+          {"orientation_peak_threshold", p.orientation.peak_threshold},
+          {"orientation_smoothing_rad", p.orientation.smoothing_rad},
+          {"feature_line_smoothing_px", p.feature_lines.smoothing_px},
+          {"feature_line_simplify_px", p.feature_lines.simplify_px},
+          {"feature_line_min_length_px", p.feature_lines.min_length_px}};
+}
+
+nlohmann::json inputs_json(const AbstractionInputs& in) {
+  return {{"scene_file", in.scene_file},
+          {"material_preset", in.material_preset},
+          {"brdf_summary", in.brdf_summary},
+          {"brdf", in.brdf},
+          {"normal_map", {{"source", in.normal_map_source},
+                          {"width", in.normal_map_width},
+                          {"height", in.normal_map_height},
+                          {"strength", in.normal_strength}}},
+          {"diffuse_map", {{"source", in.diffuse_map_source},
+                           {"width", in.diffuse_map_width},
+                           {"height", in.diffuse_map_height},
+                           {"mean_luminance", in.diffuse_map_mean_luminance}}},
+          {"uv_scale", {in.uv_scale_u, in.uv_scale_v}},
+          {"view", {{"width", in.view_width}, {"height", in.view_height}}}};
+}
+
+nlohmann::json lines_json(const std::vector<Polyline>& lines) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Polyline& l : lines) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const Vec2& p : l.points) pts.push_back({p.x, p.y});
+    out.push_back({{"closed", l.closed}, {"points", std::move(pts)}});
+  }
+  return out;
+}
+
+// --- reading ---------------------------------------------------------------------------
+
+std::vector<double> numbers(const JsonNode& n) {
+  const nlohmann::json& raw = n.raw();
+  if (!raw.is_array()) n.fail("expected an array of numbers");
+  std::vector<double> out;
+  out.reserve(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (!raw[i].is_number()) n.element(i).fail("expected a number");
+    out.push_back(raw[i].get<double>());
+  }
+  return out;
+}
+
+std::optional<double> optional_number(const JsonNode& n) {
+  if (n.raw().is_null()) return std::nullopt;
+  return n.as_number();
+}
+
+int as_size(const JsonNode& n) { return n.as_int(0, 1 << 20); }
+
+AnalysisParameters read_parameters(const JsonNode& n) {
+  AnalysisParameters p;
+  p.sharpness.energy_fraction = n.at("sharpness_energy_fraction").as_number(NumberRange{0, 1, true, true});
+  p.sharpness.distribution =
+      normal_distribution_from_string(n.at("sharpness_distribution").as_enum({"normals", "mirrored"}));
+  p.sharpness.truncation_tolerance = n.at("sharpness_truncation_tolerance").as_number(NumberRange::positive());
+  p.sharpness.band_cap = n.at("sharpness_band_cap").as_int(1, 1 << 16);
+  p.orientation.bins = n.at("orientation_bins").as_int(8, 1 << 20);
+  p.orientation.tophat_width_rad = n.at("orientation_tophat_width_rad").as_number(NumberRange{0, kPi, true, true});
+  p.orientation.peak_threshold = n.at("orientation_peak_threshold").as_number(NumberRange::positive());
+  p.orientation.smoothing_rad = n.at("orientation_smoothing_rad").as_number(NumberRange::closed(0, kPi));
+  p.feature_lines.smoothing_px = n.at("feature_line_smoothing_px").as_number(NumberRange::non_negative());
+  p.feature_lines.simplify_px = n.at("feature_line_simplify_px").as_number(NumberRange::non_negative());
+  p.feature_lines.min_length_px = n.at("feature_line_min_length_px").as_int(0, 1 << 30);
+  n.finish();
+  return p;
+}
+
+AbstractionInputs read_inputs(const JsonNode& n) {
+  AbstractionInputs in;
+  in.scene_file = n.at("scene_file").as_string();
+  in.material_preset = n.at("material_preset").as_string();
+  in.brdf_summary = n.at("brdf_summary").as_string();
+  const JsonNode brdf = n.at("brdf");
+  brdf.require_object();
+  in.brdf = brdf.raw();
+  const JsonNode nm = n.at("normal_map");
+  in.normal_map_source = nm.at("source").as_string();
+  in.normal_map_width = as_size(nm.at("width"));
+  in.normal_map_height = as_size(nm.at("height"));
+  in.normal_strength = nm.at("strength").as_number();
+  nm.finish();
+  const JsonNode dm = n.at("diffuse_map");
+  in.diffuse_map_source = dm.at("source").as_string();
+  in.diffuse_map_width = as_size(dm.at("width"));
+  in.diffuse_map_height = as_size(dm.at("height"));
+  in.diffuse_map_mean_luminance = dm.at("mean_luminance").as_number(NumberRange::non_negative());
+  dm.finish();
+  const JsonNode uv = n.at("uv_scale");
+  if (uv.size() != 2) uv.fail("expected [u, v]");
+  in.uv_scale_u = uv.element(0).as_number(NumberRange::positive());
+  in.uv_scale_v = uv.element(1).as_number(NumberRange::positive());
+  const JsonNode view = n.at("view");
+  in.view_width = view.at("width").as_int(1, 1 << 16);
+  in.view_height = view.at("height").as_int(1, 1 << 16);
+  view.finish();
+  n.finish();
+  return in;
+}
+
+std::vector<Polyline> read_lines(const JsonNode& n) {
+  std::vector<Polyline> lines;
+  for (const JsonNode& l : n.elements()) {
+    Polyline line;
+    line.closed = l.at("closed").as_bool();
+    const JsonNode pts = l.at("points");
+    const nlohmann::json& raw = pts.raw();
+    if (!raw.is_array()) pts.fail("expected an array of [x, y] points");
+    line.points.reserve(raw.size());
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const nlohmann::json& p = raw[i];
+      if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+        pts.element(i).fail("expected a point [x, y]");
+      line.points.push_back({p[0].get<double>(), p[1].get<double>()});
+    }
+    l.finish();
+    lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+}  // namespace
+
+nlohmann::json abstraction_to_json(const Abstraction& a) {
+  const SpecularSharpness& s = a.sharpness;
+  const Roughness& r = a.roughness;
+  nlohmann::json images = nlohmann::json::object();
+  for (const ImageSlot& slot : kImages)
+    if (!(a.*slot.member).empty()) images[slot.name] = std::string(slot.name) + ".exr";
+  return {
+      {"format", kFormat},
+      {"version", kVersion},
+      {"inputs", inputs_json(a.inputs)},
+      {"parameters", parameters_json(a.parameters)},
+      // The headline parameters (the paper's Fig. 4, middle column).
+      {"exposure", a.exposure},
+      {"specular_contrast", a.contrast.contrast},
+      {"specular_sharpness", s.sharpness},
+      {"roughness_px", r.roughness_px ? nlohmann::json(*r.roughness_px) : nlohmann::json(nullptr)},
+      {"dominant_orientations_rad", a.orientations.dominant_orientations_rad},
+      {"gradient_orientation_peaks_rad", a.orientations.gradient_peaks_rad},
+      {"feature_lines", lines_json(a.feature_lines)},
+      // What they were measured from.
+      {"gloss", {{"rho_d", a.contrast.rho_d},
+                 {"rho_s", a.contrast.rho_s},
+                 {"lobe_cutoff", s.lobe_cutoff},
+                 {"band_limit", s.band_limit},
+                 {"band_capped", s.band_capped},
+                 {"truncation_bound", s.truncation_bound},
+                 {"normal_band_energy", s.normal_band_energy},
+                 {"lobe_zonal", s.lobe_zonal},
+                 {"convolved_band_energy", s.convolved_band_energy}}},
+      {"texture", {{"roughness_omega_max", r.omega_max},
+                   {"roughness_side_px", r.side},
+                   {"gradient_spectrum", r.spectrum},
+                   {"intensity_source", a.intensity_source},
+                   {"orientation_histogram", a.orientations.histogram},
+                   {"orientation_tophat", a.orientations.tophat}}},
+      {"images", images},
+  };
+}
+
+void save_abstraction(const Abstraction& a, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  for (const ImageSlot& slot : kImages)
+    if (!(a.*slot.member).empty()) write_exr(a.*slot.member, dir + "/" + slot.name + ".exr");
+  const std::string text = abstraction_to_json(a).dump(1) + "\n";
+  write_atomically(dir + "/abstraction.json", [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  });
+}
+
+Abstraction load_abstraction(const std::string& path) {
+  const std::string file =
+      std::filesystem::is_directory(path) ? (std::filesystem::path(path) / "abstraction.json").string() : path;
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+  const nlohmann::json root = parse_json_file(file);
+  const JsonNode n(root, file, "");
+  n.require_object();
+  if (n.at("format").as_string() != kFormat) n.at("format").fail(std::string("expected \"") + kFormat + "\"");
+  if (n.at("version").as_int(0, 1000) != kVersion) n.at("version").fail("expected version " + std::to_string(kVersion));
+
+  Abstraction a;
+  a.inputs = read_inputs(n.at("inputs"));
+  a.parameters = read_parameters(n.at("parameters"));
+  a.exposure = n.at("exposure").as_number(NumberRange::positive());
+  a.contrast.contrast = n.at("specular_contrast").as_number();
+  SpecularSharpness& s = a.sharpness;
+  s.sharpness = n.at("specular_sharpness").as_number(NumberRange::non_negative());
+  a.roughness.roughness_px = optional_number(n.at("roughness_px"));
+  a.orientations.dominant_orientations_rad = numbers(n.at("dominant_orientations_rad"));
+  a.orientations.gradient_peaks_rad = numbers(n.at("gradient_orientation_peaks_rad"));
+  a.feature_lines = read_lines(n.at("feature_lines"));
+
+  const JsonNode gloss = n.at("gloss");
+  a.contrast.rho_d = gloss.at("rho_d").as_number(NumberRange::non_negative());
+  a.contrast.rho_s = gloss.at("rho_s").as_number(NumberRange::non_negative());
+  s.lobe_cutoff = gloss.at("lobe_cutoff").as_number(NumberRange::non_negative());
+  s.band_limit = gloss.at("band_limit").as_int(0, 1 << 16);
+  s.band_capped = gloss.at("band_capped").as_bool();
+  s.truncation_bound = gloss.at("truncation_bound").as_number(NumberRange::non_negative());
+  s.normal_band_energy = numbers(gloss.at("normal_band_energy"));
+  s.lobe_zonal = numbers(gloss.at("lobe_zonal"));
+  s.convolved_band_energy = numbers(gloss.at("convolved_band_energy"));
+  gloss.finish();
+
+  const JsonNode texture = n.at("texture");
+  a.roughness.omega_max = texture.at("roughness_omega_max").as_number(NumberRange::non_negative());
+  a.roughness.side = texture.at("roughness_side_px").as_int(0, 1 << 20);
+  a.roughness.spectrum = numbers(texture.at("gradient_spectrum"));
+  a.intensity_source = texture.at("intensity_source").as_enum({"diffuse map", "height from normal map", "none"});
+  a.orientations.histogram = numbers(texture.at("orientation_histogram"));
+  a.orientations.tophat = numbers(texture.at("orientation_tophat"));
+  texture.finish();
+
+  const JsonNode images = n.at("images");
+  images.require_object();
+  for (const ImageSlot& slot : kImages) {
+    const auto entry = images.get(slot.name);
+    if (!entry) continue;
+    const std::string name = entry->as_string();
+    if (name.empty() || name.find('/') != std::string::npos || name.find("..") != std::string::npos)
+      entry->fail("expected a file name beside abstraction.json");
+    Image img = read_image((std::filesystem::path(dir) / name).string());
+    if (slot.channels && img.channels() != slot.channels)
+      entry->fail("expected an image with " + std::to_string(slot.channels) + " channel(s), " + name + " has " +
+                  std::to_string(img.channels()));
+    a.*slot.member = std::move(img);
+  }
+  images.finish();
+  n.finish();
+
+  // The view's images must agree with the view size they claim.
+  for (const ImageSlot& slot : kImages) {
+    const Image& img = a.*slot.member;
+    if (img.empty() || std::string(slot.name) == "intensity") continue;
+    if (img.width() != a.inputs.view_width || img.height() != a.inputs.view_height)
+      images.at(slot.name).fail("expected a " + std::to_string(a.inputs.view_width) + "x" +
+                                std::to_string(a.inputs.view_height) + " image (inputs.view), got " +
+                                std::to_string(img.width()) + "x" + std::to_string(img.height()));
+  }
+  return a;
+}
+
+}  // namespace inkmat

@@ -37,17 +37,22 @@ struct SharpnessOptions {
   /// Band limit L is the smallest band whose neglected energy of the flat lobe is at most
   /// `truncation_tolerance` x the lobe's band-0 energy — a bound on the truncation error for any
   /// normal distribution, since no distribution adds energy to a band — capped at `band_cap`.
+  /// For one lobe L ~ sqrt(n ln(n / tolerance)): n = 10 -> 9, 180 -> 46, 1000 -> 117, 7700 (the
+  /// sharpest MERL fits) -> 349; the default cap of 512 binds from n = 15874 on.
   double truncation_tolerance = 1e-3;
   int band_cap = 512;
   bool operator==(const SharpnessOptions&) const = default;
 };
 
+/// A BRDF without lobes (or whose lobes reflect nothing) gives the default object: zeros and
+/// empty spectra.
 struct SpecularSharpness {
   double sharpness = 0;       // interpolated 99% band of (P (x) rho); 0 without lobes
   double lobe_cutoff = 0;     // the same for a flat normal map: the lobe's own cutoff
   int band_limit = 0;         // L used
   bool band_capped = false;   // true when L hit band_cap (sharp lobes then read as capped)
-  double truncation_bound = 0;  // bound on (neglected energy) / (total energy)
+  double truncation_bound = 0;  // sum_{l>L} rho_l^2 / rho_0^2 (flat lobe): bounds (neglected energy) /
+                                // (total energy) of P (x) rho for every distribution P
   std::vector<double> normal_band_energy;     // sum_m P_lm^2, l = 0..L (before convolution)
   std::vector<double> lobe_zonal;             // rho_l of the lobe mixture, l = 0..L
   std::vector<double> convolved_band_energy;  // sum_m (P (x) rho)_lm^2, l = 0..L

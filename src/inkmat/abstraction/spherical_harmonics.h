@@ -37,6 +37,9 @@ struct ShCoefficients {
 /// All (L+1)^2 basis values at unit direction d, into out[sh_index(l, m)].
 void sh_eval(const Vec3& d, int band_limit, double* out);
 
+/// One basis value Y_lm(d) (cost O(l)): for callers that need a single function, e.g. tests.
+double sh_basis(int l, int m, const Vec3& d);
+
 /// Sum of c_lm Y_lm(d).
 double sh_reconstruct(const ShCoefficients& f, const Vec3& d);
 
@@ -49,8 +52,9 @@ ShCoefficients sh_project_function(const std::function<double(const Vec3&)>& f, 
 ShCoefficients sh_project_points_exact(const std::vector<Vec3>& dirs, const std::vector<double>& weights,
                                        int band_limit);
 
-/// The same for large sets (a whole normal map): points are splatted (linear weights) onto
-/// a fine (cos t, p) grid, each ring is Fourier-transformed in p (FFTW) and the rings are
+/// The same for large sets (a whole normal map): points are splatted (cubic Lagrange weights)
+/// onto a fine grid uniform in (t, p) (uniform in t, not cos t, so that rings stay dense near
+/// the pole, where normals gather), each ring is Fourier-transformed in p (FFTW) and the rings are
 /// summed with the Legendre recurrence. The grid is fine enough (rings and samples per ring
 /// chosen from band_limit) that band energies agree with the exact projection to ~1e-3
 /// relative; points exactly at a pole are projected exactly. Uses both cores.

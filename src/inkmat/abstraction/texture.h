@@ -21,13 +21,32 @@ namespace inkmat {
 // ---------------------------------------------------------------------------------------------
 // Roughness (§4.3): the scale of the most distinctive bumps, in normal-map pixels.
 
+// Method: each normal component (mean removed) is Fourier transformed; its exact spectral
+// derivative energy (2 pi |k|)^2 |N_c(k)|^2 is summed over X, Y, Z and binned by
+// omega = S |k|, k = (kx / W, ky / H) in cycles per pixel, each frequency's energy split
+// linearly between bins floor(omega) and floor(omega) + 1, and each bin divided by the number
+// of frequencies it received (a radially *averaged* spectrum: a ring's plain sum grows with its
+// circumference and, on 8-bit texture maps, peaks at the Nyquist ring on quantisation noise).
+// omega_max: the highest bin for omega >= 1, refined by the energy centroid of it and its two
+// neighbours (exact for a single frequency on an axis; within 1/omega off the axes).
+//
+// S = max(W, H). Frequencies are counted in cycles per S pixels so that integer bins of a
+// square map are the paper's "cycles per image"; for a non-square map the bins are still
+// uniform in cycles per pixel (width 1/S), and r = S / (2 omega_max) = 1 / (2 f_peak) with
+// f_peak in cycles per pixel: r does not depend on S, only the bin resolution does. A height
+// sin(2 pi f x / W) gives r = W / (2 f); along y, r = H / (2 f).
+//
+// Measured on the ambientCG maps in ../shared/data (1024^2 JPGs): see tests/texture_test.cpp
+// (TextureReal*) and docs/ARCHITECTURE.md for the table.
 struct Roughness {
   /// r = S / (2 omega_max); empty for a flat map (no gradient energy at omega >= 1).
   std::optional<double> roughness_px;
   double omega_max = 0;  // sub-bin peak of the spectrum for omega >= 1, cycles per S pixels
   int side = 0;          // S: the side the frequency is counted along (max(width, height))
-  /// Radially binned energy of the gradient of the normal map, bin omega = 0 .. omega_limit
+  /// Radially averaged energy of the gradient of the normal map, bin omega = 0 .. omega_limit
   /// (cycles per S pixels); each frequency's energy is split linearly between its two bins.
+  /// omega_limit = floor(S sqrt(0.5^2 + 0.5^2)) + 1: the spectrum's corner is kept (it holds
+  /// real energy of diagonal detail), plus the bin its upper share falls into.
   std::vector<double> spectrum;
   bool operator==(const Roughness&) const = default;
 };
@@ -36,35 +55,61 @@ Roughness measure_roughness(const Image& normal_map);
 // ---------------------------------------------------------------------------------------------
 // The material's intensity image, from which orientations and feature lines are taken.
 
-/// Luminance of a (linear RGB) diffuse map.
+/// Rec. 709 luminance of a (linear RGB) diffuse map; a one-channel map passes through.
 Image intensity_from_diffuse(const Image& diffuse_map);
-/// With no diffuse map: the height field the normal map is the gradient of (slopes -nx/nz,
-/// -ny/nz integrated in the Fourier domain, Frankot & Chellappa 1988), scaled to [0, 1]. Height
-/// shows bumps and grooves without favouring any light direction, which a shaded image would.
+/// With no diffuse map: the height field the normal map is the gradient of (slopes
+/// dh/dx = -nx/nz and, Y being up, dh/dy_rows = +ny/nz, with nz clamped to >= 0.05; integrated
+/// in the Fourier domain, Frankot & Chellappa 1988), scaled to [0, 1] (all 0 for a flat map).
+/// Height shows bumps and grooves without favouring any light direction, which a shaded image
+/// would.
 Image intensity_from_normals(const Image& normal_map);
 
 // ---------------------------------------------------------------------------------------------
 // Dominant orientations (§4.3, Fig. 7 top).
 
+// Method: orientation image -> gradient-magnitude-weighted histogram (linear split between
+// the two nearest bin centres, normalised to sum 1) -> circular Gaussian smoothing -> circular
+// white top-hat (histogram minus its opening by a flat element) -> local maxima above
+// threshold, refined to sub-bin accuracy; maxima within half an element of a stronger one are
+// dropped -> stroke directions (peak + pi/2) mod pi, peaks theta and theta + pi (within a
+// quarter element) merged into one orientation, unpaired peaks kept.
+//
+// Defaults, measured (top-hat maximum in units of 1/bins; threshold 0.9):
+//   real diffuse maps, 1024^2: Bark014 1.16 (grooves: gradient peaks near 0 and pi, one
+//   orientation near pi/2), Metal055A 1.38 (vertical brushing); Rock058 0.46, Bricks102 0.45,
+//   Metal049A 0.68: none. Via intensity_from_normals: Bark014 2.14, Bricks102 1.19 (mortar
+//   courses, orientation near 0); Rock058 0.58, Metal055A 0.43; Metal049A 1.87, at 50 degrees,
+//   but its normal map is flat up to 8-bit noise, which the [0, 1] scaling blows up.
+//   fbm_noise (value noise, base frequency 2..32, 256^2 and 512^2, 6 seeds each): at most 0.59.
+//   Its lattice puts narrow spikes at the axes (the interpolant's derivative vanishes on the
+//   lattice lines): up to 3.1 unsmoothed with a 60-degree element; the 12-degree smoothing
+//   removes them. dome_bumps: at most 0.08. Tileable stripes: 6.0 (smoothing spreads a delta).
+//   The bark's peaks are broad (the histogram goes from 0.5 to 1.85 times uniform over 90
+//   degrees), hence the wide element: with 60 degrees it rises only 0.76 unsmoothed (0.61 with
+//   8 degrees of smoothing), less than the value noise.
 struct OrientationOptions {
-  int bins = 360;                       // histogram bins over [0, 2 pi)
-  double tophat_width_rad = kPi / 3;    // structuring element of the circular white top-hat
+  int bins = 360;                          // histogram bins over [0, 2 pi)
+  double tophat_width_rad = 5 * kPi / 6;   // structuring element of the circular white top-hat
   /// A top-hat peak counts when it rises above its surroundings by at least this many times the
   /// uniform bin value 1/bins (the histogram sums to 1).
-  double peak_threshold = 1.0;
+  double peak_threshold = 0.9;
+  /// Circular Gaussian smoothing (sigma) of the histogram before the top-hat; 0 = none. Removes
+  /// sampling spikes one or two bins wide (lattice noise, JPEG blocks), keeps material peaks.
+  double smoothing_rad = kPi / 15;
   bool operator==(const OrientationOptions&) const = default;
 };
 
 struct Orientations {
-  std::vector<double> histogram;  // gradient-magnitude-weighted, sums to 1 (0s for a flat image)
+  std::vector<double> histogram;  // gradient-magnitude-weighted, smoothed, sums to 1 (0s for a flat image)
   std::vector<double> tophat;     // histogram minus its circular opening
   std::vector<double> gradient_peaks_rad;      // peaks of the top-hat above threshold, [0, 2 pi)
   std::vector<double> dominant_orientations_rad;  // stroke directions, [0, pi), peaks paired
   bool operator==(const Orientations&) const = default;
 };
 
-/// The orientation image: gradient direction in [0, 2 pi) per pixel (channel "A") and gradient
-/// magnitude (channel "M"); wrap-around Sobel derivatives (maps are tileable).
+/// The orientation image: gradient direction in [0, 2 pi) per pixel (channel "A"; 0 where the
+/// gradient vanishes) and gradient magnitude (channel "M", intensity per pixel); wrap-around
+/// Scharr derivatives (the rotation-accurate 3x3 Sobel; maps are tileable).
 Image orientation_image(const Image& intensity);
 Orientations measure_orientations(const Image& intensity, const OrientationOptions& options = {});
 
@@ -72,21 +117,29 @@ Orientations measure_orientations(const Image& intensity, const OrientationOptio
 // Feature lines (§4.3, Fig. 8).
 
 struct Polyline {
-  std::vector<Vec2> points;  // pixel coordinates of the texture, (0,0) top-left corner, y down
+  /// Pixel coordinates of the texture, (0,0) top-left corner, y down; pixel (x, y) has its
+  /// centre at (x + 0.5, y + 0.5). A closed line does not repeat its first point.
+  std::vector<Vec2> points;
   bool closed = false;
   bool operator==(const Polyline&) const = default;
 };
 double polyline_length(const Polyline& line);
 
 struct FeatureLineOptions {
-  double smoothing_px = 2.0;       // Gaussian smoothing of the traced edges (sigma, along the line)
+  /// Gaussian smoothing of the traced edges: sigma along the line, the line being first
+  /// resampled at about 1 px spacing. Closed lines wrap; open lines keep their endpoints.
+  double smoothing_px = 2.0;
   double simplify_px = 0.25;       // Douglas–Peucker tolerance after smoothing
   int min_length_px = 8;           // shorter edge chains are dropped
   bool operator==(const FeatureLineOptions&) const = default;
 };
 
-/// intensity -> binary at (min+max)/2 -> Canny -> edge chains traced into polylines ->
-/// smoothed and simplified. A constant image gives no lines.
+/// intensity -> binary at (min+max)/2 (pixels above it are set) -> Canny -> edge pixels thinned
+/// to one-pixel 8-connected curves and traced into chains (junctions end chains; cycles give
+/// closed lines) -> chains shorter than min_length_px dropped -> smoothed -> simplified.
+/// Points are edge-pixel centres: Canny marks one side of a binary step, so a line lies up to
+/// half a pixel off the true boundary. Image borders are not wrapped. A constant image gives
+/// no lines.
 std::vector<Polyline> extract_feature_lines(const Image& intensity, const FeatureLineOptions& options = {});
 
 }  // namespace inkmat

@@ -96,6 +96,22 @@ struct RenderSettings {
   int supersample = 1;             // k: k x k stratified samples per pixel for the photoreal image
 };
 
+/// Parameters of the abstraction stage (docs/SCENE.md, `analysis`). Empty = the stage's own
+/// default (abstraction/gloss.h, abstraction/texture.h), so defaults live in one place.
+struct AnalysisSettings {
+  std::optional<double> sharpness_energy_fraction;   // the paper's 99% cutoff, in (0, 1)
+  std::optional<std::string> sharpness_distribution; // "normals" (the paper) or "mirrored"
+  std::optional<double> sharpness_truncation_tolerance;
+  std::optional<int> sharpness_band_cap;
+  std::optional<int> orientation_bins;
+  std::optional<double> orientation_tophat_width_deg;
+  std::optional<double> orientation_peak_threshold;
+  std::optional<double> orientation_smoothing_deg;
+  std::optional<double> feature_line_smoothing_px;
+  std::optional<double> feature_line_simplify_px;
+  std::optional<int> feature_line_min_length_px;
+};
+
 struct Scene {
   std::string file;       // the scene file ("" for the built-in default)
   std::string base_dir;   // paths are relative to this
@@ -104,6 +120,7 @@ struct Scene {
   Material material;
   std::vector<Light> lights;
   RenderSettings render;
+  AnalysisSettings analysis;
   nlohmann::json style = nlohmann::json::object();  // validated by the ink engine
   std::uint64_t seed = 1;
 };

@@ -1,0 +1,101 @@
+#pragma once
+// Stage 3 of the pipeline — the material abstraction (paper §3.2 and §4; the middle column of
+// its Fig. 4): the tone, gloss and texture parameters that drive any pen-and-ink engine.
+//
+//   input:  Scene (scene/scene.h) and its GBuffer (render/gbuffer.h)
+//   output: Abstraction —
+//     tone     (§4.1) tone map and textured / untextured specular maps, one shared exposure
+//     gloss    (§4.2) specular contrast; specular sharpness by SH convolution (abstraction/gloss.h)
+//     texture  (§4.3) roughness, dominant orientations, feature lines (abstraction/texture.h),
+//              all measured on the flat material sample, in material-texture pixels
+//     view     mask, geometric normals and uv of the view, which the ink engine needs besides
+//     inputs   what it was computed from: material, map sources and sizes, every parameter
+//
+// An Abstraction is a saved artefact: save_abstraction writes DIR/abstraction.json plus float
+// EXR images, load_abstraction reads them back exactly (load(save(a)) == a), so another engine
+// can be driven from it without the scene.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <inkmat/abstraction/gloss.h>
+#include <inkmat/abstraction/texture.h>
+#include <inkmat/core/image.h>
+#include <inkmat/render/gbuffer.h>
+#include <inkmat/scene/scene.h>
+
+namespace inkmat {
+
+/// Every parameter of the stage; defaults are the option structs' own, the scene's `analysis`
+/// section overrides them (docs/SCENE.md).
+struct AnalysisParameters {
+  SharpnessOptions sharpness;
+  OrientationOptions orientation;
+  FeatureLineOptions feature_lines;
+  bool operator==(const AnalysisParameters&) const = default;
+};
+/// The defaults with the scene's overrides applied.
+AnalysisParameters analysis_parameters(const AnalysisSettings& settings);
+
+/// Where the abstraction came from.
+struct AbstractionInputs {
+  std::string scene_file;        // "" for the built-in default scene
+  std::string material_preset;   // "" when the scene gives the material in full
+  std::string brdf_summary;      // LafortuneBrdf::summary()
+  nlohmann::json brdf;           // the Lafortune parameters (form, rho_d, lobes)
+  std::string normal_map_source;  // file, "procedural:<kind>" or "" (flat)
+  int normal_map_width = 0, normal_map_height = 0;
+  double normal_strength = 1;
+  std::string diffuse_map_source;  // "" without a diffuse map
+  int diffuse_map_width = 0, diffuse_map_height = 0;
+  double diffuse_map_mean_luminance = 1;
+  double uv_scale_u = 1, uv_scale_v = 1;
+  int view_width = 0, view_height = 0;
+  bool operator==(const AbstractionInputs&) const = default;
+};
+
+struct Abstraction {
+  AbstractionInputs inputs;
+  AnalysisParameters parameters;
+
+  // Tone (§4.1): view-sized, exposed with the one exposure of the G-buffer.
+  double exposure = 1;
+  Image tone, specular_textured, specular_untextured;
+
+  // Gloss (§4.2).
+  SpecularContrast contrast;
+  SpecularSharpness sharpness;
+
+  // Texture (§4.3), in material-texture pixels.
+  Roughness roughness;
+  std::string intensity_source;  // "diffuse map", "height from normal map" or "none"
+  Image intensity;               // the material's intensity image (orientations, feature lines)
+  Orientations orientations;
+  std::vector<Polyline> feature_lines;
+
+  // The view, for the ink engine (camera space normals: x right, y up, z towards the camera).
+  Image mask, normal, uv;
+
+  bool operator==(const Abstraction&) const = default;
+};
+
+/// Wall-clock seconds of each measure, in order (for `--timings` and the benchmark).
+using AnalysisTimings = std::vector<std::pair<std::string, double>>;
+
+/// Computes every parameter from the scene's material and the G-buffer of its view. Uses both
+/// cores. Deterministic.
+Abstraction compute_abstraction(const Scene& scene, const GBuffer& gbuffer, AnalysisTimings* timings = nullptr);
+
+/// Writes DIR/abstraction.json and the images as 32-bit float EXR (tone, specular_textured,
+/// specular_untextured, intensity, mask, normal, uv). Creates DIR; every file is atomic.
+void save_abstraction(const Abstraction& a, const std::string& dir);
+/// Reads what save_abstraction wrote; `path` is the JSON file or its folder. Any missing or
+/// malformed part throws InputError naming the file and the field.
+Abstraction load_abstraction(const std::string& path);
+
+/// The JSON document of save_abstraction (images referenced by file name).
+nlohmann::json abstraction_to_json(const Abstraction& a);
+
+}  // namespace inkmat

@@ -1,0 +1,10 @@
+#include <inkmat/core/fftw_lock.h>
+
+namespace inkmat {
+
+std::mutex& fftw_planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace inkmat
