@@ -58,6 +58,7 @@ AnalysisParameters analysis_parameters(const AnalysisSettings& s) {
   if (s.feature_line_smoothing_px) p.feature_lines.smoothing_px = *s.feature_line_smoothing_px;
   if (s.feature_line_simplify_px) p.feature_lines.simplify_px = *s.feature_line_simplify_px;
   if (s.feature_line_min_length_px) p.feature_lines.min_length_px = *s.feature_line_min_length_px;
+  if (s.feature_line_range_percentile) p.feature_lines.range_percentile = *s.feature_line_range_percentile;
   return p;
 }
 

@@ -43,7 +43,8 @@ nlohmann::json parameters_json(const AnalysisParameters& p) {
           {"orientation_smoothing_rad", p.orientation.smoothing_rad},
           {"feature_line_smoothing_px", p.feature_lines.smoothing_px},
           {"feature_line_simplify_px", p.feature_lines.simplify_px},
-          {"feature_line_min_length_px", p.feature_lines.min_length_px}};
+          {"feature_line_min_length_px", p.feature_lines.min_length_px},
+          {"feature_line_range_percentile", p.feature_lines.range_percentile}};
 }
 
 nlohmann::json inputs_json(const AbstractionInputs& in) {
@@ -108,6 +109,7 @@ AnalysisParameters read_parameters(const JsonNode& n) {
   p.feature_lines.smoothing_px = n.at("feature_line_smoothing_px").as_number(NumberRange::non_negative());
   p.feature_lines.simplify_px = n.at("feature_line_simplify_px").as_number(NumberRange::non_negative());
   p.feature_lines.min_length_px = n.at("feature_line_min_length_px").as_int(0, 1 << 30);
+  p.feature_lines.range_percentile = n.at("feature_line_range_percentile").as_number(NumberRange{0, 50, false, true});
   n.finish();
   return p;
 }

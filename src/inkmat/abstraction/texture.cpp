@@ -671,9 +671,23 @@ std::vector<Polyline> extract_feature_lines(const Image& intensity, const Featur
   const int w = intensity.width(), h = intensity.height();
   if (intensity.empty()) return {};
   const float* src = intensity.plane(0);
-  const auto [lo, hi] = std::minmax_element(src, src + intensity.pixel_count());
-  if (!(*hi > *lo)) return {};
-  const float mid = 0.5f * (*lo + *hi);
+  const auto [lo_it, hi_it] = std::minmax_element(src, src + intensity.pixel_count());
+  if (!(*hi_it > *lo_it)) return {};
+  float lo = *lo_it, hi = *hi_it;
+  if (options.range_percentile > 0) {
+    // Robust extremes: a few specks (a bright fleck in a bark photograph) would otherwise set
+    // the threshold, and only the specks would be outlined.
+    std::vector<float> v(src, src + intensity.pixel_count());
+    const auto at = [&](double q) {
+      const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+      std::nth_element(v.begin(), v.begin() + k, v.end());
+      return v[static_cast<std::size_t>(k)];
+    };
+    lo = at(options.range_percentile / 100.0);
+    hi = at(1.0 - options.range_percentile / 100.0);
+    if (!(hi > lo)) { lo = *lo_it; hi = *hi_it; }
+  }
+  const float mid = 0.5f * (lo + hi);
 
   // §4.3: binary at the middle intensity first, so that Canny only sees the big steps.
   cv::Mat binary(h, w, CV_8U);

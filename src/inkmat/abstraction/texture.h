@@ -131,10 +131,14 @@ struct FeatureLineOptions {
   double smoothing_px = 2.0;
   double simplify_px = 0.25;       // Douglas–Peucker tolerance after smoothing
   int min_length_px = 8;           // shorter edge chains are dropped
+  /// The "min" and "max" of the (min+max)/2 threshold are taken at this percentile from each
+  /// end (0 = the paper's plain extremes). 1% changes nothing on maps without outliers and
+  /// keeps a few bright specks — measured on ambientCG Bark014 — from setting the threshold.
+  double range_percentile = 1.0;
   bool operator==(const FeatureLineOptions&) const = default;
 };
 
-/// intensity -> binary at (min+max)/2 (pixels above it are set) -> Canny -> edge pixels thinned
+/// intensity -> binary at (min+max)/2 (robust extremes, see range_percentile; pixels above it are set) -> Canny -> edge pixels thinned
 /// to one-pixel 8-connected curves and traced into chains (junctions end chains; cycles give
 /// closed lines) -> chains shorter than min_length_px dropped -> smoothed -> simplified.
 /// Points are edge-pixel centres: Canny marks one side of a binary step, so a line lies up to

@@ -14,7 +14,7 @@ namespace inkmat {
 namespace {
 
 constexpr int kPlotWidth = 900, kPlotHeight = 560;
-constexpr int kCell = 420;  // width of an image panel in a figure sheet
+constexpr int kCell = 480;  // width of an image panel in a figure sheet (plots beside images are drawn at it)
 
 std::string format(const char* fmt, double v) {
   char buf[64];
@@ -76,6 +76,29 @@ Image orientation_display(const Image& orientation) {
       const double strength = std::clamp(static_cast<double>(orientation.at(x, y, 1)) / static_cast<double>(ref), 0.0, 1.0);
       out.set_rgb(x, y, hue(static_cast<double>(orientation.at(x, y, 0)) / (2 * kPi)) * (0.15 + 0.85 * strength));
     }
+  return out;
+}
+
+// `top` above `bottom`, both RGB, centred on a white sheet as wide as the wider one.
+Image stack(const Image& top, const Image& bottom) {
+  const int w = std::max(top.width(), bottom.width());
+  Image out = Image::rgb(w, top.height() + bottom.height(), 1.0f);
+  const auto paste = [&](const Image& img, int y0) {
+    const int x0 = (w - img.width()) / 2;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x) out.set_rgb(x0 + x, y0 + y, img.rgb_at(x, y));
+  };
+  paste(top, 0);
+  paste(bottom, top.height());
+  return out;
+}
+
+// The intensity as a person would look at it: a diffuse map's luminance is linear, so it gets
+// the sRGB curve (without it a dark bark is a black square); a height field is shown as is.
+Image intensity_display(const Abstraction& a) {
+  if (a.intensity_source != "diffuse map") return a.intensity;
+  Image out = a.intensity;
+  for (float& v : out.data()) v = static_cast<float>(linear_to_srgb(std::clamp(static_cast<double>(v), 0.0, 1.0)));
   return out;
 }
 
@@ -177,11 +200,14 @@ Image orientation_figure(const Abstraction& a) {
 
   std::vector<FigurePanel> panels;
   if (!a.intensity.empty()) {
-    panels.push_back({a.intensity, "(a) intensity: " + a.intensity_source});
+    panels.push_back({intensity_display(a), "(a) intensity: " + a.intensity_source});
     panels.push_back({orientation_display(orientation_image(a.intensity)), "(b) orientation image (hue = direction)"});
   }
-  panels.push_back({render_plot(hist, kPlotWidth, kPlotHeight), "(c) " + strokes});
-  return compose_figure(panels, static_cast<int>(panels.size()), kCell, "Dominant orientations (paper Fig. 7, top)");
+  const std::string title = "Dominant orientations (paper Fig. 7, top): " + strokes;
+  hist.title = "(c) " + hist.title;
+  if (panels.empty()) return render_plot(hist, kPlotWidth, kPlotHeight);
+  const Image top = compose_figure(panels, 2, kCell, title);
+  return stack(top, render_plot(hist, top.width(), kPlotHeight));
 }
 
 Image roughness_figure(const Abstraction& a) {
@@ -194,10 +220,11 @@ Image roughness_figure(const Abstraction& a) {
   spec.series.push_back({"", iota(r.spectrum.size()), r.spectrum, kPlotBlue, PlotSeries::Style::line, 1.5, false});
   if (r.roughness_px) spec.vertical_markers.push_back({r.omega_max, format("ω_max = %.2f", r.omega_max), kPlotRed, true});
   spec.x_min = 0;
-  std::vector<FigurePanel> panels;
-  if (!a.intensity.empty()) panels.push_back({a.intensity, "(a) input intensity map"});
-  panels.push_back({render_plot(spec, kPlotWidth, kPlotHeight), "(b) spectrum of the normal map's gradient"});
-  return compose_figure(panels, static_cast<int>(panels.size()), kCell, "Roughness (paper Fig. 7, bottom)");
+  spec.title = "(b) " + spec.title;
+  if (a.intensity.empty()) return render_plot(spec, kPlotWidth, kPlotHeight);
+  const Image top = compose_figure({{intensity_display(a), "(a) input intensity map"}}, 1, kCell,
+                                   "Roughness (paper Fig. 7, bottom): spectrum of the normal map's gradient");
+  return stack(top, render_plot(spec, std::max(top.width(), kPlotWidth), kPlotHeight));
 }
 
 Image feature_line_figure(const Abstraction& a) {
@@ -207,7 +234,7 @@ Image feature_line_figure(const Abstraction& a) {
     lines.push_back(l.points);
     closed.push_back(l.closed);
   }
-  const Image base = a.intensity.empty() ? Image::gray(256, 256, 1.0f) : a.intensity;
+  const Image base = a.intensity.empty() ? Image::gray(256, 256, 1.0f) : intensity_display(a);
   const double width = std::max(1.0, std::max(base.width(), base.height()) / 400.0);
   return compose_figure({{base, "(a) intensity map"},
                          {overlay_polylines(base, lines, kPlotRed, width, closed),

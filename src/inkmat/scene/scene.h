@@ -110,6 +110,7 @@ struct AnalysisSettings {
   std::optional<double> feature_line_smoothing_px;
   std::optional<double> feature_line_simplify_px;
   std::optional<int> feature_line_min_length_px;
+  std::optional<double> feature_line_range_percentile;
 };
 
 struct Scene {

@@ -331,6 +331,7 @@ struct Reader {
     number("feature_line_smoothing_px", a.feature_line_smoothing_px, NumberRange::closed(0, 100));
     number("feature_line_simplify_px", a.feature_line_simplify_px, NumberRange::closed(0, 10));
     integer("feature_line_min_length_px", a.feature_line_min_length_px, 0, 100000);
+    number("feature_line_range_percentile", a.feature_line_range_percentile, NumberRange{0, 50, false, true});
     n.finish();
     return a;
   }
