@@ -17,9 +17,11 @@ demo: build
 	@rm -rf $(DEMO_OUT) && mkdir -p $(DEMO_OUT)
 	@./$(BUILD)/inkmat photoreal --default -o $(DEMO_OUT)/photoreal.png
 	@./$(BUILD)/inkmat gbuffer --default --out $(DEMO_OUT)/gbuffer
+	@./$(BUILD)/inkmat analyze -q --default --out $(DEMO_OUT)/abstraction
 	@echo ""
 	@echo "demo: photoreal image  $(DEMO_OUT)/photoreal.png"
 	@echo "demo: G-buffer + maps  $(DEMO_OUT)/gbuffer/ (mask, depth, uv, normals, tone, specular maps; .png and .exr)"
+	@echo "demo: abstraction      $(DEMO_OUT)/abstraction/abstraction.json and its figures (fig4_*.png ... fig8_*.png)"
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
