@@ -404,10 +404,32 @@ Roughness measure_roughness(const Image& normal_map) {
   // The peak is searched inside the Nyquist circle (omega <= S/2, 0.5 cycles per pixel along
   // every direction): the corner bins beyond it hold few frequencies, all diagonal, and their
   // averages are noise.
+  //
+  // The peak is found on the spectrum smoothed over +-5% in omega (at least +-1 bin), then
+  // refined to the highest raw bin in that window: a real texture's spectrum is a broad hump
+  // with single-bin spikes (one chance alignment of features), and the hump, not a spike, is
+  // the bump scale. A lone frequency (a sinusoid) keeps its own bin.
   const std::size_t search_end = std::min(bins, static_cast<std::size_t>(S / 2) + 1);
-  std::size_t peak = 1;
+  const auto half_window = [](std::size_t i) { return std::max<std::size_t>(1, i / 20); };
+  std::vector<double> prefix(bins + 1, 0.0);
+  for (std::size_t i = 0; i < bins; ++i) prefix[i + 1] = prefix[i] + result.spectrum[i];
+  const auto smoothed = [&](std::size_t i) {
+    const std::size_t half = half_window(i);
+    const std::size_t a = std::max<std::size_t>(1, i - std::min(i, half)), b = std::min(bins - 1, i + half);
+    return (prefix[b + 1] - prefix[a]) / static_cast<double>(b + 1 - a);
+  };
+  std::size_t hump = 1;
+  double best = -1;
   for (std::size_t i = 1; i < search_end; ++i)
-    if (result.spectrum[i] > result.spectrum[peak]) peak = i;
+    if (const double v = smoothed(i); v > best) { best = v; hump = i; }
+  std::size_t peak = hump;
+  {
+    const std::size_t half = half_window(hump);
+    const std::size_t a = std::max<std::size_t>(1, hump - std::min(hump, half));
+    const std::size_t b = std::min(search_end - 1, hump + half);
+    for (std::size_t i = a; i <= b; ++i)
+      if (result.spectrum[i] > result.spectrum[peak]) peak = i;
+  }
   // A flat map leaves only rounding noise; 1e-20 is far below any real map's mean squared
   // normal gradient (a slope of 1e-6 per pixel gives 1e-12).
   if (!(result.spectrum[peak] > 1e-20)) return result;

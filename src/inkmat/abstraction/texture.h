@@ -27,8 +27,9 @@ namespace inkmat {
 // linearly between bins floor(omega) and floor(omega) + 1, and each bin divided by the number
 // of frequencies it received (a radially *averaged* spectrum: a ring's plain sum grows with its
 // circumference and, on 8-bit texture maps, peaks at the Nyquist ring on quantisation noise).
-// omega_max: the highest bin for omega >= 1, refined by the energy centroid of it and its two
-// neighbours (exact for a single frequency on an axis; within 1/omega off the axes).
+// omega_max: for 1 <= omega <= S/2, the centre of the highest hump (the spectrum smoothed over
+// +-5% in omega) and there the highest raw bin, refined by the energy centroid of it and its
+// two neighbours (exact for a single frequency on an axis; within 1/omega off the axes).
 //
 // S = max(W, H). Frequencies are counted in cycles per S pixels so that integer bins of a
 // square map are the paper's "cycles per image"; for a non-square map the bins are still
