@@ -259,6 +259,19 @@ TEST(AnalyzeCli, BadSceneExitsWith2AndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir.file("out")));
 }
 
+TEST(AnalyzeCli, UnwritableOutputExitsWith2WithoutACrash) {
+  TempDir dir;
+  testing::write_text(dir.file("scene.json"), scene_text(kBumpy));
+  testing::write_text(dir.file("file"), "x");
+  for (const std::string& target : {std::string("/proc/inkmat-test-analysis"), dir.file("file") + "/sub"}) {
+    SCOPED_TRACE(target);
+    const auto r = testing::run_cli("analyze -q '" + dir.file("scene.json") + "' --out '" + target + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("inkmat: error: " + target), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  }
+}
+
 TEST(AnalyzeCli, OutputIntoAFileExitsWith2) {
   TempDir dir;
   testing::write_text(dir.file("taken"), "x");

@@ -126,9 +126,16 @@ int main(int argc, char** argv) {
       const inkmat::Abstraction a = inkmat::compute_abstraction(scene, g, &analysis_timings);
       for (const auto& [stage, seconds] : analysis_timings) timings.emplace_back("analysis: " + stage, seconds);
       const auto t_save = std::chrono::steady_clock::now();
-      inkmat::save_abstraction(a, an_out);
+      const bool existed = std::filesystem::exists(an_out);
       std::size_t figures = 0;
-      if (!an_no_figures) figures = inkmat::write_abstraction_figures(a, an_out).size();
+      try {
+        inkmat::save_abstraction(a, an_out);
+        if (!an_no_figures) figures = inkmat::write_abstraction_figures(a, an_out).size();
+      } catch (...) {
+        std::error_code ec;
+        if (!existed) std::filesystem::remove_all(an_out, ec);
+        throw;
+      }
       timings.emplace_back("analysis: save + figures", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_save).count());
       std::printf("specular_contrast   %.4f\n", a.contrast.contrast);
       std::printf("specular_sharpness  %.3f (lobe alone %.3f, band limit %d)\n", a.sharpness.sharpness,

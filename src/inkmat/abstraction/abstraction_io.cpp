@@ -209,16 +209,34 @@ nlohmann::json abstraction_to_json(const Abstraction& a) {
 }
 
 void save_abstraction(const Abstraction& a, const std::string& dir) {
-  std::filesystem::create_directories(dir);
-  for (const ImageSlot& slot : kImages)
-    if (!(a.*slot.member).empty()) write_exr(a.*slot.member, dir + "/" + slot.name + ".exr");
-  const std::string text = abstraction_to_json(a).dump(1) + "\n";
-  write_atomically(dir + "/abstraction.json", [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  });
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool existed = fs::exists(dir, ec);
+  if (!existed && !fs::create_directories(dir, ec))
+    throw InputError(dir, "", "cannot create the output folder: " + ec.message());
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "expected a folder, but a file of that name exists");
+  // The JSON goes last, so a folder without it is never mistaken for a saved abstraction; on a
+  // failure what was written is removed again.
+  std::vector<std::string> written;
+  try {
+    for (const ImageSlot& slot : kImages) {
+      if ((a.*slot.member).empty()) continue;
+      const std::string path = dir + "/" + slot.name + ".exr";
+      write_exr(a.*slot.member, path);
+      written.push_back(path);
+    }
+    const std::string text = abstraction_to_json(a).dump(1) + "\n";
+    write_atomically(dir + "/abstraction.json", [&](const std::string& tmp) {
+      std::ofstream out(tmp, std::ios::binary);
+      out << text;
+      out.close();
+      if (!out) throw InputError(dir + "/abstraction.json", "", "cannot write the file");
+    });
+  } catch (...) {
+    for (const std::string& f : written) fs::remove(f, ec);
+    if (!existed) fs::remove_all(dir, ec);
+    throw;
+  }
 }
 
 Abstraction load_abstraction(const std::string& path) {
