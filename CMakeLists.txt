@@ -82,6 +82,7 @@ add_library(inkmat STATIC
   # output: pictures (plots, figure sheets) through cairo
   src/inkmat/output/plot.cpp
   src/inkmat/output/abstraction_figures.cpp
+  src/inkmat/output/drawing_writer.cpp
 )
 add_library(inkmat::inkmat ALIAS inkmat)
 target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -115,6 +116,7 @@ if(INKMAT_BUILD_TESTS)
     tests/texture_test.cpp
     tests/plot_test.cpp
     tests/abstraction_test.cpp
+    tests/drawing_writer_test.cpp
   )
   target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE

@@ -1,0 +1,188 @@
+// SVG (direct), PDF and PNG (cairo) output of a Drawing (drawing_writer.h).
+#include <inkmat/output/drawing_writer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+#include <cairo-pdf.h>
+#include <cairo.h>
+
+#include <inkmat/core/error.h>
+#include <inkmat/core/image_io.h>
+
+namespace inkmat {
+
+namespace {
+
+constexpr double kPointsPerMm = 72.0 / 25.4;
+
+// Fixed 3-decimal numbers without trailing zeros: compact, locale-free, deterministic.
+void append_number(std::string& out, double v) {
+  if (!std::isfinite(v)) v = 0;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  std::string s = buf;
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  if (s == "-0") s = "0";
+  out += s;
+}
+
+std::string number(double v) {
+  std::string s;
+  append_number(s, v);
+  return s;
+}
+
+bool finite(const Vec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+struct CairoSurfaceDeleter {
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+};
+struct CairoDeleter {
+  void operator()(cairo_t* c) const { cairo_destroy(c); }
+};
+using SurfacePtr = std::unique_ptr<cairo_surface_t, CairoSurfaceDeleter>;
+using ContextPtr = std::unique_ptr<cairo_t, CairoDeleter>;
+
+void check(cairo_status_t status, const std::string& path) {
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw InputError(path, "", std::string("cannot write the file: ") + cairo_status_to_string(status));
+}
+
+// Draws every layer in drawing coordinates (the caller has set the transform).
+void draw_marks(cairo_t* cr, const Drawing& d, double pen_px) {
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, pen_px);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (const DrawingLayer& layer : d.layers) {
+    for (const Stroke& s : layer.strokes) {
+      bool started = false;
+      for (const Vec2& p : s.points) {
+        if (!finite(p)) continue;
+        if (!started) cairo_move_to(cr, p.x, p.y);
+        else cairo_line_to(cr, p.x, p.y);
+        started = true;
+      }
+      if (!started) continue;
+      if (s.closed) cairo_close_path(cr);
+      cairo_stroke(cr);
+    }
+    for (const Vec2& p : layer.dots) {
+      if (!finite(p)) continue;
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, p.x, p.y, 0.5 * pen_px, 0, 2 * kPi);
+    }
+    cairo_fill(cr);
+  }
+}
+
+}  // namespace
+
+double mm_per_pixel(const Drawing& d, const PageSettings& page) {
+  const int side = std::max(1, std::max(d.width, d.height));
+  const double width_mm = page.width_mm > 0 ? page.width_mm : 200.0 * std::max(1, d.width) / side;
+  return width_mm / std::max(1, d.width);
+}
+
+double pen_width_px(const Drawing& d, const PageSettings& page) { return page.pen_width_mm / mm_per_pixel(d, page); }
+
+std::string drawing_to_svg(const Drawing& d, const PageSettings& page) {
+  const double mm = mm_per_pixel(d, page);
+  const double pen = pen_width_px(d, page);
+  std::string out;
+  out.reserve(1 << 16);
+  out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" "
+         "xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" version=\"1.1\" width=\"" +
+         number(d.width * mm) + "mm\" height=\"" + number(d.height * mm) + "mm\" viewBox=\"0 0 " +
+         std::to_string(d.width) + " " + std::to_string(d.height) + "\">\n";
+  out += "<!-- inkmat: pen " + number(page.pen_width_mm) + " mm; black ink on white paper -->\n";
+  for (const DrawingLayer& layer : d.layers) {
+    out += "<g id=\"" + layer.id + "\" inkscape:groupmode=\"layer\" inkscape:label=\"" + layer.id +
+           "\" fill=\"none\" stroke=\"#000\" stroke-width=\"" + number(pen) +
+           "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
+    for (const Stroke& s : layer.strokes) {
+      std::string path;
+      for (const Vec2& p : s.points) {
+        if (!finite(p)) continue;
+        path += path.empty() ? "M" : " L";
+        append_number(path, p.x);
+        path += ' ';
+        append_number(path, p.y);
+      }
+      if (path.empty()) continue;
+      if (s.closed) path += " Z";
+      out += "<path d=\"" + path + "\"/>\n";
+    }
+    if (!layer.dots.empty()) {
+      // Dots are filled discs of the pen's diameter (a plotter draws them as tiny circles).
+      out += "<g fill=\"#000\" stroke=\"none\">\n";
+      const std::string r = number(0.5 * pen);
+      for (const Vec2& p : layer.dots) {
+        if (!finite(p)) continue;
+        out += "<circle cx=\"";
+        append_number(out, p.x);
+        out += "\" cy=\"";
+        append_number(out, p.y);
+        out += "\" r=\"" + r + "\"/>\n";
+      }
+      out += "</g>\n";
+    }
+    out += "</g>\n";
+  }
+  out += "</svg>\n";
+  return out;
+}
+
+void write_svg(const Drawing& d, const PageSettings& page, const std::string& path) {
+  const std::string text = drawing_to_svg(d, page);
+  write_atomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw InputError(path, "", "cannot write the file");
+  });
+}
+
+void write_pdf(const Drawing& d, const PageSettings& page, const std::string& path) {
+  const double mm = mm_per_pixel(d, page);
+  write_atomically(path, [&](const std::string& tmp) {
+    SurfacePtr surface(cairo_pdf_surface_create(tmp.c_str(), d.width * mm * kPointsPerMm, d.height * mm * kPointsPerMm));
+    check(cairo_surface_status(surface.get()), path);
+    {
+      ContextPtr cr(cairo_create(surface.get()));
+      cairo_scale(cr.get(), mm * kPointsPerMm, mm * kPointsPerMm);
+      draw_marks(cr.get(), d, pen_width_px(d, page));
+      check(cairo_status(cr.get()), path);
+    }
+    cairo_surface_finish(surface.get());
+    check(cairo_surface_status(surface.get()), path);
+  });
+}
+
+void write_drawing_png(const Drawing& d, const PageSettings& page, const std::string& path, double dpi) {
+  const double scale = dpi > 0 ? mm_per_pixel(d, page) / 25.4 * dpi : 1.0;
+  const int w = std::max(1, static_cast<int>(std::lround(d.width * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(d.height * scale)));
+  if (static_cast<double>(w) * h > 4e8) throw InputError(path, "--dpi", "expected a resolution under 400 megapixels");
+  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
+  check(cairo_surface_status(surface.get()), path);
+  {
+    ContextPtr cr(cairo_create(surface.get()));
+    cairo_set_source_rgb(cr.get(), 1, 1, 1);
+    cairo_paint(cr.get());
+    cairo_scale(cr.get(), scale, scale);
+    draw_marks(cr.get(), d, pen_width_px(d, page));
+    check(cairo_status(cr.get()), path);
+  }
+  cairo_surface_flush(surface.get());
+  write_atomically(path, [&](const std::string& tmp) { check(cairo_surface_write_to_png(surface.get(), tmp.c_str()), path); });
+}
+
+}  // namespace inkmat
