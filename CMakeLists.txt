@@ -82,6 +82,7 @@ add_library(inkmat STATIC
   # 4. ink: the pen-and-ink engine of §5
   src/inkmat/ink/gloss_swap.cpp
   src/inkmat/ink/warp.cpp
+  src/inkmat/ink/prototype_lines.cpp
   # output: pictures (plots, figure sheets) through cairo
   src/inkmat/output/plot.cpp
   src/inkmat/output/abstraction_figures.cpp
@@ -121,6 +122,7 @@ if(INKMAT_BUILD_TESTS)
     tests/abstraction_test.cpp
     tests/drawing_writer_test.cpp
     tests/gloss_swap_test.cpp
+    tests/prototype_lines_test.cpp
   )
   target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
