@@ -80,6 +80,8 @@ add_library(inkmat STATIC
   src/inkmat/abstraction/abstraction.cpp
   src/inkmat/abstraction/abstraction_io.cpp
   # 4. ink: the pen-and-ink engine of §5
+  src/inkmat/ink/stipple.cpp
+  src/inkmat/ink/quality.cpp
   src/inkmat/ink/gloss_swap.cpp
   src/inkmat/ink/warp.cpp
   src/inkmat/ink/prototype_lines.cpp
@@ -120,6 +122,7 @@ if(INKMAT_BUILD_TESTS)
     tests/texture_test.cpp
     tests/plot_test.cpp
     tests/abstraction_test.cpp
+    tests/stipple_test.cpp
     tests/drawing_writer_test.cpp
     tests/gloss_swap_test.cpp
     tests/prototype_lines_test.cpp
@@ -136,6 +139,6 @@ endif()
 
 if(INKMAT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp)
+  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp)
   target_link_libraries(inkmat_bench PRIVATE inkmat::inkmat benchmark::benchmark)
 endif()

@@ -1,0 +1,46 @@
+#pragma once
+// Measures of a drawing's quality (issue 4, `inkmat eval`): tone fidelity and blue-noise
+// quality of stipples.
+//
+//   input:  dots (centres + diameter, pixels) or a rasterised ink-coverage image, the target
+//   output: numbers: MAE, SSIM, total ink ratio; nearest-neighbour distance statistics; the
+//           radially averaged power spectrum of a point set
+#include <vector>
+
+#include <inkmat/core/image.h>
+#include <inkmat/core/vec.h>
+
+namespace inkmat {
+
+/// Exact-area coverage in [0, 1] of discs of `diameter_px` at `centres` on a width x height
+/// grid (each pixel: the fraction of its area under the union of the discs, supersampled),
+/// overlaps counted once.
+Image rasterize_dots(const std::vector<Vec2>& centres, double diameter_px, int width, int height);
+
+/// Gaussian blur with standard deviation sigma_px (border: reflect).
+Image gaussian_blur(const Image& image, double sigma_px);
+
+struct ToneFidelity {
+  double mae = 0;        // mean |blur(drawn) - blur(target)| over the mask (or all pixels)
+  double ssim = 0;       // mean SSIM (Wang et al. 2004, 11x11 Gaussian window sigma 1.5, on the blurred images)
+  double ink_ratio = 0;  // sum(drawn coverage) / sum(target coverage), over the mask
+};
+/// Compares drawn coverage with target coverage after blurring both at sigma_px; `mask` may be
+/// empty (all pixels count).
+ToneFidelity tone_fidelity(const Image& drawn, const Image& target, double sigma_px, const Image& mask = {});
+
+/// Mean distance between neighbouring dots for a point set (sqrt(area / count) style estimate
+/// is not used: the mean nearest-neighbour distance itself).
+struct NeighbourStats {
+  double mean = 0, stddev = 0, cv = 0;  // of the nearest-neighbour distances
+};
+NeighbourStats nearest_neighbour_stats(const std::vector<Vec2>& points);
+
+/// Radially averaged power spectrum of a point set in a width x height domain (periodogram of
+/// the points as deltas, normalised so white noise gives 1 at every frequency), bins of one
+/// cycle per max(width, height) pixels. Bins 0 .. max(width, height)/2 (bin 0, the DC term,
+/// is left out and reads 0); computed by a quadratic-B-spline splat on a 2x grid + FFT,
+/// deconvolved (the aliasing left is below 0.2% at the last bin).
+std::vector<double> radial_power_spectrum(const std::vector<Vec2>& points, int width, int height);
+
+}  // namespace inkmat
