@@ -57,6 +57,7 @@ add_library(inkmat STATIC
   src/inkmat/core/progress.cpp
   src/inkmat/core/json_reader.cpp
   src/inkmat/core/fftw_lock.cpp
+  src/inkmat/core/quadrature.cpp
   # 1. scene: the JSON scene and what it names
   src/inkmat/scene/geometry.cpp
   src/inkmat/scene/mesh.cpp

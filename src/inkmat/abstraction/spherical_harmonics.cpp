@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/quadrature.h>
 #include <inkmat/core/fftw_lock.h>
 #include <inkmat/core/parallel.h>
 
@@ -329,42 +330,6 @@ int fft_size(int target) {
       if (c * scale >= target && (c * scale) % 2 == 0) return c * scale;
 }
 
-// Gauss–Legendre nodes and weights on [-1, 1], by Newton on P_n from Tricomi-like guesses.
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(static_cast<std::size_t>(n), 0);
-  w.assign(static_cast<std::size_t>(n), 0);
-  for (int i = 0; i < (n + 1) / 2; ++i) {
-    double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1;
-    for (int it = 0; it < 100; ++it) {
-      double p1 = 1, p0 = 0;
-      for (int j = 1; j <= n; ++j) {
-        const double pm = p0;
-        p0 = p1;
-        p1 = ((2.0 * j - 1) * z * p0 - (j - 1.0) * pm) / j;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::abs(dz) < 1e-16) break;
-    }
-    // One more derivative at the converged node for the weight.
-    double p1 = 1, p0 = 0;
-    for (int j = 1; j <= n; ++j) {
-      const double pm = p0;
-      p0 = p1;
-      p1 = ((2.0 * j - 1) * z * p0 - (j - 1.0) * pm) / j;
-    }
-    dp = n * (z * p1 - p0) / (z * z - 1);
-    const double wi = 2 / ((1 - z * z) * dp * dp);
-    const std::size_t lo = static_cast<std::size_t>(i), hi = static_cast<std::size_t>(n - 1 - i);
-    x[lo] = z;
-    x[hi] = -z;
-    w[lo] = wi;
-    w[hi] = wi;
-    if (lo == hi) x[lo] = 0;
-  }
-}
-
 // Cubic Lagrange weights of the nodes -1, 0, 1, 2 at fraction f in [0, 1).
 inline std::array<double, 4> cubic_weights(double f) {
   const double fm1 = f - 1, fm2 = f - 2, fp1 = f + 1;
@@ -504,8 +469,9 @@ ShCoefficients sh_project_function(const std::function<double(const Vec3&)>& f, 
   // uniform samples integrate trig polynomials of degree 2L+1 in p exactly: f Y_lm has degree
   // <= 2L in both (Pbar_l^m Pbar_l'^m is a polynomial in cos t for equal m).
   const int nt = L + 1, np = 2 * L + 2;
-  std::vector<double> gx, gw;
-  gauss_legendre(nt, gx, gw);
+  const GaussLegendre rule(nt);
+  const std::vector<double>& gx = rule.x;
+  const std::vector<double>& gw = rule.w;
 
   RingSpectra rings;
   rings.resize_rings(static_cast<std::size_t>(nt));

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <inkmat/core/quadrature.h>
+
 namespace inkmat {
 
 namespace {
@@ -70,30 +72,6 @@ void compile_ngan(const LafortuneLobeParams& p, std::vector<SpecularLobe>& out) 
   lobe.log_scale = {safe_log(p.rho_s.x * norm), safe_log(p.rho_s.y * norm), safe_log(p.rho_s.z * norm)};
   if (p.rho_s.x > 0 || p.rho_s.y > 0 || p.rho_s.z > 0) out.push_back(lobe);
 }
-
-// Gauss-Legendre nodes/weights on [-1,1] (Newton on the Legendre recurrence).
-struct GaussLegendre {
-  std::vector<double> x, w;
-  explicit GaussLegendre(int n) : x(static_cast<std::size_t>(n)), w(static_cast<std::size_t>(n)) {
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), pp = 0;
-      for (int it = 0; it < 100; ++it) {
-        double p1 = 1, p2 = 0;
-        for (int j = 1; j <= n; ++j) {
-          const double p3 = p2;
-          p2 = p1;
-          p1 = ((2.0 * j - 1) * z * p2 - (j - 1.0) * p3) / j;
-        }
-        pp = n * (z * p1 - p2) / (z * z - 1);
-        const double dz = p1 / pp;
-        z -= dz;
-        if (std::abs(dz) < 1e-15) break;
-      }
-      x[static_cast<std::size_t>(i)] = z;
-      w[static_cast<std::size_t>(i)] = 2 / ((1 - z * z) * pp * pp);
-    }
-  }
-};
 
 }  // namespace
 
