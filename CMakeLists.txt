@@ -86,6 +86,7 @@ add_library(inkmat STATIC
   src/inkmat/ink/gloss_swap.cpp
   src/inkmat/ink/warp.cpp
   src/inkmat/ink/prototype_lines.cpp
+  src/inkmat/ink/sketchy.cpp
   # output: pictures (plots, figure sheets) through cairo
   src/inkmat/output/plot.cpp
   src/inkmat/output/abstraction_figures.cpp
@@ -127,6 +128,7 @@ if(INKMAT_BUILD_TESTS)
     tests/drawing_writer_test.cpp
     tests/gloss_swap_test.cpp
     tests/prototype_lines_test.cpp
+    tests/sketchy_test.cpp
   )
   target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
