@@ -13,25 +13,10 @@
 
 namespace {
 
-inkmat::Image shaded_sphere_coverage(int size, double radius, inkmat::Image* mask) {
-  inkmat::Image img = inkmat::Image::gray(size, size);
-  if (mask) *mask = inkmat::Image::gray(size, size);
-  const double c = 0.5 * size, s3 = 1.0 / std::sqrt(3.0);
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) {
-      const double nx = (x + 0.5 - c) / radius, ny = -(y + 0.5 - c) / radius, r2 = nx * nx + ny * ny;
-      if (r2 >= 1) continue;
-      const double nl = (-nx + ny + std::sqrt(1 - r2)) * s3;
-      img.at(x, y) = static_cast<float>(1 - (0.1 + 0.85 * std::max(0.0, nl)));
-      if (mask) mask->at(x, y) = 1;
-    }
-  return img;
-}
-
 void BM_Stipple_Place(benchmark::State& state) {
   const int count = static_cast<int>(state.range(0));
   inkmat::Image mask;
-  const inkmat::Image target = shaded_sphere_coverage(1024, 480, &mask);
+  const inkmat::Image target = inkmat::shaded_sphere_target(1024, 480, &mask);
   inkmat::StippleOptions opt;
   opt.count = count;
   opt.dot_diameter_px = inkmat::stipple_diameter_for_count(target, count);

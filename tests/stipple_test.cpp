@@ -16,21 +16,6 @@
 namespace inkmat {
 namespace {
 
-Image shaded_sphere(int size, double radius, Image* mask) {
-  Image img = Image::gray(size, size);
-  if (mask) *mask = Image::gray(size, size);
-  const double c = 0.5 * size, s3 = 1.0 / std::sqrt(3.0);
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) {
-      const double nx = (x + 0.5 - c) / radius, ny = -(y + 0.5 - c) / radius, r2 = nx * nx + ny * ny;
-      if (r2 >= 1) continue;
-      const double nl = (-nx + ny + std::sqrt(1 - r2)) * s3;
-      img.at(x, y) = static_cast<float>(1 - (0.1 + 0.85 * std::max(0.0, nl)));
-      if (mask) mask->at(x, y) = 1;
-    }
-  return img;
-}
-
 std::vector<Vec2> white_noise(int n, int w, int h, std::uint64_t seed) {
   std::vector<Vec2> p;
   for (int i = 0; i < n; ++i) {
@@ -72,7 +57,7 @@ TEST(StippleTone, DensityFallsAsToneRises) {
 
 TEST(StippleMask, NoDotWhereCoverageIsZero) {
   Image mask;
-  const Image target = shaded_sphere(160, 60, &mask);
+  const Image target = shaded_sphere_target(160, 60, &mask);
   StippleOptions opt;
   opt.dot_diameter_px = 2;
   const std::vector<Vec2> pts = place_stipples(target, opt);
@@ -85,7 +70,7 @@ TEST(StippleMask, NoDotWhereCoverageIsZero) {
 }
 
 TEST(StippleDeterminism, SameSeedSamePointsOtherSeedOthers) {
-  const Image target = shaded_sphere(128, 50, nullptr);
+  const Image target = shaded_sphere_target(128, 50, nullptr);
   StippleOptions a;
   a.dot_diameter_px = 2;
   a.seed = 11;
@@ -97,7 +82,7 @@ TEST(StippleDeterminism, SameSeedSamePointsOtherSeedOthers) {
 }
 
 TEST(StippleCount, GivesExactlyThatMany) {
-  const Image target = shaded_sphere(128, 50, nullptr);
+  const Image target = shaded_sphere_target(128, 50, nullptr);
   for (int n : {1, 7, 1234}) {
     StippleOptions opt;
     opt.count = n;
@@ -137,7 +122,7 @@ TEST(StippleBlueNoise, FlatToneEvenSpacingAndLowFrequencyEnergy) {
 TEST(StippleTone, ShadedSphereMatchesTarget) {
   const int size = testing::sanitized() ? 256 : 512;
   Image mask;
-  const Image target = shaded_sphere(size, 0.47 * size, &mask);
+  const Image target = shaded_sphere_target(size, 0.47 * size, &mask);
   StippleOptions opt;
   opt.dot_diameter_px = size / 170.0;
   const std::vector<Vec2> pts = place_stipples(target, opt);

@@ -245,4 +245,19 @@ std::vector<double> radial_power_spectrum(const std::vector<Vec2>& points, int w
   return sum;
 }
 
+Image shaded_sphere_target(int size, double radius_px, Image* mask) {
+  Image img = Image::gray(size, size);
+  if (mask) *mask = Image::gray(size, size);
+  const double c = 0.5 * size, s3 = 1.0 / std::sqrt(3.0);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const double nx = (x + 0.5 - c) / radius_px, ny = -(y + 0.5 - c) / radius_px, r2 = nx * nx + ny * ny;
+      if (r2 >= 1) continue;
+      const double nl = (-nx + ny + std::sqrt(1 - r2)) * s3;
+      img.at(x, y) = static_cast<float>(1 - (0.1 + 0.85 * std::max(0.0, nl)));
+      if (mask) mask->at(x, y) = 1;
+    }
+  return img;
+}
+
 }  // namespace inkmat

@@ -12,6 +12,12 @@
 
 namespace inkmat {
 
+/// The reference target for tone fidelity: ink coverage 1 - (0.1 + 0.85 max(0, n.l))
+/// of a Lambert sphere of `radius_px` centred in a size x size image, lit from the upper left
+/// and front (l = (-1, 1, 1)/sqrt 3, camera space); 0 off the sphere. `mask` (optional) gets 1
+/// on the sphere.
+Image shaded_sphere_target(int size, double radius_px, Image* mask = nullptr);
+
 /// Exact-area coverage in [0, 1] of discs of `diameter_px` at `centres` on a width x height
 /// grid (each pixel: the fraction of its area under the union of the discs, supersampled),
 /// overlaps counted once.
