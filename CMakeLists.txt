@@ -87,10 +87,15 @@ add_library(inkmat STATIC
   src/inkmat/ink/warp.cpp
   src/inkmat/ink/prototype_lines.cpp
   src/inkmat/ink/sketchy.cpp
+  src/inkmat/ink/hatch.cpp
+  src/inkmat/ink/style.cpp
+  src/inkmat/ink/engine.cpp
+  src/inkmat/ink/evaluate.cpp
   # output: pictures (plots, figure sheets) through cairo
   src/inkmat/output/plot.cpp
   src/inkmat/output/abstraction_figures.cpp
   src/inkmat/output/drawing_writer.cpp
+  src/inkmat/output/ink_figures.cpp
 )
 add_library(inkmat::inkmat ALIAS inkmat)
 target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -99,7 +104,7 @@ target_link_libraries(inkmat
   PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
 
-add_executable(inkmat_cli apps/inkmat/main.cpp)
+add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
 target_link_libraries(inkmat_cli PRIVATE inkmat::inkmat CLI11::CLI11)
 
@@ -129,6 +134,9 @@ if(INKMAT_BUILD_TESTS)
     tests/gloss_swap_test.cpp
     tests/prototype_lines_test.cpp
     tests/sketchy_test.cpp
+    tests/hatch_test.cpp
+    tests/procedural_grain_test.cpp
+    tests/engine_test.cpp
   )
   target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
@@ -142,6 +150,6 @@ endif()
 
 if(INKMAT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp)
+  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/engine_bench.cpp)
   target_link_libraries(inkmat_bench PRIVATE inkmat::inkmat benchmark::benchmark)
 endif()

@@ -18,6 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::TempDir;
+using testing::well_formed_xml;
 
 Drawing sample_drawing() {
   Drawing d;
@@ -29,32 +30,6 @@ Drawing sample_drawing() {
   d.layers[2].dots = {{60.25, 30.5}, {70, 30}, {80, 30}};                              // tone stipples
   d.layers[3].strokes.push_back({{{150, 35}, {155, 40}, {150, 45}}, false});            // highlight mark
   return d;
-}
-
-// A small well-formedness check: every tag closes in order, attributes are quoted.
-bool well_formed_xml(const std::string& text, std::string& why) {
-  std::vector<std::string> open;
-  std::size_t i = 0;
-  while ((i = text.find('<', i)) != std::string::npos) {
-    const std::size_t end = text.find('>', i);
-    if (end == std::string::npos) { why = "unclosed '<'"; return false; }
-    std::string tag = text.substr(i + 1, end - i - 1);
-    i = end + 1;
-    if (tag.starts_with("?") || tag.starts_with("!--")) continue;
-    if (std::count(tag.begin(), tag.end(), '"') % 2 != 0) { why = "unbalanced quotes in <" + tag + ">"; return false; }
-    const bool closing = tag.starts_with("/");
-    const bool self = tag.ends_with("/");
-    std::string name = tag.substr(closing ? 1 : 0);
-    name = name.substr(0, name.find_first_of(" /"));
-    if (closing) {
-      if (open.empty() || open.back() != name) { why = "mismatched </" + name + ">"; return false; }
-      open.pop_back();
-    } else if (!self) {
-      open.push_back(name);
-    }
-  }
-  if (!open.empty()) { why = "unclosed <" + open.back() + ">"; return false; }
-  return true;
 }
 
 TEST(DrawingSvg, IsWellFormedWithTheFourInkscapeLayersInOrder) {

@@ -1,5 +1,6 @@
 #include "test_support.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -7,6 +8,9 @@
 #include <random>
 #include <sstream>
 #include <sys/wait.h>
+
+#include <string>
+#include <vector>
 
 namespace inkmat::testing {
 
@@ -56,5 +60,30 @@ CommandResult run_cli(const std::string& args) {
 }
 
 bool sanitized() { return std::getenv("INKMAT_SANITIZED") != nullptr; }
+
+bool well_formed_xml(const std::string& text, std::string& why) {
+  std::vector<std::string> open;
+  std::size_t i = 0;
+  while ((i = text.find('<', i)) != std::string::npos) {
+    const std::size_t end = text.find('>', i);
+    if (end == std::string::npos) { why = "unclosed '<'"; return false; }
+    std::string tag = text.substr(i + 1, end - i - 1);
+    i = end + 1;
+    if (tag.starts_with("?") || tag.starts_with("!--")) continue;
+    if (std::count(tag.begin(), tag.end(), '"') % 2 != 0) { why = "unbalanced quotes in <" + tag + ">"; return false; }
+    const bool closing = tag.starts_with("/");
+    const bool self = tag.ends_with("/");
+    std::string name = tag.substr(closing ? 1 : 0);
+    name = name.substr(0, name.find_first_of(" /"));
+    if (closing) {
+      if (open.empty() || open.back() != name) { why = "mismatched </" + name + ">"; return false; }
+      open.pop_back();
+    } else if (!self) {
+      open.push_back(name);
+    }
+  }
+  if (!open.empty()) { why = "unclosed <" + open.back() + ">"; return false; }
+  return true;
+}
 
 }  // namespace inkmat::testing

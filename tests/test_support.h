@@ -44,6 +44,10 @@ struct CommandResult {
 /// Runs the built inkmat CLI with the given argument string (shell syntax).
 CommandResult run_cli(const std::string& args);
 
+/// A small XML well-formedness check: every tag closes in order, attribute quotes balance.
+/// On failure `why` says what is wrong.
+bool well_formed_xml(const std::string& text, std::string& why);
+
 /// True when the suite runs under ASan/UBSan (tests that are slow there use smaller sizes).
 bool sanitized();
 

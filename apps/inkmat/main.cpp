@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "commands.h"
+
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
@@ -15,33 +17,34 @@
 #include <inkmat/output/abstraction_figures.h>
 #include <inkmat/scene/scene.h>
 
-namespace {
+namespace inkmat_cli {
 
-constexpr int kInputErrorExit = 2;
-
-struct SceneArgs {
-  std::string scene_path;
-  bool use_default = false;
-  bool quiet = false;
-  bool timings = false;
-  int supersample = 0;
-};
-
-void add_scene_args(CLI::App& cmd, SceneArgs& a) {
+void add_scene_args(CLI::App& cmd, SceneArgs& a, bool with_flags) {
   cmd.add_option("scene", a.scene_path, "scene file (JSON, see docs/SCENE.md)");
   cmd.add_flag("--default", a.use_default, "use the built-in default scene instead of a file");
+  if (!with_flags) return;
   cmd.add_flag("-q,--quiet", a.quiet, "print no progress");
   cmd.add_flag("--timings", a.timings, "print where the time went, stage by stage, on stderr");
   cmd.add_option("--supersample", a.supersample, "k: k x k stratified samples per pixel for the photoreal image")
       ->check(CLI::Range(1, 16));
 }
 
-inkmat::Scene load(const SceneArgs& a) {
+inkmat::Scene load_scene_args(const SceneArgs& a) {
   if (a.use_default == !a.scene_path.empty())
     throw inkmat::InputError("", "command line", a.use_default ? "give either a scene file or --default, not both"
                                                                : "expected a scene file (or --default for the built-in scene)");
   return a.use_default ? inkmat::default_scene() : inkmat::load_scene(a.scene_path);
 }
+
+}  // namespace inkmat_cli
+
+namespace {
+
+using inkmat_cli::kInputErrorExit;
+using inkmat_cli::SceneArgs;
+using inkmat_cli::add_scene_args;
+
+inkmat::Scene load(const SceneArgs& a) { return inkmat_cli::load_scene_args(a); }
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -77,6 +80,26 @@ int main(int argc, char** argv) {
   analyze->add_option("--out", an_out, "output folder: abstraction.json, float EXR maps, figure PNGs")->required();
   analyze->add_flag("--no-figures", an_no_figures, "write abstraction.json and the maps only");
 
+  SceneArgs render_scene;
+  inkmat_cli::DrawArgs render_args;
+  CLI::App* render = app.add_subcommand("render", "draw a scene in pen and ink: the whole pipeline (paper §3-§5) to SVG, PNG, PDF");
+  inkmat_cli::add_scene_args(*render, render_scene, false);
+  inkmat_cli::add_draw_args(*render, render_args, true);
+
+  std::string draw_input;
+  inkmat_cli::DrawArgs draw_args;
+  CLI::App* draw = app.add_subcommand("draw", "draw a saved abstraction (inkmat analyze's abstraction.json) in pen and ink");
+  draw->add_option("abstraction", draw_input, "abstraction.json, or the folder holding it")->required();
+  inkmat_cli::add_draw_args(*draw, draw_args, false);
+
+  inkmat_cli::EvalArgs eval_args;
+  CLI::App* eval = app.add_subcommand(
+      "eval", "measure the engine's tone fidelity and blue-noise quality on reference targets (docs/BENCHMARKS.md)");
+  eval->add_option("--size", eval_args.size, "target size in pixels")->check(CLI::Range(64, 4096));
+  eval->add_option("--stipples", eval_args.stipples, "number of stipples on the shaded sphere")->check(CLI::Range(100, 1000000));
+  eval->add_option("--seed", eval_args.seed, "seed");
+  eval->add_option("--json", eval_args.json, "also write the figures to this JSON file");
+
   CLI::App* scene_cmd = app.add_subcommand("default-scene", "print the built-in default scene as JSON (a starting point)");
 
   try {
@@ -91,6 +114,10 @@ int main(int argc, char** argv) {
       std::cout << inkmat::default_scene_json();
       return 0;
     }
+    render_scene.quiet = render_args.quiet;
+    if (*render) return inkmat_cli::run_render(render_scene, render_args);
+    if (*draw) return inkmat_cli::run_draw(draw_input, draw_args);
+    if (*eval) return inkmat_cli::run_eval(eval_args);
     SceneArgs& args = *photoreal ? photo_args : (*gbuffer ? gb_args : an_args);
     const std::string& out_dir = *gbuffer ? gb_out : an_out;
     if ((*gbuffer || *analyze) && std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir))

@@ -74,6 +74,117 @@ Image rasterize_dots(const std::vector<Vec2>& centres, double diameter_px, int w
   return out;
 }
 
+namespace {
+
+// The x-interval [*lo, *hi] where the horizontal line at height yy meets the capsule of radius
+// r around segment ab (a convex set, so one interval: the union of the two end discs' and the
+// rectangle's); false when they do not meet.
+bool capsule_row(const Vec2& a, const Vec2& b, double r, double yy, double* lo, double* hi) {
+  double l = std::numeric_limits<double>::infinity(), h = -l;
+  for (const Vec2& c : {a, b}) {
+    const double dy = yy - c.y, s2 = r * r - dy * dy;
+    if (s2 < 0) continue;
+    const double s = std::sqrt(s2);
+    l = std::min(l, c.x - s);
+    h = std::max(h, c.x + s);
+  }
+  const Vec2 ab = b - a;
+  const double len = length(ab);
+  if (len > 0) {
+    const double dx = ab.x / len, dy = ab.y / len, ey = yy - a.y;
+    // Along the segment: 0 <= (x - a.x) dx + ey dy <= len.
+    double rl = -std::numeric_limits<double>::infinity(), rr = -rl;
+    bool empty = false;
+    auto clip = [&](double coef, double offset, double lower, double upper) {  // lower <= coef x' + offset <= upper
+      if (coef == 0) {
+        empty = empty || offset < lower || offset > upper;
+        return;
+      }
+      double p = (lower - offset) / coef, q = (upper - offset) / coef;
+      if (p > q) std::swap(p, q);
+      rl = std::max(rl, p);
+      rr = std::min(rr, q);
+    };
+    clip(dx, ey * dy, 0, len);
+    clip(-dy, ey * dx, -r, r);  // across: |-(x - a.x) dy + ey dx| <= r
+    if (!empty && rl <= rr) {
+      l = std::min(l, a.x + rl);
+      h = std::max(h, a.x + rr);
+    }
+  }
+  if (!(l <= h)) return false;
+  *lo = l;
+  *hi = h;
+  return true;
+}
+
+}  // namespace
+
+Image rasterize_strokes(const std::vector<Polyline>& lines, double width_px, int width, int height) {
+  Image out = Image::gray(std::max(0, width), std::max(0, height));
+  if (out.empty() || lines.empty() || !(width_px > 0) || !std::isfinite(width_px)) return out;
+  const double r = 0.5 * width_px;
+  constexpr int S = 8;
+  struct Segment {
+    Vec2 a, b;
+  };
+  std::vector<Segment> segments;
+  auto finite = [](const Vec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); };
+  for (const Polyline& line : lines) {
+    const std::vector<Vec2>& p = line.points;
+    if (p.size() == 1 && finite(p[0])) segments.push_back({p[0], p[0]});
+    for (std::size_t i = 0; i + 1 < p.size(); ++i)
+      if (finite(p[i]) && finite(p[i + 1])) segments.push_back({p[i], p[i + 1]});
+    if (line.closed && p.size() > 2 && finite(p.back()) && finite(p.front())) segments.push_back({p.back(), p.front()});
+  }
+  // Bands of rows as in rasterize_dots; a segment is visited by every band its rows touch.
+  const int band = 32;
+  const int bands = (height + band - 1) / band;
+  std::vector<std::vector<std::uint32_t>> by_band(static_cast<std::size_t>(bands));
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const Segment& s = segments[i];
+    const double ylo = std::min(s.a.y, s.b.y) - r, yhi = std::max(s.a.y, s.b.y) + r;
+    const double xlo = std::min(s.a.x, s.b.x) - r, xhi = std::max(s.a.x, s.b.x) + r;
+    if (yhi < 0 || ylo > height || xhi < 0 || xlo > width) continue;
+    const int ya = std::max(0, static_cast<int>(std::floor(ylo))), yb = std::min(height - 1, static_cast<int>(std::floor(yhi)));
+    for (int b = ya / band; b <= yb / band; ++b) by_band[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(i));
+  }
+  parallel_for(static_cast<std::size_t>(bands), 1, [&](std::size_t b0, std::size_t b1, int) {
+    std::vector<std::uint64_t> mask;
+    for (std::size_t b = b0; b < b1; ++b) {
+      const int y0 = static_cast<int>(b) * band, y1 = std::min(height, y0 + band);
+      mask.assign(static_cast<std::size_t>(y1 - y0) * width, 0);
+      for (std::uint32_t i : by_band[b]) {
+        const Segment& s = segments[i];
+        const int ya = std::max(y0, static_cast<int>(std::floor(std::min(s.a.y, s.b.y) - r)));
+        const int yb = std::min(y1 - 1, static_cast<int>(std::floor(std::max(s.a.y, s.b.y) + r)));
+        for (int y = ya; y <= yb; ++y) {
+          std::uint64_t* row = mask.data() + static_cast<std::size_t>(y - y0) * width;
+          for (int sy = 0; sy < S; ++sy) {
+            double lo, hi;
+            if (!capsule_row(s.a, s.b, r, y + (sy + 0.5) / S, &lo, &hi)) continue;
+            // Subsample columns j = x S + sx with centre (j + 0.5) / S in [lo, hi].
+            lo = std::max(lo, -1.0);
+            hi = std::min(hi, width + 1.0);
+            const long ja = std::max(0L, static_cast<long>(std::ceil(lo * S - 0.5)));
+            const long jb = std::min(static_cast<long>(width) * S - 1, static_cast<long>(std::floor(hi * S - 0.5)));
+            if (ja > jb) continue;
+            const int shift = sy * S;
+            for (long x = ja / S; x <= jb / S; ++x) {
+              const long l = std::max(ja, x * S) - x * S, h = std::min(jb, x * S + S - 1) - x * S;
+              const std::uint64_t bits = (h - l + 1 >= 8) ? 0xFFull : (((1ull << (h - l + 1)) - 1) << l);
+              row[x] |= bits << shift;
+            }
+          }
+        }
+      }
+      float* dst = out.plane(0) + static_cast<std::size_t>(y0) * width;
+      for (std::size_t k = 0; k < mask.size(); ++k) dst[k] = static_cast<float>(std::popcount(mask[k])) / 64.0f;
+    }
+  });
+  return out;
+}
+
 Image gaussian_blur(const Image& image, double sigma_px) {
   if (image.empty() || !(sigma_px > 0)) return image;
   Image out = image;

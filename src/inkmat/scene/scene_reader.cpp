@@ -1,4 +1,5 @@
 // Scene file → Scene. Every field is documented in docs/SCENE.md; keep the two in step.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -138,7 +139,7 @@ struct Reader {
       return img;
     }
     if (!n.is_object()) n.fail("expected a file name or a {\"procedural\": ...} object, got " + describe_json(n.raw()));
-    const std::string kind = n.at("procedural").as_enum({"fbm", "bumps", "flat"});
+    const std::string kind = n.at("procedural").as_enum({"fbm", "bumps", "flat", "grain"});
     source = "procedural:" + kind;
     const int size = n.int_or("size", 512, 8, kMaxMapSize);
     const std::uint64_t seed = n.get("seed") ? n.at("seed").as_uint64() : 1;
@@ -152,6 +153,12 @@ struct Reader {
       const int count = n.int_or("count", 200, 1, 1000000);
       const double radius = n.number_or("radius_px", 12, {0.5, 1e6, false, false});
       height = dome_bumps(size, count, radius, seed);
+    } else if (kind == "grain") {
+      const int ridges = n.int_or("ridges", std::min(24, size / 4), 1, size / 4);
+      const double angle = n.number_or("angle_deg", 90, NumberRange::any());
+      const double waviness = n.number_or("waviness", 0.8, NumberRange::closed(0, 10));
+      const int octaves = n.int_or("octaves", 4, 1, 12);
+      height = grain_height(size, ridges, angle, waviness, octaves, seed);
     } else {
       height = Image::gray(size, size, 0.5f);
     }

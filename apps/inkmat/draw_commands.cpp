@@ -1,0 +1,266 @@
+// `inkmat render` and `inkmat draw`: the whole pipeline to a drawing, or a saved abstraction
+// to a drawing (commands.h).
+#include "commands.h"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/error.h>
+#include <inkmat/core/image_io.h>
+#include <inkmat/core/json_reader.h>
+#include <inkmat/ink/engine.h>
+#include <inkmat/output/drawing_writer.h>
+#include <inkmat/output/ink_figures.h>
+#include <inkmat/render/gbuffer.h>
+
+namespace inkmat_cli {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution) {
+  cmd.add_option("-o,--output", a.svg, "the drawing as SVG (one Inkscape layer per mark kind)")->required();
+  cmd.add_option("--png", a.png, "also a PNG (black ink on white; the view's size in pixels, or --dpi)");
+  cmd.add_option("--pdf", a.pdf, "also a PDF (the page in millimetres)");
+  cmd.add_option("--dpi", a.dpi, "PNG resolution in dots per inch of the page (default: one pixel per view pixel)")
+      ->check(CLI::Range(1.0, 4800.0));
+  cmd.add_option("--style", a.marks, "tone marks: stipple or hatch (overrides style.marks)")
+      ->check(CLI::IsMember({"stipple", "hatch"}));
+  cmd.add_option("--seed", a.seed, "seed of the marks' randomness (overrides the scene's seed)");
+  cmd.add_option("--settings", a.settings,
+                 "a JSON file whose `style` (and `resolution`) are used: a scene, or the .settings.json written "
+                 "beside an earlier drawing");
+  if (with_resolution)
+    cmd.add_option("--resolution", a.resolution, "view size W or WxH in pixels (W alone keeps the aspect ratio)");
+  cmd.add_option("--debug-dir", a.debug_dir, "write the engine's stages as pictures into this folder");
+  cmd.add_flag("-q,--quiet", a.quiet, "print no progress");
+  cmd.add_flag("--timings", a.timings, "print where the time went and the peak memory, on stderr");
+}
+
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+void check_output(const std::string& path, const char* flag, const char* ext) {
+  if (path.empty()) return;
+  if (lower_ext(path) != ext)
+    throw inkmat::InputError(path, flag, std::string("expected a file name ending in ") + ext);
+  const fs::path parent = fs::absolute(path).parent_path();
+  if (!fs::is_directory(parent))
+    throw inkmat::InputError(path, flag, "the folder '" + parent.string() + "' does not exist");
+  if (fs::is_directory(path)) throw inkmat::InputError(path, flag, "expected a file, and this is a folder");
+}
+
+/// "out.svg" -> "out.settings.json".
+std::string settings_path(const std::string& svg) {
+  fs::path p(svg);
+  p.replace_extension(".settings.json");
+  return p.string();
+}
+
+std::pair<int, int> parse_resolution(const std::string& text, int width, int height) {
+  const auto fail = [&] {
+    throw inkmat::InputError("", "--resolution", "expected W or WxH with whole numbers from 16 to 8192, got '" + text + "'");
+  };
+  std::size_t x = text.find_first_of("xX");
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 5) fail();
+    const int v = std::stoi(s);
+    if (v < 16 || v > 8192) fail();
+    return v;
+  };
+  if (x == std::string::npos) {
+    const int w = number(text);
+    return {w, std::max(16, static_cast<int>(std::lround(static_cast<double>(w) * height / std::max(1, width))))};
+  }
+  return {number(text.substr(0, x)), number(text.substr(x + 1))};
+}
+
+double peak_memory_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+/// The style: the defaults, then the scene's (or --settings file's) `style`, then the flags.
+inkmat::InkStyle effective_style(const nlohmann::json& scene_style, const std::string& scene_file,
+                                 std::uint64_t scene_seed, const DrawArgs& a, const nlohmann::json* settings) {
+  nlohmann::json style = scene_style;
+  std::string file = scene_file;
+  if (settings && settings->contains("style")) {
+    style = settings->at("style");
+    file = a.settings;
+  }
+  inkmat::InkStyle s = inkmat::parse_style(style, file, "style", scene_seed);
+  if (!a.marks.empty()) s.marks = a.marks == "hatch" ? inkmat::InkStyle::Marks::hatch : inkmat::InkStyle::Marks::stipple;
+  if (a.seed) s.seed = *a.seed;
+  return s;
+}
+
+std::optional<nlohmann::json> read_settings(const DrawArgs& a) {
+  if (a.settings.empty()) return std::nullopt;
+  nlohmann::json j = inkmat::parse_json_file(a.settings);
+  if (!j.is_object()) throw inkmat::InputError(a.settings, "", "expected a JSON object");
+  if (j.contains("style") && !j.at("style").is_object())
+    throw inkmat::InputError(a.settings, "style", "expected an object, got " + inkmat::describe_json(j.at("style")));
+  return j;
+}
+
+void print_stats(const inkmat::InkStats& s, const inkmat::InkStyle& style) {
+  std::printf("marks               %s\n", inkmat::to_string(style.marks));
+  std::printf("pen_width_px        %.2f (%.2f mm)\n", s.pen_width_px, style.page.pen_width_mm);
+  std::printf("texture_scale       %.3f drawing px per texture px\n", s.texture_scale);
+  std::printf("prototype_lines     %d (omega_length %.1f px)\n", s.prototype_lines, s.omega_length_px);
+  std::printf("texture_marks       %d\n", s.texture_marks);
+  std::printf("tone_marks          %d placed, %d highlight removed (%d swaps), %d clipped near texture, %d drawn\n",
+              s.initial_tone_marks, s.highlight_marks, s.swaps, s.clipped_by_texture, s.tone_marks);
+  std::printf("demarcation         %s (%d strokes)\n", s.demarcation ? "yes" : "no", s.demarcation_strokes);
+  std::printf("contour_strokes     %d\n", s.contour_strokes);
+}
+
+nlohmann::json stats_json(const inkmat::InkStats& s) {
+  return {{"resolution_px", s.resolution_px},     {"pen_width_px", s.pen_width_px},
+          {"texture_scale", s.texture_scale},     {"omega_length_px", s.omega_length_px},
+          {"omega_warp_px", s.omega_warp_px},     {"prototype_lines", s.prototype_lines},
+          {"texture_marks", s.texture_marks},     {"initial_tone_marks", s.initial_tone_marks},
+          {"highlight_marks", s.highlight_marks}, {"swaps", s.swaps},
+          {"clipped_by_texture", s.clipped_by_texture}, {"tone_marks", s.tone_marks},
+          {"demarcation", s.demarcation},         {"demarcation_strokes", s.demarcation_strokes},
+          {"contour_strokes", s.contour_strokes}};
+}
+
+/// Draws, writes every requested file (each atomically) and the settings beside the SVG.
+void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkStyle& style, const DrawArgs& a,
+                    nlohmann::json settings, inkmat::StageTimings& timings) {
+  auto t = Clock::now();
+  const auto lap = [&](const std::string& name) {
+    const auto now = Clock::now();
+    timings.emplace_back(name, std::chrono::duration<double>(now - t).count());
+    t = now;
+  };
+  inkmat::InkStats stats;
+  inkmat::InkStages stages;
+  const inkmat::Drawing d = inkmat::draw_ink(abstraction, style, &stats, a.debug_dir.empty() ? nullptr : &stages);
+  lap("ink: draw (§5)");
+  std::vector<std::string> written;
+  inkmat::write_svg(d, style.page, a.svg);
+  written.push_back(a.svg);
+  if (!a.png.empty()) {
+    inkmat::write_drawing_png(d, style.page, a.png, a.dpi);
+    written.push_back(a.png);
+  }
+  if (!a.pdf.empty()) {
+    inkmat::write_pdf(d, style.page, a.pdf);
+    written.push_back(a.pdf);
+  }
+  settings["style"] = inkmat::style_to_json(style);
+  settings["resolution"] = {d.width, d.height};
+  settings["page_mm"] = {d.width * inkmat::mm_per_pixel(d, style.page), d.height * inkmat::mm_per_pixel(d, style.page)};
+  settings["stats"] = stats_json(stats);
+  settings["inkmat"] = INKMAT_VERSION;
+  const std::string sp = settings_path(a.svg);
+  const std::string text = settings.dump(2) + "\n";
+  inkmat::write_atomically(sp, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw inkmat::InputError(sp, "", "cannot write the file");
+  });
+  written.push_back(sp);
+  lap("output: write files");
+  if (!a.debug_dir.empty()) {
+    for (const std::string& p : inkmat::write_ink_stages(abstraction, stages, stats.pen_width_px, a.debug_dir)) written.push_back(p);
+    lap("output: debug pictures");
+  }
+  print_stats(stats, style);
+  if (!a.quiet)
+    for (const std::string& p : written) std::cerr << "wrote " << p << "\n";
+}
+
+void check_outputs(const DrawArgs& a) {
+  check_output(a.svg, "-o", ".svg");
+  check_output(a.png, "--png", ".png");
+  check_output(a.pdf, "--pdf", ".pdf");
+  if (!a.debug_dir.empty() && fs::exists(a.debug_dir) && !fs::is_directory(a.debug_dir))
+    throw inkmat::InputError(a.debug_dir, "--debug-dir", "expected a folder, and this is a file");
+}
+
+void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings) {
+  if (!a.timings) return;
+  double total = 0;
+  for (const auto& [stage, seconds] : timings) {
+    std::fprintf(stderr, "%-36s %8.1f ms\n", stage.c_str(), seconds * 1e3);
+    total += seconds;
+  }
+  std::fprintf(stderr, "%-36s %8.1f ms\n", "total", total * 1e3);
+  std::fprintf(stderr, "%-36s %8.1f MB\n", "peak memory (resident)", peak_memory_mb());
+}
+
+}  // namespace
+
+int run_render(const SceneArgs& scene_args, const DrawArgs& a) {
+  check_outputs(a);
+  const auto t0 = Clock::now();
+  const std::optional<nlohmann::json> settings = read_settings(a);
+  inkmat::Scene scene = load_scene_args(scene_args);
+  // Resolution: the flag, else the settings file's, else the scene's.
+  if (!a.resolution.empty()) {
+    const auto [w, h] = parse_resolution(a.resolution, scene.camera.width, scene.camera.height);
+    scene.camera.width = w, scene.camera.height = h;
+  } else if (settings && settings->contains("resolution")) {
+    const inkmat::JsonNode r(*settings, a.settings, "");
+    const inkmat::JsonNode res = r.at("resolution");
+    if (res.size() != 2) res.fail("expected [width, height]");
+    scene.camera.width = res.element(0).as_int(16, 8192);
+    scene.camera.height = res.element(1).as_int(16, 8192);
+  }
+  // The style is read before the render, so that a bad one fails at once.
+  const inkmat::InkStyle style = effective_style(scene.style, scene.file, scene.seed, a, settings ? &*settings : nullptr);
+  inkmat::StageTimings timings;
+  timings.emplace_back("scene: read and validate", std::chrono::duration<double>(Clock::now() - t0).count());
+
+  inkmat::StderrProgress progress(a.quiet ? inkmat::StderrProgress::Mode::quiet : inkmat::StderrProgress::Mode::automatic);
+  inkmat::RenderOptions options;
+  options.supersample = 1;  // the ink engine reads the G-buffer's maps, not the photoreal image
+  options.progress = &progress;
+  options.timings = &timings;
+  const inkmat::GBuffer g = inkmat::render_gbuffer(scene, options);
+  inkmat::AnalysisTimings analysis_timings;
+  const inkmat::Abstraction abstraction = inkmat::compute_abstraction(scene, g, &analysis_timings);
+  for (const auto& [stage, seconds] : analysis_timings) timings.emplace_back("analysis: " + stage, seconds);
+
+  nlohmann::json record;
+  record["command"] = "render";
+  record["scene"] = scene.file.empty() ? std::string("<built-in default scene>") : fs::absolute(scene.file).string();
+  draw_and_write(abstraction, style, a, record, timings);
+  print_timings(a, timings);
+  return 0;
+}
+
+int run_draw(const std::string& abstraction_path, const DrawArgs& a) {
+  check_outputs(a);
+  const auto t0 = Clock::now();
+  const std::optional<nlohmann::json> settings = read_settings(a);
+  const inkmat::Abstraction abstraction = inkmat::load_abstraction(abstraction_path);
+  const inkmat::InkStyle style = effective_style(nlohmann::json::object(), "", 1, a, settings ? &*settings : nullptr);
+  inkmat::StageTimings timings;
+  timings.emplace_back("abstraction: load", std::chrono::duration<double>(Clock::now() - t0).count());
+  nlohmann::json record;
+  record["command"] = "draw";
+  record["abstraction"] = fs::absolute(abstraction_path).string();
+  draw_and_write(abstraction, style, a, record, timings);
+  print_timings(a, timings);
+  return 0;
+}
+
+}  // namespace inkmat_cli

@@ -1,0 +1,83 @@
+// `inkmat eval`: the engine's quality on its reference targets (commands.h, ink/evaluate.h).
+#include "commands.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include <inkmat/core/error.h>
+#include <inkmat/core/image_io.h>
+#include <inkmat/ink/evaluate.h>
+
+namespace inkmat_cli {
+
+namespace {
+nlohmann::json fidelity_json(const inkmat::ToneFidelity& f) {
+  return {{"mae", f.mae}, {"ssim", f.ssim}, {"ink_ratio", f.ink_ratio}};
+}
+const char* verdict(bool ok) { return ok ? "meets" : "MISSES"; }
+}  // namespace
+
+int run_eval(const EvalArgs& a) {
+  const int n = a.size;
+  std::printf("inkmat eval: shaded sphere of radius %.0f px in %d x %d (issue 4's reference target)\n\n",
+              0.46875 * n, n, n);
+
+  const inkmat::StippleSphereEvaluation st = inkmat::evaluate_stipples_on_sphere(n, a.stipples, a.seed);
+  std::printf("stipples  %d dots of %.2f px, placed in %.0f ms; blur sigma %.2f px (2 x mean spacing)\n", st.dots,
+              st.diameter_px, st.seconds * 1e3, st.blur_sigma_px);
+  std::printf("  image   MAE %.4f  SSIM %.4f  ink %+.2f%%   [goal MAE <= 0.02: %s, SSIM >= 0.97: %s, ink within 3%%: %s]\n",
+              st.image.mae, st.image.ssim, 100 * (st.image.ink_ratio - 1), verdict(st.image.mae <= 0.02),
+              verdict(st.image.ssim >= 0.97), verdict(std::abs(st.image.ink_ratio - 1) <= 0.03));
+  std::printf("  sphere  MAE %.4f  SSIM %.4f  ink %+.2f%%\n", st.disc.mae, st.disc.ssim, 100 * (st.disc.ink_ratio - 1));
+
+  const double flat_d = st.diameter_px;
+  const inkmat::FlatStippleEvaluation flat = inkmat::evaluate_flat_stipples(std::min(n, 512), 0.2, flat_d, a.seed);
+  std::printf("flat tone %d dots at coverage 0.2: nearest-neighbour CV %.3f [goal <= 0.08: %s; white noise ~0.52]\n",
+              flat.dots, flat.neighbours.cv, verdict(flat.neighbours.cv <= 0.08));
+  std::printf("  power spectrum: low frequencies %.3f of white noise, blue-noise ring peak %.2f at %.0f cycles\n",
+              flat.low_frequency_power, flat.ring_peak_power, flat.ring_frequency);
+
+  const double pen = 0.5 / (150.0 / n);  // the default style's 0.5 mm pen on a 150 mm page
+  const inkmat::HatchSphereEvaluation h = inkmat::evaluate_hatching_on_sphere(n, pen, a.seed);
+  std::printf("hatching  %d lines of a %.2f px pen, placed in %.0f ms; blur sigma %.2f px (2 x mean spacing)\n", h.lines,
+              h.pen_px, h.seconds * 1e3, h.blur_sigma_px);
+  std::printf("  image   MAE %.4f  SSIM %.4f  ink %+.2f%%   [goal MAE <= 0.05: %s]\n", h.image.mae, h.image.ssim,
+              100 * (h.image.ink_ratio - 1), verdict(h.image.mae <= 0.05));
+  std::printf("  sphere  MAE %.4f  SSIM %.4f  ink %+.2f%%\n", h.disc.mae, h.disc.ssim, 100 * (h.disc.ink_ratio - 1));
+
+  if (!a.json.empty()) {
+    nlohmann::json j;
+    j["size"] = n;
+    j["stipples"] = {{"dots", st.dots},
+                     {"diameter_px", st.diameter_px},
+                     {"seconds", st.seconds},
+                     {"blur_sigma_px", st.blur_sigma_px},
+                     {"image", fidelity_json(st.image)},
+                     {"sphere", fidelity_json(st.disc)},
+                     {"nn_cv", st.neighbours.cv}};
+    j["flat"] = {{"dots", flat.dots},
+                 {"nn_cv", flat.neighbours.cv},
+                 {"low_frequency_power", flat.low_frequency_power},
+                 {"ring_peak_power", flat.ring_peak_power},
+                 {"ring_frequency", flat.ring_frequency},
+                 {"spectrum", flat.spectrum}};
+    j["hatching"] = {{"lines", h.lines},
+                     {"pen_px", h.pen_px},
+                     {"seconds", h.seconds},
+                     {"blur_sigma_px", h.blur_sigma_px},
+                     {"image", fidelity_json(h.image)},
+                     {"sphere", fidelity_json(h.disc)}};
+    const std::string text = j.dump(2) + "\n";
+    inkmat::write_atomically(a.json, [&](const std::string& tmp) {
+      std::ofstream out(tmp, std::ios::binary);
+      out << text;
+      out.close();
+      if (!out) throw inkmat::InputError(a.json, "--json", "cannot write the file");
+    });
+  }
+  return 0;
+}
+
+}  // namespace inkmat_cli

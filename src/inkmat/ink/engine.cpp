@@ -1,0 +1,530 @@
+// The pen-and-ink engine of paper §5 (engine.h): the stages in the paper's order.
+#include <inkmat/ink/engine.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <inkmat/core/hash.h>
+#include <inkmat/core/parallel.h>
+#include <inkmat/ink/hatch.h>
+#include <inkmat/ink/prototype_lines.h>
+#include <inkmat/ink/quality.h>
+#include <inkmat/ink/sketchy.h>
+#include <inkmat/ink/stipple.h>
+#include <inkmat/ink/warp.h>
+
+namespace inkmat {
+
+namespace {
+
+// Sub-seeds, so that changing one stage's randomness leaves the others' alone.
+enum class SeedStream : std::uint64_t { stipple = 1, hatch = 2, contour = 3, demarcation = 4 };
+std::uint64_t sub_seed(std::uint64_t seed, SeedStream s) { return mix64(seed ^ mix64(static_cast<std::uint64_t>(s))); }
+
+bool on_object(const Image& mask, const Vec2& p) {
+  const int x = static_cast<int>(std::floor(p.x)), y = static_cast<int>(std::floor(p.y));
+  return x >= 0 && y >= 0 && x < mask.width() && y < mask.height() && mask.at(x, y) >= 0.5f;
+}
+
+double sample_nearest(const Image& img, const Vec2& p) {
+  const int x = std::clamp(static_cast<int>(std::floor(p.x)), 0, img.width() - 1);
+  const int y = std::clamp(static_cast<int>(std::floor(p.y)), 0, img.height() - 1);
+  return img.at(x, y);
+}
+
+/// The line resampled at (at most) `step` px between points, ends kept.
+std::vector<Vec2> resample(const std::vector<Vec2>& pts, double step) {
+  std::vector<Vec2> out;
+  if (pts.empty()) return out;
+  out.push_back(pts.front());
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Vec2 a = pts[i - 1], b = pts[i];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+    }
+  }
+  return out;
+}
+
+double run_length(const std::vector<Vec2>& pts) {
+  double len = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) len += std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
+  return len;
+}
+
+/// Splits `pts` into runs of consecutive points for which keep(point) holds; runs shorter than
+/// `min_length` are dropped.
+template <typename Keep>
+void split_runs(const std::vector<Vec2>& pts, double min_length, Keep keep, std::vector<Polyline>& out) {
+  std::vector<Vec2> run;
+  auto flush = [&] {
+    if (run.size() >= 2 && run_length(run) >= min_length) out.push_back({run, false});
+    run.clear();
+  };
+  for (const Vec2& p : pts) {
+    if (keep(p)) run.push_back(p);
+    else flush();
+  }
+  flush();
+}
+
+/// Douglas–Peucker through OpenCV: the SVG need not carry every 1 px sample of a warped line.
+std::vector<Vec2> simplify(const std::vector<Vec2>& pts, double epsilon) {
+  if (pts.size() < 3) return pts;
+  std::vector<cv::Point2f> in;
+  in.reserve(pts.size());
+  for (const Vec2& p : pts) in.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  std::vector<cv::Point2f> simplified;
+  cv::approxPolyDP(in, simplified, epsilon, false);
+  std::vector<Vec2> out;
+  out.reserve(simplified.size());
+  for (const auto& q : simplified) out.push_back({q.x, q.y});
+  return out;
+}
+
+/// Distance (drawing px) from each point of a 2x grid to the nearest texture line, for §5.4.
+/// Both errors of the grid (the point to its cell's centre, the line to the centres of the
+/// cells it crosses) are at most half a cell diagonal, 0.354 px each; the caller adds
+/// kGridMargin so that the clearance holds for the exact geometry.
+constexpr int kGridScale = 2;
+constexpr double kGridMargin = 0.75;
+
+cv::Mat texture_distance(const std::vector<Polyline>& lines, int width, int height) {
+  cv::Mat ink(height * kGridScale, width * kGridScale, CV_8U, cv::Scalar(255));
+  for (const Polyline& l : lines) {
+    std::vector<cv::Point> pts;
+    for (const Vec2& p : resample(l.points, 0.25)) {
+      pts.emplace_back(static_cast<int>(std::floor(p.x * kGridScale)), static_cast<int>(std::floor(p.y * kGridScale)));
+    }
+    for (const cv::Point& q : pts)
+      if (q.x >= 0 && q.y >= 0 && q.x < ink.cols && q.y < ink.rows) ink.at<std::uint8_t>(q.y, q.x) = 0;
+  }
+  cv::Mat dist;
+  cv::distanceTransform(ink, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  dist *= 1.0 / kGridScale;
+  return dist;
+}
+
+double distance_at(const cv::Mat& dist, const Vec2& p) {
+  const int x = std::clamp(static_cast<int>(std::floor(p.x * kGridScale)), 0, dist.cols - 1);
+  const int y = std::clamp(static_cast<int>(std::floor(p.y * kGridScale)), 0, dist.rows - 1);
+  return dist.at<float>(y, x);
+}
+
+/// §5.2: the prototypes tiled over the object's bounding box with the texture's period,
+/// anchored so that the texture's uv at the most camera-facing pixel matches the view, then
+/// resampled, warped by alpha w(nx, ny) and clipped to the object.
+std::vector<Polyline> lay_out_texture(const Abstraction& a, const std::vector<Polyline>& prototypes, double tile_w,
+                                      double tile_h, double scale, double omega_warp, double min_length) {
+  const Image& mask = a.mask;
+  const int W = mask.width(), H = mask.height();
+  int x0 = W, y0 = H, x1 = -1, y1 = -1;
+  int ax = -1, ay = -1;
+  float best_nz = -2;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      if (a.normal.at(x, y, 2) > best_nz) best_nz = a.normal.at(x, y, 2), ax = x, ay = y;
+    }
+  std::vector<Polyline> out;
+  if (x1 < 0 || prototypes.empty() || !(tile_w > 0) || !(tile_h > 0)) return out;
+
+  // The texture position (texture px) at the anchor: u right, v up, so image rows run down.
+  const double su = a.inputs.uv_scale_u, sv = a.inputs.uv_scale_v;
+  const double tw = a.intensity.width(), th = a.intensity.height();
+  const double u = static_cast<double>(a.uv.at(ax, ay, 0)) * su, v = static_cast<double>(a.uv.at(ax, ay, 1)) * sv;
+  const double tex_x = (u - std::floor(u)) * tw, tex_y = (1.0 - (v - std::floor(v))) * th;
+  const double origin_x = ax + 0.5 - tex_x * scale, origin_y = ay + 0.5 - tex_y * scale;
+
+  // Tiles whose prototypes can reach the object after the warp (at most omega_warp / 16).
+  const double reach = omega_warp / 16 + 1;
+  const int i0 = static_cast<int>(std::floor((x0 - reach - origin_x) / tile_w)) - 1;
+  const int i1 = static_cast<int>(std::floor((x1 + 1 + reach - origin_x) / tile_w));
+  const int j0 = static_cast<int>(std::floor((y0 - reach - origin_y) / tile_h)) - 1;
+  const int j1 = static_cast<int>(std::floor((y1 + 1 + reach - origin_y) / tile_h));
+  std::vector<std::pair<int, int>> tiles;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) tiles.emplace_back(i, j);
+
+  std::vector<std::vector<Polyline>> per_tile(tiles.size());
+  parallel_for(tiles.size(), 1, [&](std::size_t b, std::size_t e, int) {
+    for (std::size_t t = b; t < e; ++t) {
+      const double ox = origin_x + tiles[t].first * tile_w, oy = origin_y + tiles[t].second * tile_h;
+      for (const Polyline& proto : prototypes) {
+        std::vector<Vec2> pts;
+        pts.reserve(proto.points.size() + (proto.closed ? 1 : 0));
+        bool near = false;
+        for (const Vec2& p : proto.points) {
+          const Vec2 q{p.x + ox, p.y + oy};
+          near = near || (q.x >= x0 - reach && q.x <= x1 + 1 + reach && q.y >= y0 - reach && q.y <= y1 + 1 + reach);
+          pts.push_back(q);
+        }
+        if (!near) continue;
+        if (proto.closed && !pts.empty()) pts.push_back(pts.front());
+        std::vector<Vec2> dense = resample(pts, 1.0);
+        for (Vec2& q : dense) q = warp_point(q, a.normal, mask, omega_warp);
+        std::vector<Polyline> pieces;
+        split_runs(dense, min_length, [&](const Vec2& q) { return on_object(mask, q); }, pieces);
+        for (Polyline& piece : pieces) per_tile[t].push_back({simplify(piece.points, 0.2), false});
+      }
+    }
+  });
+  for (auto& lines : per_tile)
+    for (auto& l : lines) out.push_back(std::move(l));
+  return out;
+}
+
+/// Dots along lines, `spacing` apart (the stipple rendering of texture marks).
+std::vector<Vec2> dots_along(const std::vector<Polyline>& lines, double spacing) {
+  std::vector<Vec2> dots;
+  for (const Polyline& l : lines) {
+    if (l.points.empty()) continue;
+    dots.push_back(l.points.front());
+    double carry = 0;
+    for (std::size_t i = 1; i < l.points.size(); ++i) {
+      const Vec2 a = l.points[i - 1], b = l.points[i];
+      const double len = std::hypot(b.x - a.x, b.y - a.y);
+      double s = spacing - carry;
+      while (s <= len) {
+        const double t = s / len;
+        dots.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+        s += spacing;
+      }
+      carry = len - (s - spacing);
+    }
+  }
+  return dots;
+}
+
+/// Cuts lines into dashes of about `length` px: the marks that hatching labels and swaps.
+void cut_into_dashes(const std::vector<Polyline>& lines, double length, std::vector<Polyline>& dashes,
+                     std::vector<Vec2>& midpoints, std::vector<int>& line_of) {
+  for (std::size_t li = 0; li < lines.size(); ++li) {
+    const std::vector<Vec2> dense = resample(lines[li].points, 0.5);
+    std::vector<Vec2> dash;
+    double len = 0;
+    auto flush = [&] {
+      if (dash.size() >= 2) {
+        midpoints.push_back(dash[dash.size() / 2]);
+        dashes.push_back({dash, false});
+        line_of.push_back(static_cast<int>(li));
+      }
+    };
+    for (std::size_t i = 0; i < dense.size(); ++i) {
+      if (!dash.empty()) len += std::hypot(dense[i].x - dash.back().x, dense[i].y - dash.back().y);
+      dash.push_back(dense[i]);
+      if (len >= length && i + 1 < dense.size()) {
+        flush();
+        dash = {dense[i]};  // the next dash starts where this one ended: no gap when both stay
+        len = 0;
+      }
+    }
+    flush();
+  }
+}
+
+/// Consecutive kept dashes of one line joined again into strokes (each stroke simplified).
+std::vector<Stroke> join_dashes(const std::vector<Polyline>& dashes, const std::vector<int>& line_of,
+                                const std::vector<bool>& kept) {
+  std::vector<Stroke> strokes;
+  std::vector<Vec2> cur;
+  int cur_line = -1;
+  auto flush = [&] {
+    if (cur.size() >= 2) strokes.push_back({simplify(cur, 0.2), false});
+    cur.clear();
+  };
+  for (std::size_t i = 0; i < dashes.size(); ++i) {
+    if (!kept[i]) {
+      flush();
+      continue;
+    }
+    if (line_of[i] != cur_line) flush();
+    cur_line = line_of[i];
+    const auto& pts = dashes[i].points;
+    cur.insert(cur.end(), cur.empty() ? pts.begin() : pts.begin() + 1, pts.end());
+  }
+  flush();
+  return strokes;
+}
+
+std::vector<Stroke> to_strokes(const std::vector<Polyline>& lines) {
+  std::vector<Stroke> s;
+  s.reserve(lines.size());
+  for (const Polyline& l : lines) s.push_back({l.points, l.closed});
+  return s;
+}
+
+SketchyOptions sketchy_options(const InkStyle& style, double mm_per_px) {
+  SketchyOptions o;
+  o.strokes = style.sketchy_strokes;
+  o.jitter_px = style.sketchy_jitter_mm / mm_per_px;
+  o.wobble_period_px = style.sketchy_wobble_mm / mm_per_px;
+  o.overshoot_px = style.sketchy_overshoot_mm / mm_per_px;
+  o.max_stroke_px = style.sketchy_max_stroke_mm / mm_per_px;
+  return o;
+}
+
+HatchOptions hatch_options(const InkStyle& style, double pen_px, double resolution, double omega_warp) {
+  HatchOptions h;
+  h.direction = style.hatch_direction == InkStyle::Direction::vertical ? HatchOptions::Direction::vertical
+                                                                       : HatchOptions::Direction::horizontal;
+  h.pen_width_px = pen_px;
+  h.resolution_px = resolution;
+  h.spacing_fraction = style.hatch_spacing_fraction;
+  h.warp_px = omega_warp;
+  h.seed = sub_seed(style.seed, SeedStream::hatch);
+  return h;
+}
+
+/// tone − untextured specular on the object, 1 off it. The tone map is clipped at white, so
+/// where a highlight saturates it the difference says nothing about the diffuse tone under the
+/// highlight (it would come out black); there the diffuse tone is filled in from around the
+/// saturated region by normalised convolution at growing scales (the diffuse tone is smooth:
+/// geometric normals).
+Image diffuse_tone(const Abstraction& a) {
+  const int W = a.mask.width(), H = a.mask.height();
+  Image t = Image::gray(W, H, 1.0f), known = Image::gray(W, H), value = Image::gray(W, H);
+  std::vector<std::size_t> unknown;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (a.mask.at(x, y) < 0.5f) continue;
+      const float tone = a.tone.at(x, y);
+      if (tone >= 0.999f && a.specular_untextured.at(x, y) > 0) {
+        unknown.push_back(static_cast<std::size_t>(y) * W + x);
+        continue;
+      }
+      const float d = std::clamp(tone - a.specular_untextured.at(x, y), 0.0f, 1.0f);
+      t.at(x, y) = d;
+      known.at(x, y) = 1;
+      value.at(x, y) = d;
+    }
+  if (unknown.empty()) return t;
+  std::vector<bool> filled(unknown.size(), false);
+  for (double sigma = 2; sigma <= 2.0 * std::max(W, H); sigma *= 2) {
+    const Image num = gaussian_blur(value, sigma), den = gaussian_blur(known, sigma);
+    bool all = true;
+    for (std::size_t k = 0; k < unknown.size(); ++k) {
+      if (filled[k]) continue;
+      const float w = den.data()[unknown[k]];
+      if (w > 0.05f) {
+        t.data()[unknown[k]] = std::clamp(num.data()[unknown[k]] / w, 0.0f, 1.0f);
+        filled[k] = true;
+      } else {
+        all = false;
+      }
+    }
+    if (all) break;
+  }
+  return t;
+}
+
+}  // namespace
+
+double texture_clearance_px(double tone, const InkStyle& style, double pen_width_px, double resolution_px) {
+  double spacing = 0;
+  tone = std::clamp(tone, 0.0, 1.0);
+  if (style.marks == InkStyle::Marks::stipple) {
+    // Mean dot spacing at this coverage: one dot per (dot area / nominal ink) of paper.
+    const double ink = stipple_ink_for_coverage(1 - tone);
+    const double dot_area = kPi * 0.25 * pen_width_px * pen_width_px;
+    spacing = ink > 0 ? std::sqrt(dot_area / ink) : std::numeric_limits<double>::infinity();
+  } else {
+    HatchOptions h;
+    h.pen_width_px = pen_width_px;
+    h.resolution_px = resolution_px;
+    h.spacing_fraction = style.hatch_spacing_fraction;
+    spacing = hatch_spacing_px(tone, h);
+  }
+  // A light tone's marks are far apart: its clearance is capped at a few pens, or the texture
+  // would stand in a white moat.
+  spacing = std::min(spacing, 8 * pen_width_px);
+  return pen_width_px + style.texture_gap * spacing;
+}
+
+double measure_texture_scale(const Abstraction& a) {
+  const Image& m = a.mask;
+  const int W = m.width(), H = m.height();
+  const double tw = a.intensity.width() * a.inputs.uv_scale_u, th = a.intensity.height() * a.inputs.uv_scale_v;
+  if (a.intensity.empty() || a.feature_lines.empty() || a.uv.empty() || !(tw > 0) || !(th > 0)) return 0;
+  std::vector<double> facing, all;
+  // Wrapped difference of a periodic coordinate (u wraps at 1 on the sphere's seam).
+  auto wrapped = [](double d, double period) { return d - period * std::round(d / period); };
+  for (int y = 0; y + 1 < H; ++y)
+    for (int x = 0; x + 1 < W; ++x) {
+      if (m.at(x, y) < 0.5f || m.at(x + 1, y) < 0.5f || m.at(x, y + 1) < 0.5f) continue;
+      const double dux = wrapped(a.uv.at(x + 1, y, 0) - a.uv.at(x, y, 0), 1) * tw;
+      const double dvx = wrapped(a.uv.at(x + 1, y, 1) - a.uv.at(x, y, 1), 1) * th;
+      const double duy = wrapped(a.uv.at(x, y + 1, 0) - a.uv.at(x, y, 0), 1) * tw;
+      const double dvy = wrapped(a.uv.at(x, y + 1, 1) - a.uv.at(x, y, 1), 1) * th;
+      const double area = std::abs(dux * dvy - dvx * duy);  // texture px² per drawing px²
+      if (!(area > 0) || !std::isfinite(area)) continue;
+      const double s = 1 / std::sqrt(area);
+      all.push_back(s);
+      if (a.normal.at(x, y, 2) > 0.7f) facing.push_back(s);
+    }
+  std::vector<double>& v = facing.size() >= 16 ? facing : all;
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages) {
+  const int W = a.mask.width(), H = a.mask.height();
+  Drawing d;
+  d.width = W;
+  d.height = H;
+  for (const std::string& id : drawing_layer_ids()) d.layers.push_back({id, {}, {}});
+  DrawingLayer& contour_layer = d.layers[0];
+  DrawingLayer& texture_layer = d.layers[1];
+  DrawingLayer& tone_layer = d.layers[2];
+  DrawingLayer& highlight_layer = d.layers[3];
+
+  InkStats stats;
+  const double R = std::max(W, H);
+  const double pen = pen_width_px(d, style.page);
+  const double mm_px = mm_per_pixel(d, style.page);
+  stats.resolution_px = R;
+  stats.pen_width_px = pen;
+  stats.omega_length_px = style.prototype.length_fraction * R;
+  stats.omega_warp_px = style.warp_fraction * R;
+
+  // The tone the marks reproduce: tone − untextured specular (§5.3; the highlight comes later).
+  Image tone_draw = diffuse_tone(a);
+  Image coverage = Image::gray(W, H);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
+
+  // §5.1 and §5.2: prototype lines and the texture marks.
+  std::vector<Polyline> prototypes, texture_lines;
+  const double scale = style.texture ? (style.texture_scale > 0 ? style.texture_scale : measure_texture_scale(a)) : 0;
+  double tile_w = 0, tile_h = 0;
+  if (scale > 0 && !a.feature_lines.empty()) {
+    const double roughness = a.roughness.roughness_px.value_or(0);
+    prototypes = prototype_lines(a.feature_lines, a.orientations.dominant_orientations_rad, roughness, R, scale,
+                                 style.prototype);
+    tile_w = a.intensity.width() * scale;
+    tile_h = a.intensity.height() * scale;
+    texture_lines = lay_out_texture(a, prototypes, tile_w, tile_h, scale, stats.omega_warp_px, 2 * pen);
+  }
+  stats.texture_scale = scale;
+  stats.prototype_lines = static_cast<int>(prototypes.size());
+  const bool texture_as_dots = style.texture_marks == InkStyle::TextureMarks::dots;
+  if (texture_as_dots) texture_layer.dots = dots_along(texture_lines, 1.25 * pen);
+  else texture_layer.strokes = to_strokes(texture_lines);
+  stats.texture_marks = static_cast<int>(texture_as_dots ? texture_layer.dots.size() : texture_layer.strokes.size());
+
+  // §5.3: tone marks over the whole object. Hatching's lines are cut into short dashes, the
+  // marks that are labelled and swapped.
+  std::vector<Vec2> marks;
+  std::vector<Polyline> dashes;
+  std::vector<int> dash_line;
+  if (style.marks == InkStyle::Marks::stipple) {
+    StippleOptions so;
+    so.dot_diameter_px = pen;
+    so.seed = sub_seed(style.seed, SeedStream::stipple);
+    marks = place_stipples(coverage, so);
+  } else {
+    const std::vector<Polyline> lines =
+        hatch_tone_lines(tone_draw, a.normal, a.mask, prototypes, hatch_options(style, pen, R, stats.omega_warp_px));
+    cut_into_dashes(lines, 2 * pen, dashes, marks, dash_line);
+  }
+  stats.initial_tone_marks = static_cast<int>(marks.size());
+
+  // Gloss: highlight labels from the untextured highlight, the swap, removal.
+  GlossSwap gloss;
+  if (style.gloss == InkStyle::GlossMethod::swap) {
+    gloss = gloss_preserving_swap(marks, a.specular_textured, a.specular_untextured, style.highlight_threshold);
+  } else {
+    // threshold: the usual removal where the textured highlight is bright (the paper's
+    // Fig. 10d); none: every mark stays.
+    gloss.initial.assign(marks.size(), MarkLabel::tone);
+    gloss.keep.assign(marks.size(), true);
+    if (style.gloss == InkStyle::GlossMethod::threshold)
+      for (std::size_t i = 0; i < marks.size(); ++i)
+        if (sample_nearest(a.specular_textured, marks[i]) > style.highlight_threshold) {
+          gloss.initial[i] = MarkLabel::highlight;
+          gloss.keep[i] = false;
+          ++gloss.highlight_count;
+        }
+    gloss.swapped = gloss.initial;
+  }
+  stats.highlight_marks = gloss.highlight_count;
+  stats.swaps = gloss.swaps;
+
+  // §5.4: tone marks keep a tone-dependent distance from the texture marks.
+  std::vector<bool> clipped(marks.size(), false);
+  if (!texture_lines.empty()) {
+    const cv::Mat dist = texture_distance(texture_lines, W, H);
+    auto too_close = [&](const Vec2& p) {
+      return distance_at(dist, p) < texture_clearance_px(sample_nearest(tone_draw, p), style, pen, R) + kGridMargin;
+    };
+    parallel_for(marks.size(), 512, [&](std::size_t b, std::size_t e, int) {
+      for (std::size_t i = b; i < e; ++i) {
+        if (!gloss.keep[i]) continue;
+        if (dashes.empty()) clipped[i] = too_close(marks[i]);
+        else clipped[i] = std::any_of(dashes[i].points.begin(), dashes[i].points.end(), too_close);
+      }
+    });
+  }
+  std::vector<bool> kept(marks.size());
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    kept[i] = gloss.keep[i] && !clipped[i];
+    stats.clipped_by_texture += clipped[i] ? 1 : 0;
+  }
+  if (dashes.empty()) {
+    for (std::size_t i = 0; i < marks.size(); ++i)
+      if (kept[i]) tone_layer.dots.push_back(marks[i]);
+    stats.tone_marks = static_cast<int>(tone_layer.dots.size());
+  } else {
+    tone_layer.strokes = join_dashes(dashes, dash_line, kept);
+    stats.tone_marks = static_cast<int>(tone_layer.strokes.size());
+  }
+
+  // Demarcation of the highlight (above p_sharp) and the contour, loose and sketchy.
+  const SketchyOptions sketchy = sketchy_options(style, mm_px);
+  const bool demarcate = style.demarcation == InkStyle::Demarcation::always ||
+                         (style.demarcation == InkStyle::Demarcation::automatic && a.sharpness.sharpness > style.p_sharp);
+  if (demarcate) {
+    // The textured highlight, slightly blurred so that its edge is one curve, not speckle.
+    const Image spec = gaussian_blur(a.specular_textured, std::max(1.0, pen));
+    const std::vector<Polyline> curves = iso_lines(spec, style.highlight_threshold, 4 * pen);
+    for (const Polyline& l : sketchy_strokes(curves, sketchy, sub_seed(style.seed, SeedStream::demarcation))) {
+      std::vector<Polyline> pieces;
+      split_runs(l.points, pen, [&](const Vec2& p) { return on_object(a.mask, p); }, pieces);
+      for (const Polyline& piece : pieces) highlight_layer.strokes.push_back({piece.points, false});
+    }
+  }
+  stats.demarcation = demarcate;
+  stats.demarcation_strokes = static_cast<int>(highlight_layer.strokes.size());
+  if (style.contour) {
+    const std::vector<Polyline> outline = object_contour(a.mask, 4 * pen);
+    contour_layer.strokes = to_strokes(sketchy_strokes(outline, sketchy, sub_seed(style.seed, SeedStream::contour)));
+  }
+  stats.contour_strokes = static_cast<int>(contour_layer.strokes.size());
+
+  if (stages) {
+    stages->coverage_target = std::move(coverage);
+    stages->prototypes = prototypes;
+    stages->tile_width_px = tile_w;
+    stages->tile_height_px = tile_h;
+    stages->texture_lines = texture_lines;
+    stages->marks = marks;
+    stages->mark_dashes = dashes;
+    stages->gloss = gloss;
+    stages->clipped = clipped;
+    stages->drawing = d;
+  }
+  if (stats_out) *stats_out = stats;
+  return d;
+}
+
+}  // namespace inkmat

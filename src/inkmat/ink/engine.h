@@ -1,0 +1,75 @@
+#pragma once
+// Stage 4 of the pipeline — the pen-and-ink engine of paper §5 (its Fig. 9), driven by the
+// abstraction alone.
+//
+//   input:  Abstraction (abstraction/abstraction.h: tone and specular maps, gloss and texture
+//           parameters, the view's mask, normals and uv), InkStyle (ink/style.h)
+//   output: Drawing (ink/drawing.h) with the layers contour, texture, tone, highlight; and,
+//           when asked, every intermediate stage (InkStages) for pictures and tests
+//
+// The order is the paper's:
+//   §5.1 prototype lines from the feature lines          (ink/prototype_lines.h)
+//   §5.2 texture marks: prototypes tiled at the material's on-screen scale, warped, clipped
+//   §5.3 tone marks for tone − untextured specular: stipples (ink/stipple.h) or aligned lines
+//        (ink/hatch.h); highlight labels, the gloss-preserving swap, removal (ink/gloss_swap.h);
+//        demarcation of the highlight above p_sharp and the contour, loose and sketchy
+//        (ink/sketchy.h)
+//   §5.4 tone marks clipped to a tone-dependent distance from the texture marks
+#include <vector>
+
+#include <inkmat/abstraction/abstraction.h>
+#include <inkmat/ink/drawing.h>
+#include <inkmat/ink/gloss_swap.h>
+#include <inkmat/ink/style.h>
+
+namespace inkmat {
+
+/// Numbers of one drawing, for the CLI's report and the tests.
+struct InkStats {
+  double resolution_px = 0;       // R
+  double pen_width_px = 0;
+  double texture_scale = 0;       // drawing px per texture px used (0: no texture)
+  double omega_length_px = 0;     // §5.1
+  double omega_warp_px = 0;       // §5.2
+  int prototype_lines = 0;
+  int texture_marks = 0;          // strokes (or dots)
+  int initial_tone_marks = 0;     // before the swap and removal (dots, or dashes of lines)
+  int highlight_marks = 0;        // removed by the gloss step
+  int swaps = 0;
+  int clipped_by_texture = 0;     // tone marks (dots, or dashes) removed by §5.4
+  int tone_marks = 0;             // dots, or strokes, in the drawing
+  bool demarcation = false;
+  int demarcation_strokes = 0;
+  int contour_strokes = 0;
+};
+
+/// What each stage produced (pixels of the drawing), for `--debug-dir` and the tests.
+struct InkStages {
+  Image coverage_target;                 // 1 − (tone − untextured specular) on the object, 0 off it
+  std::vector<Polyline> prototypes;      // §5.1, relative to one texture tile's origin
+  double tile_width_px = 0, tile_height_px = 0;
+  std::vector<Polyline> texture_lines;   // §5.2, laid out, warped and clipped
+  /// §5.3: the tone marks as placed — dots, or the dashes the tone lines are cut into — with
+  /// their labels before and after the swap. `marks` are the label positions (dash midpoints).
+  std::vector<Vec2> marks;
+  std::vector<Polyline> mark_dashes;     // hatching only: the dash of each mark
+  GlossSwap gloss;
+  std::vector<bool> clipped;             // §5.4: per mark, removed near texture marks
+  Drawing drawing;
+};
+
+/// The tone-dependent clearance of §5.4: the least distance (drawing px) between a tone mark's
+/// position (dot centre, line point) and the centre line of a texture mark, where the target
+/// tone is `tone`: half the texture pen + half the mark + texture_gap × the spacing the tone
+/// marks have at that tone.
+double texture_clearance_px(double tone, const InkStyle& style, double pen_width_px, double resolution_px);
+
+/// The material's on-screen scale: drawing px per material-texture px, measured from the view's
+/// uv where the surface faces the camera (median over pixels with nz > 0.7, else all of the
+/// object). 0 when the abstraction has no texture to lay out.
+double measure_texture_scale(const Abstraction& a);
+
+/// Draws the abstraction. Deterministic for a style (seed included). Uses both cores.
+Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats = nullptr, InkStages* stages = nullptr);
+
+}  // namespace inkmat

@@ -1,0 +1,54 @@
+#pragma once
+// The engine's reference evaluations (issue 4's quality goals; `inkmat eval`, the benchmarks
+// and the tests share them):
+//
+//   input:  a size, a stipple count or pen width, a seed
+//   output: tone fidelity (MAE, SSIM, ink ratio) of stipples and of hatching on the shaded
+//           sphere of ink/quality.h, blurred at twice the marks' mean spacing; blue-noise
+//           quality of stipples on a flat tone (nearest-neighbour CV, power spectrum)
+#include <cstdint>
+#include <vector>
+
+#include <inkmat/core/image.h>
+#include <inkmat/ink/quality.h>
+
+namespace inkmat {
+
+/// Camera-space unit normals of the sphere of shaded_sphere_target (x right, y up, z to the
+/// camera; (0, 0, 1) off the sphere).
+Image sphere_normals(int size, double radius_px);
+
+struct StippleSphereEvaluation {
+  int dots = 0;
+  double diameter_px = 0, mean_spacing_px = 0, blur_sigma_px = 0, seconds = 0;
+  ToneFidelity image;  // over the whole image
+  ToneFidelity disc;   // over the sphere only
+  NeighbourStats neighbours;
+};
+/// `count` stipples on shaded_sphere_target(size, 0.46875 size), their diameter the one that
+/// carries the target's ink; blur sigma = 2 x the mean nearest-neighbour distance.
+StippleSphereEvaluation evaluate_stipples_on_sphere(int size, int count, std::uint64_t seed);
+
+struct FlatStippleEvaluation {
+  int dots = 0;
+  double coverage = 0, diameter_px = 0;
+  NeighbourStats neighbours;
+  double low_frequency_power = 0;  // mean radial power below half the blue-noise ring (white noise: 1)
+  double ring_peak_power = 0;      // the ring's peak
+  double ring_frequency = 0;       // cycles per image: size / mean spacing
+  double ink_ratio = 0;
+  std::vector<double> spectrum;    // radial_power_spectrum
+};
+FlatStippleEvaluation evaluate_flat_stipples(int size, double coverage, double diameter_px, std::uint64_t seed);
+
+struct HatchSphereEvaluation {
+  int lines = 0;
+  double pen_px = 0, mean_spacing_px = 0, blur_sigma_px = 0, seconds = 0;
+  ToneFidelity image, disc;
+};
+/// Vertical hatching (straight prototypes, warped by the sphere's normals with omega_warp =
+/// 0.25 size) of the shaded sphere; blur sigma = 2 x the mean line spacing (sphere area /
+/// total line length).
+HatchSphereEvaluation evaluate_hatching_on_sphere(int size, double pen_px, std::uint64_t seed);
+
+}  // namespace inkmat

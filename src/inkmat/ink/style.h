@@ -1,0 +1,77 @@
+#pragma once
+// The ink engine's settings: the scene's `style` section (docs/SCENE.md), read and validated.
+//
+//   input:  the `style` JSON object of a scene (or of a settings file written beside a drawing)
+//   output: InkStyle — every number the engine uses, with the paper's values as defaults
+//
+// Lengths on paper are in millimetres (pen, page, sketchy strokes); the paper's own thresholds
+// are fractions of the drawing's resolution R = its larger side in pixels (§5). The effective
+// style is written beside every drawing (style_to_json), and reading that back gives the same
+// InkStyle, so a drawing can be made again exactly.
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <inkmat/ink/prototype_lines.h>
+#include <inkmat/ink/sketchy.h>
+#include <inkmat/output/drawing_writer.h>
+
+namespace inkmat {
+
+struct InkStyle {
+  enum class Marks { stipple, hatch };
+  enum class Direction { vertical, horizontal };
+  enum class GlossMethod { swap, threshold, none };
+  enum class Demarcation { automatic, always, never };
+  enum class TextureMarks { automatic, lines, dots };
+
+  Marks marks = Marks::stipple;  // tone marks (§5.3)
+  PageSettings page{150, 0.5};   // a 150 mm drawing with a 0.5 mm fineliner
+
+  // Tone lines (§5.3): all vertical or all horizontal, omega_dist = spacing_fraction x R x tau.
+  Direction hatch_direction = Direction::vertical;
+  double hatch_spacing_fraction = 0.04;
+
+  // Texture (§5.1, §5.2).
+  bool texture = true;
+  TextureMarks texture_marks = TextureMarks::automatic;  // auto = lines (strokes stay dominant, §5.4)
+  double texture_scale = 0;        // drawing px per texture px; 0 = measured from the view's uv
+  double warp_fraction = 0.25;     // omega_warp / R (ARCHITECTURE.md: the paper's "2.5" unit)
+  PrototypeOptions prototype;
+
+  // Gloss (§5.3).
+  GlossMethod gloss = GlossMethod::swap;
+  double highlight_threshold = 0.3;  // untextured specular luminance (exposed) of a highlight mark
+  double p_sharp = 40;               // demarcation lines above this specular sharpness
+  Demarcation demarcation = Demarcation::automatic;
+
+  // Combination (§5.4): tone marks keep pen + texture_gap x (local tone-mark spacing) from
+  // texture marks.
+  double texture_gap = 0.25;
+
+  // Contour and demarcation strokes, loose and sketchy (millimetres on paper).
+  bool contour = true;
+  int sketchy_strokes = 3;
+  double sketchy_jitter_mm = 0.3;
+  double sketchy_wobble_mm = 6;
+  double sketchy_overshoot_mm = 1.5;
+  double sketchy_max_stroke_mm = 40;
+
+  std::uint64_t seed = 1;
+
+  bool operator==(const InkStyle&) const = default;
+};
+
+/// Reads a `style` object; `file` and `path` (e.g. "style") name it in errors. Unknown keys,
+/// wrong types and values out of range throw InputError naming the JSON path. `seed` is the
+/// scene's seed (the style may override it with its own "seed").
+InkStyle parse_style(const nlohmann::json& style, const std::string& file, const std::string& path,
+                     std::uint64_t seed);
+/// Every field, in the form parse_style reads: parse_style(style_to_json(s)) == s.
+nlohmann::json style_to_json(const InkStyle& style);
+
+const char* to_string(InkStyle::Marks m);
+const char* to_string(InkStyle::Direction d);
+
+}  // namespace inkmat
