@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <inkmat/core/image_io.h>
 #include <inkmat/ink/hatch.h>
 #include <inkmat/ink/quality.h>
 
@@ -185,3 +186,78 @@ TEST(HatchTone, DiagnosticSphere) {
 
 }  // namespace
 }  // namespace inkmat
+namespace inkmat {
+TEST(RasterizeStrokes, Probe) {
+  Polyline l;
+  for (int i = 0; i <= 80; ++i) l.points.push_back({50.3, 10.0 + i});
+  const Image d = rasterize_strokes({l}, 2, 100, 100);
+  double a = 0;
+  for (float v : d.data()) a += static_cast<double>(v);
+  std::printf("area %.3f expected %.3f\n", a, 2 * 80 + kPi);
+  Polyline l2;
+  l2.points = {{50.3, 10.0}, {50.3, 90.0}};
+  const Image d2 = rasterize_strokes({l2}, 2, 100, 100);
+  a = 0;
+  for (float v : d2.data()) a += static_cast<double>(v);
+  std::printf("area2 %.3f\n", a);
+}
+}
+namespace inkmat {
+TEST(RasterizeStrokes, Probe2) {
+  FlatCase c;
+  c.tone = 0.5;
+  HatchOptions opt;
+  const auto lines = hatch_flat(c, opt);
+  for (std::size_t i = 0; i < lines.size(); i += 10) {
+    const auto& p = lines[i].points;
+    std::printf("line %zu n %zu first (%.3f %.3f) last (%.3f %.3f)\n", i, p.size(), p.front().x, p.front().y, p.back().x, p.back().y);
+  }
+  const Image d = rasterize_strokes(lines, 2, c.size, c.size);
+  double a = 0;
+  for (float v : d.data()) a += static_cast<double>(v);
+  std::printf("total area %.1f expected %.1f\n", a, total_length(lines) * 2);
+  for (int x = 30; x < 45; ++x) std::printf("%.3f ", static_cast<double>(d.at(x, 200)));
+  std::printf("\n");
+}
+}
+
+namespace inkmat {
+TEST(RasterizeStrokes, ProbePng) {
+  const char* out = std::getenv("HATCH_PNG");
+  if (!out) GTEST_SKIP();
+  FlatCase c;
+  c.tone = std::atof(std::getenv("HATCH_TONE") ? std::getenv("HATCH_TONE") : "0.5");
+  c.wiggly = true;
+  HatchOptions opt;
+  const auto lines = hatch_flat(c, opt);
+  Image d = rasterize_strokes(lines, 2, c.size, c.size);
+  for (float& v : d.data()) v = 1 - v;
+  write_png(d, out);
+}
+}
+
+namespace inkmat {
+TEST(RasterizeStrokes, ProbeSpherePng) {
+  const char* out = std::getenv("HATCH_SPNG");
+  if (!out) GTEST_SKIP();
+  const int size = 1024;
+  const Sphere s = sphere(size, 0.45 * size);
+  HatchOptions opt;
+  opt.pen_width_px = std::atof(std::getenv("HATCH_PEN") ? std::getenv("HATCH_PEN") : "3.4");
+  opt.resolution_px = size;
+  opt.warp_px = std::getenv("HATCH_WARP") ? std::atof(std::getenv("HATCH_WARP")) : 0.0;
+  const bool wiggly = std::getenv("HATCH_WIGGLY") != nullptr;
+  const auto lines = hatch_tone_lines(s.tone, s.normals, s.mask, wiggly ? wiggly_prototypes() : std::vector<Polyline>{}, opt);
+  Image d = rasterize_strokes(lines, opt.pen_width_px, size, size);
+  const double spacing = mask_area(s.mask) / total_length(lines);
+  const ToneFidelity tf = tone_fidelity(d, s.coverage, 2 * spacing, s.mask);
+  std::printf("lines %zu spacing %.2f mae %.4f ssim %.4f ink %.4f\n", lines.size(), spacing, tf.mae, tf.ssim, tf.ink_ratio);
+  Image crop = Image::gray(512, 512);
+  const int ox = std::getenv("HATCH_OX") ? std::atoi(std::getenv("HATCH_OX")) : 100, oy = std::getenv("HATCH_OY") ? std::atoi(std::getenv("HATCH_OY")) : 100;
+  for (int y = 0; y < 512; ++y)
+    for (int x = 0; x < 512; ++x) crop.at(x, y) = 1 - d.at(std::min(size - 1, x + ox), std::min(size - 1, y + oy));
+  write_png(crop, out);
+  for (float& v : d.data()) v = 1 - v;
+  write_png(d, std::string(out) + ".full.png");
+}
+}

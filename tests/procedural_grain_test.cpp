@@ -31,6 +31,8 @@ double angle_diff_mod_pi(double a, double b) {
 }
 
 int test_size() { return testing::sanitized() ? 256 : 512; }
+/// 24 ridges on 512 pixels (the scene defaults); a smaller map keeps the ridge spacing.
+int test_ridges() { return 24 * test_size() / 512; }
 
 /// Mean and maximum absolute difference between horizontally (or vertically) adjacent pixels:
 /// over the interior pairs, and over the wrap-around pairs (last column/row to the first).
@@ -105,7 +107,7 @@ TEST(ProceduralGrain, OneDominantOrientationAtTheRequestedAngle) {
   for (const double angle : {90.0, 0.0, 30.0, 150.0}) {
     for (const std::uint64_t seed : {1u, 2u, 3u}) {
       SCOPED_TRACE("angle " + std::to_string(angle) + ", seed " + std::to_string(seed));
-      const Orientations o = measure_orientations(grain_intensity(grain_height(s, 24, angle, 0.8, 4, seed)));
+      const Orientations o = measure_orientations(grain_intensity(grain_height(s, test_ridges(), angle, 0.8, 3, seed)));
       ASSERT_EQ(o.dominant_orientations_rad.size(), 1u);
       EXPECT_LT(angle_diff_mod_pi(o.dominant_orientations_rad[0], angle * kDeg), 3 * kDeg)
           << "got " << o.dominant_orientations_rad[0] / kDeg << " deg";
@@ -126,10 +128,11 @@ TEST(ProceduralGrain, NegativeAndLargeAnglesAreTakenModulo180) {
 
 TEST(ProceduralGrain, GivesLongFeatureLinesAlongTheRidges) {
   const int s = test_size();
-  for (const double angle : {90.0, 30.0}) {
+  for (const double angle : {90.0, 0.0, 30.0}) {
     SCOPED_TRACE("angle " + std::to_string(angle));
-    const std::vector<Polyline> lines = extract_feature_lines(grain_intensity(grain_height(s, 24, angle, 0.8, 4, 1)));
-    ASSERT_GE(lines.size(), 10u);
+    const std::vector<Polyline> lines = extract_feature_lines(grain_intensity(grain_height(s, test_ridges(), angle, 0.8, 3, 1)));
+    // Each ridge has two flanks that run across the map.
+    ASSERT_GE(lines.size(), static_cast<std::size_t>(test_ridges()));
     std::vector<double> lengths;
     double total = 0, along = 0;
     for (const Polyline& l : lines) {
@@ -146,7 +149,7 @@ TEST(ProceduralGrain, GivesLongFeatureLinesAlongTheRidges) {
     const double median = lengths[lengths.size() / 2];
     std::printf("grain %5.1f deg: %zu feature lines, median length %.1f px (%.3f x size), %.0f%% of length within 30 deg\n",
                 angle, lines.size(), median, median / s, 100 * along / total);
-    EXPECT_GT(median, 0.15 * s);
+    EXPECT_GT(median, 0.25 * s);
     EXPECT_GT(lengths.back(), 0.5 * s);
     EXPECT_GT(along, 0.75 * total);
   }
@@ -185,7 +188,7 @@ TEST(ProceduralGrainScene, DefaultsFitSmallMaps) {
   ASSERT_TRUE(s.material.normal_map.has_value());
   EXPECT_EQ(s.material.normal_map->width(), 16);
   const Scene d = load_scene_json(grain_scene(R"({"procedural": "grain", "size": 64})"), "grain.json", "");
-  const Image want = normals_from_height(grain_height(64, 16, 90, 0.8, 4, 1), 8);
+  const Image want = normals_from_height(grain_height(64, 16, 90, 0.8, 3, 1), 8);
   ASSERT_TRUE(d.material.normal_map.has_value());
   EXPECT_NEAR(d.material.normal_map->at(10, 20, 0), want.at(10, 20, 0), 1e-6);
   EXPECT_NEAR(d.material.normal_map->at(33, 5, 1), want.at(33, 5, 1), 1e-6);
@@ -216,15 +219,18 @@ void expect_scene_error(const std::string& normal_map, const std::string& where,
 }
 
 TEST(ProceduralGrainScene, RejectsBadKeysAtTheirPath) {
-  expect_scene_error(R"({"procedural": "grain", "ridgez": 10})", "material.normal_map.ridgez",
+  // An unknown key is reported at the object that holds it, naming the key.
+  expect_scene_error(R"({"procedural": "grain", "ridgez": 10})", "material.normal_map",
                      {"unknown key 'ridgez'", "did you mean 'ridges'?"});
   // A key of another kind is unknown to "grain".
-  expect_scene_error(R"({"procedural": "grain", "frequency": 8})", "material.normal_map.frequency", {"unknown key 'frequency'"});
+  expect_scene_error(R"({"procedural": "grain", "frequency": 8})", "material.normal_map",
+                     {"unknown key 'frequency'", "angle_deg", "waviness"});
   expect_scene_error(R"({"procedural": "grain", "size": 64, "ridges": 17})", "material.normal_map.ridges",
                      {"expected an integer in [1, 16]", "got 17"});
   expect_scene_error(R"({"procedural": "grain", "ridges": 0})", "material.normal_map.ridges", {"expected an integer in [1, 128]"});
   expect_scene_error(R"({"procedural": "grain", "waviness": -1})", "material.normal_map.waviness", {"[0, 10]", "got -1"});
-  expect_scene_error(R"({"procedural": "grain", "angle_deg": "vertical"})", "material.normal_map.angle_deg", {"expected a number"});
+  expect_scene_error(R"({"procedural": "grain", "angle_deg": "vertical"})", "material.normal_map.angle_deg",
+                     {"expected a finite number", "got \"vertical\""});
   expect_scene_error(R"({"procedural": "grain", "octaves": 13})", "material.normal_map.octaves", {"expected an integer in [1, 12]"});
   expect_scene_error(R"({"procedural": "grian"})", "material.normal_map.procedural", {"\"grain\"", "did you mean \"grain\"?"});
 }

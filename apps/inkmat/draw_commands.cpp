@@ -124,12 +124,14 @@ void print_stats(const inkmat::InkStats& s, const inkmat::InkStyle& style) {
   std::printf("texture_marks       %d\n", s.texture_marks);
   std::printf("tone_marks          %d placed, %d highlight removed (%d swaps), %d clipped near texture, %d drawn\n",
               s.initial_tone_marks, s.highlight_marks, s.swaps, s.clipped_by_texture, s.tone_marks);
-  std::printf("demarcation         %s (%d strokes)\n", s.demarcation ? "yes" : "no", s.demarcation_strokes);
+  std::printf("demarcation         %s (%d strokes; specular sharpness %.2f, p_sharp %.2f)\n", s.demarcation ? "yes" : "no",
+              s.demarcation_strokes, s.specular_sharpness, style.p_sharp);
   std::printf("contour_strokes     %d\n", s.contour_strokes);
 }
 
 nlohmann::json stats_json(const inkmat::InkStats& s) {
   return {{"resolution_px", s.resolution_px},     {"pen_width_px", s.pen_width_px},
+          {"specular_sharpness", s.specular_sharpness}, {"specular_contrast", s.specular_contrast},
           {"texture_scale", s.texture_scale},     {"omega_length_px", s.omega_length_px},
           {"omega_warp_px", s.omega_warp_px},     {"prototype_lines", s.prototype_lines},
           {"texture_marks", s.texture_marks},     {"initial_tone_marks", s.initial_tone_marks},
@@ -151,7 +153,8 @@ void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkSty
   inkmat::InkStats stats;
   inkmat::InkStages stages;
   const inkmat::Drawing d = inkmat::draw_ink(abstraction, style, &stats, a.debug_dir.empty() ? nullptr : &stages);
-  lap("ink: draw (§5)");
+  for (const auto& [stage, seconds] : stats.timings) timings.emplace_back("ink: " + stage, seconds);
+  t = Clock::now();
   std::vector<std::string> written;
   inkmat::write_svg(d, style.page, a.svg);
   written.push_back(a.svg);
@@ -199,11 +202,11 @@ void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings) {
   if (!a.timings) return;
   double total = 0;
   for (const auto& [stage, seconds] : timings) {
-    std::fprintf(stderr, "%-36s %8.1f ms\n", stage.c_str(), seconds * 1e3);
+    std::fprintf(stderr, "%-52s %8.1f ms\n", stage.c_str(), seconds * 1e3);
     total += seconds;
   }
-  std::fprintf(stderr, "%-36s %8.1f ms\n", "total", total * 1e3);
-  std::fprintf(stderr, "%-36s %8.1f MB\n", "peak memory (resident)", peak_memory_mb());
+  std::fprintf(stderr, "%-52s %8.1f ms\n", "total", total * 1e3);
+  std::fprintf(stderr, "%-52s %8.1f MB\n", "peak memory (resident)", peak_memory_mb());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,7 @@
 #include <inkmat/core/image_io.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/output/abstraction_figures.h>
+#include <inkmat/output/plot.h>
 #include <inkmat/scene/scene.h>
 
 namespace inkmat_cli {
@@ -100,6 +102,16 @@ int main(int argc, char** argv) {
   eval->add_option("--seed", eval_args.seed, "seed");
   eval->add_option("--json", eval_args.json, "also write the figures to this JSON file");
 
+  std::string sheet_out, sheet_title;
+  int sheet_columns = 3, sheet_cell = 512;
+  std::vector<std::string> sheet_items;
+  CLI::App* sheet = app.add_subcommand("sheet", "lay PNG pictures out as a captioned figure sheet (docs/figures)");
+  sheet->add_option("-o,--output", sheet_out, "the sheet (PNG)")->required();
+  sheet->add_option("--title", sheet_title, "title over the sheet");
+  sheet->add_option("--columns", sheet_columns, "pictures per row")->check(CLI::Range(1, 16));
+  sheet->add_option("--cell", sheet_cell, "width of each picture in pixels")->check(CLI::Range(16, 4096));
+  sheet->add_option("items", sheet_items, "PICTURE.png CAPTION pairs")->required();
+
   CLI::App* scene_cmd = app.add_subcommand("default-scene", "print the built-in default scene as JSON (a starting point)");
 
   try {
@@ -112,6 +124,15 @@ int main(int argc, char** argv) {
   try {
     if (*scene_cmd) {
       std::cout << inkmat::default_scene_json();
+      return 0;
+    }
+    if (*sheet) {
+      if (sheet_items.size() % 2 != 0)
+        throw inkmat::InputError("", "sheet", "expected PICTURE.png CAPTION pairs, got an odd number of items");
+      std::vector<inkmat::FigurePanel> panels;
+      for (std::size_t i = 0; i < sheet_items.size(); i += 2)
+        panels.push_back({inkmat::read_image(sheet_items[i]), sheet_items[i + 1]});
+      inkmat::write_png(inkmat::compose_figure(panels, sheet_columns, sheet_cell, sheet_title), sheet_out);
       return 0;
     }
     render_scene.quiet = render_args.quiet;

@@ -2,6 +2,7 @@
 #include <inkmat/ink/engine.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -307,15 +308,36 @@ Image diffuse_tone(const Abstraction& a) {
       value.at(x, y) = d;
     }
   if (unknown.empty()) return t;
+  // Coarse scales are blurred on a grid shrunk by sigma / 4 (area averaging keeps the sums'
+  // ratio), then read back bilinearly: every scale costs about the same.
+  const cv::Mat value_m(H, W, CV_32F, value.data().data()), known_m(H, W, CV_32F, known.data().data());
   std::vector<bool> filled(unknown.size(), false);
   for (double sigma = 2; sigma <= 2.0 * std::max(W, H); sigma *= 2) {
-    const Image num = gaussian_blur(value, sigma), den = gaussian_blur(known, sigma);
+    const double shrink = std::max(1.0, sigma / 4);
+    const cv::Size small(std::max(1, static_cast<int>(std::lround(W / shrink))), std::max(1, static_cast<int>(std::lround(H / shrink))));
+    cv::Mat num, den;
+    cv::resize(value_m, num, small, 0, 0, cv::INTER_AREA);
+    cv::resize(known_m, den, small, 0, 0, cv::INTER_AREA);
+    const double s = sigma / shrink;
+    cv::GaussianBlur(num, num, cv::Size(0, 0), s, s, cv::BORDER_REFLECT);
+    cv::GaussianBlur(den, den, cv::Size(0, 0), s, s, cv::BORDER_REFLECT);
     bool all = true;
     for (std::size_t k = 0; k < unknown.size(); ++k) {
       if (filled[k]) continue;
-      const float w = den.data()[unknown[k]];
-      if (w > 0.05f) {
-        t.data()[unknown[k]] = std::clamp(num.data()[unknown[k]] / w, 0.0f, 1.0f);
+      const int x = static_cast<int>(unknown[k] % W), y = static_cast<int>(unknown[k] / W);
+      // Bilinear read of the small grids at this pixel's centre.
+      const double gx = std::clamp((x + 0.5) * small.width / W - 0.5, 0.0, small.width - 1.0);
+      const double gy = std::clamp((y + 0.5) * small.height / H - 0.5, 0.0, small.height - 1.0);
+      const int x0 = static_cast<int>(gx), y0 = static_cast<int>(gy);
+      const int x1 = std::min(x0 + 1, small.width - 1), y1 = std::min(y0 + 1, small.height - 1);
+      const double fx = gx - x0, fy = gy - y0;
+      auto bilinear = [&](const cv::Mat& m) {
+        return (1 - fy) * ((1 - fx) * static_cast<double>(m.at<float>(y0, x0)) + fx * static_cast<double>(m.at<float>(y0, x1))) +
+               fy * ((1 - fx) * static_cast<double>(m.at<float>(y1, x0)) + fx * static_cast<double>(m.at<float>(y1, x1)));
+      };
+      const double w = bilinear(den);
+      if (w > 0.05) {
+        t.data()[unknown[k]] = static_cast<float>(std::clamp(bilinear(num) / w, 0.0, 1.0));
         filled[k] = true;
       } else {
         all = false;
@@ -388,20 +410,34 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   DrawingLayer& highlight_layer = d.layers[3];
 
   InkStats stats;
+  auto lap_start = std::chrono::steady_clock::now();
+  auto lap = [&](const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    stats.timings.emplace_back(name, std::chrono::duration<double>(now - lap_start).count());
+    lap_start = now;
+  };
   const double R = std::max(W, H);
   const double pen = pen_width_px(d, style.page);
   const double mm_px = mm_per_pixel(d, style.page);
   stats.resolution_px = R;
+  stats.specular_sharpness = a.sharpness.sharpness;
+  stats.specular_contrast = a.contrast.contrast;
   stats.pen_width_px = pen;
   stats.omega_length_px = style.prototype.length_fraction * R;
   stats.omega_warp_px = style.warp_fraction * R;
 
   // The tone the marks reproduce: tone − untextured specular (§5.3; the highlight comes later).
   Image tone_draw = diffuse_tone(a);
+  if (style.gloss == InkStyle::GlossMethod::plain)
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (a.mask.at(x, y) >= 0.5f)
+          tone_draw.at(x, y) = std::min(1.0f, tone_draw.at(x, y) + std::max(0.0f, a.specular_textured.at(x, y)));
   Image coverage = Image::gray(W, H);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
       if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
+  lap("target tone");
 
   // §5.1 and §5.2: prototype lines and the texture marks.
   std::vector<Polyline> prototypes, texture_lines;
@@ -415,6 +451,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     tile_h = a.intensity.height() * scale;
     texture_lines = lay_out_texture(a, prototypes, tile_w, tile_h, scale, stats.omega_warp_px, 2 * pen);
   }
+  lap("prototype lines + texture layout (§5.1, §5.2)");
   stats.texture_scale = scale;
   stats.prototype_lines = static_cast<int>(prototypes.size());
   const bool texture_as_dots = style.texture_marks == InkStyle::TextureMarks::dots;
@@ -438,14 +475,15 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     cut_into_dashes(lines, 2 * pen, dashes, marks, dash_line);
   }
   stats.initial_tone_marks = static_cast<int>(marks.size());
+  lap(style.marks == InkStyle::Marks::stipple ? "tone marks: stipples (§5.3)" : "tone marks: hatching (§5.3)");
 
   // Gloss: highlight labels from the untextured highlight, the swap, removal.
   GlossSwap gloss;
   if (style.gloss == InkStyle::GlossMethod::swap) {
     gloss = gloss_preserving_swap(marks, a.specular_textured, a.specular_untextured, style.highlight_threshold);
   } else {
-    // threshold: the usual removal where the textured highlight is bright (the paper's
-    // Fig. 10d); none: every mark stays.
+    // threshold: the usual removal where the textured highlight is bright; plain and none:
+    // every mark stays.
     gloss.initial.assign(marks.size(), MarkLabel::tone);
     gloss.keep.assign(marks.size(), true);
     if (style.gloss == InkStyle::GlossMethod::threshold)
@@ -457,6 +495,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
         }
     gloss.swapped = gloss.initial;
   }
+  lap("gloss: labels, swap, removal (§5.3)");
   stats.highlight_marks = gloss.highlight_count;
   stats.swaps = gloss.swaps;
 
@@ -489,6 +528,8 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     stats.tone_marks = static_cast<int>(tone_layer.strokes.size());
   }
 
+  lap("clearance from texture (§5.4)");
+
   // Demarcation of the highlight (above p_sharp) and the contour, loose and sketchy.
   const SketchyOptions sketchy = sketchy_options(style, mm_px);
   const bool demarcate = style.demarcation == InkStyle::Demarcation::always ||
@@ -510,6 +551,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     contour_layer.strokes = to_strokes(sketchy_strokes(outline, sketchy, sub_seed(style.seed, SeedStream::contour)));
   }
   stats.contour_strokes = static_cast<int>(contour_layer.strokes.size());
+  lap("demarcation + contour (§5.3)");
 
   if (stages) {
     stages->coverage_target = std::move(coverage);

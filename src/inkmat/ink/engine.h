@@ -15,6 +15,8 @@
 //        demarcation of the highlight above p_sharp and the contour, loose and sketchy
 //        (ink/sketchy.h)
 //   §5.4 tone marks clipped to a tone-dependent distance from the texture marks
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <inkmat/abstraction/abstraction.h>
@@ -27,6 +29,8 @@ namespace inkmat {
 /// Numbers of one drawing, for the CLI's report and the tests.
 struct InkStats {
   double resolution_px = 0;       // R
+  double specular_sharpness = 0;  // the abstraction's, for reports (demarcation above p_sharp)
+  double specular_contrast = 0;
   double pen_width_px = 0;
   double texture_scale = 0;       // drawing px per texture px used (0: no texture)
   double omega_length_px = 0;     // §5.1
@@ -41,6 +45,7 @@ struct InkStats {
   bool demarcation = false;
   int demarcation_strokes = 0;
   int contour_strokes = 0;
+  std::vector<std::pair<std::string, double>> timings;  // seconds per stage, in order
 };
 
 /// What each stage produced (pixels of the drawing), for `--debug-dir` and the tests.

@@ -293,6 +293,7 @@ std::vector<Polyline> hatch_tone_lines(const Image& tone, const Image& normals, 
   const bool vertical = h.vertical;
   if (const char* e = std::getenv("INKMAT_HATCH_POLICY")) h.policy = std::atoi(e);
   h.min_piece = options.min_piece_px > 0 ? options.min_piece_px : 3 * pen;
+  if (const char* e = std::getenv("INKMAT_HATCH_MINPIECE")) h.min_piece = std::atof(e);
   // Spacings wider than the drawing are paper white (one line would already be too dark).
   const double white = options.resolution_px > 0 && std::isfinite(options.resolution_px)
                            ? std::max(options.resolution_px, 1.0) : static_cast<double>(std::max(W, H));

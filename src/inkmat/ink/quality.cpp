@@ -163,11 +163,12 @@ Image rasterize_strokes(const std::vector<Polyline>& lines, double width_px, int
           for (int sy = 0; sy < S; ++sy) {
             double lo, hi;
             if (!capsule_row(s.a, s.b, r, y + (sy + 0.5) / S, &lo, &hi)) continue;
-            // Subsample columns j = x S + sx with centre (j + 0.5) / S in [lo, hi].
+            // Subsample columns j = x S + sx with centre (j + 0.5) / S in [lo, hi): half-open, so
+            // that a stroke whose edges fall on subsample centres is not one sample too wide.
             lo = std::max(lo, -1.0);
             hi = std::min(hi, width + 1.0);
             const long ja = std::max(0L, static_cast<long>(std::ceil(lo * S - 0.5)));
-            const long jb = std::min(static_cast<long>(width) * S - 1, static_cast<long>(std::floor(hi * S - 0.5)));
+            const long jb = std::min(static_cast<long>(width) * S - 1, static_cast<long>(std::ceil(hi * S - 0.5)) - 1);
             if (ja > jb) continue;
             const int shift = sy * S;
             for (long x = ja / S; x <= jb / S; ++x) {

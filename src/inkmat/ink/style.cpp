@@ -20,6 +20,7 @@ constexpr EnumNames<InkStyle::Direction> kDirections[] = {{InkStyle::Direction::
                                                           {InkStyle::Direction::horizontal, "horizontal"}};
 constexpr EnumNames<InkStyle::GlossMethod> kGloss[] = {{InkStyle::GlossMethod::swap, "swap"},
                                                        {InkStyle::GlossMethod::threshold, "threshold"},
+                                                       {InkStyle::GlossMethod::plain, "plain"},
                                                        {InkStyle::GlossMethod::none, "none"}};
 constexpr EnumNames<InkStyle::Demarcation> kDemarcation[] = {{InkStyle::Demarcation::automatic, "auto"},
                                                              {InkStyle::Demarcation::always, "always"},

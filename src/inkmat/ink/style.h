@@ -22,7 +22,7 @@ namespace inkmat {
 struct InkStyle {
   enum class Marks { stipple, hatch };
   enum class Direction { vertical, horizontal };
-  enum class GlossMethod { swap, threshold, none };
+  enum class GlossMethod { swap, threshold, plain, none };
   enum class Demarcation { automatic, always, never };
   enum class TextureMarks { automatic, lines, dots };
 
@@ -41,6 +41,9 @@ struct InkStyle {
   PrototypeOptions prototype;
 
   // Gloss (§5.3).
+  // swap: the paper's gloss-preserving placement; threshold: marks removed where the textured
+  // highlight is bright; plain: standard stippling of the full textured tone, no highlight step
+  // (the paper's Fig. 10d); none: the highlight is not drawn.
   GlossMethod gloss = GlossMethod::swap;
   double highlight_threshold = 0.3;  // untextured specular luminance (exposed) of a highlight mark
   double p_sharp = 40;               // demarcation lines above this specular sharpness

@@ -122,7 +122,8 @@ Image grain_height(int size, int ridges, double angle_deg, double waviness, int 
   octaves = std::max(1, octaves);
   const std::size_t n = static_cast<std::size_t>(size) * static_cast<std::size_t>(size);
   // The height varies along the wave vector k, perpendicular to the ridges.
-  const double theta = (angle_deg + 90) * kPi / 180;
+  // (modulo pi, so that angles 180 degrees apart give the same map, not its negative)
+  const double theta = std::fmod(std::fmod((angle_deg + 90) * kPi / 180, kPi) + kPi, kPi);
   const std::pair<int, int> k = wave_vector(ridges, theta);
   const int ka = k.first, kb = k.second;
   const double k_length = std::hypot(ka, kb);
@@ -160,6 +161,9 @@ Image grain_height(int size, int ridges, double angle_deg, double waviness, int 
     if (waves.size() > 12) waves.resize(12);
     for (Wave& w : waves) w.phase = unit_double(mix64(key(w)));
   }
+  // The warp moves the ridges sideways by waviness * size / 24 (RMS), whatever their number:
+  // bends keep their angles when the ridges get finer. In ridge phase that is:
+  const double shift = waviness * k_length / 24;
   const double band_norm = waves.empty() ? 0.0 : std::sqrt(2.0 / static_cast<double>(waves.size()));
   std::vector<double> h(n);
   parallel_for_rows(size, 16, [&](int y0, int y1, int) {
@@ -169,16 +173,16 @@ Image grain_height(int size, int ridges, double angle_deg, double waviness, int 
         const double px = (x + 0.5) / size, py_up = -(y + 0.5) / size;
         // Phase in ridge spacings: k.p with p = (x, y up) / size changes by whole numbers from
         // one tile to the next (ka per map width, kb per map height), and the warp tiles.
-        const double phase = ka * px + kb * py_up + waviness * warp[i];
+        const double phase = ka * px + kb * py_up + shift * warp[i];
         const double c = 0.5 + 0.5 * std::sin(2 * kPi * phase);
         double band = 0;
         for (const Wave& w : waves)
-          band += std::cos(2 * kPi * (w.a * px + w.b * py_up + w.phase + w.warp_scale * waviness * warp[i]));
+          band += std::cos(2 * kPi * (w.a * px + w.b * py_up + w.phase + w.warp_scale * shift * warp[i]));
         band *= band_norm;  // unit RMS
         // Crests from round (exponent 1) to narrow (3), varying along the ridges; ridge height
-        // from 0.35 to 1 in bands.
+        // from 0.55 to 1 in bands.
         const double exponent = 1 + 2 * std::clamp(0.5 + 0.35 * sharpness[i], 0.0, 1.0);
-        const double ridge = std::pow(c, exponent) * (0.7 + 0.3 * std::clamp(band / 1.5, -1.0, 1.0));
+        const double ridge = std::pow(c, exponent) * (0.775 + 0.225 * std::clamp(band / 1.5, -1.0, 1.0));
         // Fine grain lines parallel to the ridges, drifting against them, and a little speckle.
         const double fine = 0.5 + 0.5 * std::sin(2 * kPi * (3 * phase + 0.4 * drift[i]));
         h[i] = ridge + 0.12 * fine + 0.04 * detail[i];

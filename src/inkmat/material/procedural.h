@@ -18,15 +18,17 @@ Image dome_bumps(int size, int count, double radius_px, std::uint64_t seed);
 
 /// Tileable anisotropic "grain" (wood grain, bark): about `ridges` long, wavy ridges across the
 /// map, running along `angle_deg` (degrees counter-clockwise from image right, image up = 90:
-/// the orientation convention of abstraction/texture.h, modulo 180). Heights in [0, 1].
+/// the orientation convention of abstraction/texture.h; angles 180 apart give the same map).
+/// Heights in [0, 1], deterministic per seed.
 ///
 /// h = ridge profile of the phase k.p + warp(p): k is the integer wave vector (cycles across
 /// the map in x and y up, so the map tiles) whose direction is nearest to angle_deg + 90
-/// among those of length within 10% of `ridges`: the ridge direction is off the request by at
-/// most about 1 degree for ridges >= 20. The warp is tileable fbm noise (`octaves` octaves
-/// from 2 cells across) scaled to an RMS sideways displacement of `waviness` ridge spacings;
-/// further fbm fields vary the ridges' sharpness and height along them, add fine grain lines
-/// parallel to the ridges and a little fine isotropic detail. Deterministic per seed.
+/// among those of length within 10% of `ridges`: the ridges run within about 1 degree of the
+/// request for ridges >= 20. The warp is tileable fbm noise (`octaves` octaves on lattices of
+/// 2 and 3 cells) that moves the ridges sideways by `waviness` * size / 24 pixels RMS (that
+/// is `waviness` ridge spacings at 24 ridges; the bends' angles do not depend on `ridges`).
+/// Along the ridges their crests vary from round to narrow and, in bands that follow them,
+/// their height from 0.55 to 1; fine grain lines run between them, plus a little speckle.
 Image grain_height(int size, int ridges, double angle_deg, double waviness, int octaves, std::uint64_t seed);
 
 /// Tangent-space normals of a height field h (in pixels of height per pixel of distance, scaled

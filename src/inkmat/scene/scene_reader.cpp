@@ -157,7 +157,7 @@ struct Reader {
       const int ridges = n.int_or("ridges", std::min(24, size / 4), 1, size / 4);
       const double angle = n.number_or("angle_deg", 90, NumberRange::any());
       const double waviness = n.number_or("waviness", 0.8, NumberRange::closed(0, 10));
-      const int octaves = n.int_or("octaves", 4, 1, 12);
+      const int octaves = n.int_or("octaves", 3, 1, 12);
       height = grain_height(size, ridges, angle, waviness, octaves, seed);
     } else {
       height = Image::gray(size, size, 0.5f);
