@@ -220,10 +220,10 @@ void expect_scene_error(const std::string& normal_map, const std::string& where,
 
 TEST(ProceduralGrainScene, RejectsBadKeysAtTheirPath) {
   // An unknown key is reported at the object that holds it, naming the key.
-  expect_scene_error(R"({"procedural": "grain", "ridgez": 10})", "material.normal_map",
+  expect_scene_error(R"({"procedural": "grain", "size": 32, "ridgez": 6})", "material.normal_map",
                      {"unknown key 'ridgez'", "did you mean 'ridges'?"});
   // A key of another kind is unknown to "grain".
-  expect_scene_error(R"({"procedural": "grain", "frequency": 8})", "material.normal_map",
+  expect_scene_error(R"({"procedural": "grain", "size": 32, "frequency": 8})", "material.normal_map",
                      {"unknown key 'frequency'", "angle_deg", "waviness"});
   expect_scene_error(R"({"procedural": "grain", "size": 64, "ridges": 17})", "material.normal_map.ridges",
                      {"expected an integer in [1, 16]", "got 17"});

@@ -72,7 +72,12 @@ std::vector<Prototype> prepare_prototypes(const std::vector<Polyline>& lines, bo
   return out;
 }
 
-// Accepted points, bucketed in square cells.
+// Accepted points with the line they belong to, bucketed in square cells.
+struct Mark {
+  Vec2 p;
+  std::uint32_t line;
+};
+
 class PointGrid {
  public:
   static constexpr double kCell = 4;
@@ -81,10 +86,11 @@ class PointGrid {
         gh_(std::max(1, static_cast<int>(std::ceil(height / kCell)))),
         cells_(static_cast<std::size_t>(gw_) * static_cast<std::size_t>(gh_)) {}
 
-  void add(const Vec2& p) { cells_[cell_of(p)].push_back(p); }
+  void add(const Mark& m) { cells_[cell_of(m.p)].push_back(m); }
 
-  /// Whether a stored point lies closer than r to q; the first one found goes to *hit.
-  bool any_within(const Vec2& q, double r, Vec2* hit) const {
+  /// Whether a point of a line other than `line` lies closer than r to q; the first one found
+  /// goes to *hit.
+  bool any_within(const Vec2& q, double r, std::uint32_t line, Mark* hit) const {
     const double r2 = r * r;
     const int cx0 = clampx(static_cast<int>(std::floor((q.x - r) / kCell)));
     const int cx1 = clampx(static_cast<int>(std::floor((q.x + r) / kCell)));
@@ -93,14 +99,14 @@ class PointGrid {
     for (int cy = cy0; cy <= cy1; ++cy) {
       const double dy = std::max({0.0, cy * kCell - q.y, q.y - (cy + 1) * kCell});
       for (int cx = cx0; cx <= cx1; ++cx) {
-        const std::vector<Vec2>& cell = cells_[static_cast<std::size_t>(cy) * gw_ + cx];
+        const std::vector<Mark>& cell = cells_[static_cast<std::size_t>(cy) * gw_ + cx];
         if (cell.empty()) continue;
         const double dx = std::max({0.0, cx * kCell - q.x, q.x - (cx + 1) * kCell});
         if (dx * dx + dy * dy >= r2) continue;
-        for (const Vec2& p : cell) {
-          const double ex = p.x - q.x, ey = p.y - q.y;
-          if (ex * ex + ey * ey < r2) {
-            *hit = p;
+        for (const Mark& m : cell) {
+          const double ex = m.p.x - q.x, ey = m.p.y - q.y;
+          if (ex * ex + ey * ey < r2 && m.line != line) {
+            *hit = m;
             return true;
           }
         }
@@ -117,7 +123,7 @@ class PointGrid {
            clampx(static_cast<int>(std::floor(p.x / kCell)));
   }
   int gw_, gh_;
-  std::vector<std::vector<Vec2>> cells_;
+  std::vector<std::vector<Mark>> cells_;
 };
 
 struct Hatcher {
@@ -146,38 +152,48 @@ struct Hatcher {
     *y = std::min(H - 1, static_cast<int>(p.y));
     return true;
   }
+  // omega at a warped point, +inf off the object / image.
+  double omega_at(const Vec2& q) const {
+    int x, y;
+    return inside(q, &x, &y) ? omega[pixel(x, y)] : kInf;
+  }
+  Vec2 warped(double u, double v) const {
+    const Vec2 b = to_xy(u, v);
+    int x, y;
+    return inside(b, &x, &y) ? b + disp[pixel(x, y)] : b;
+  }
 
-  // One strip's sweep state.
+  // One band's sweep state.
   struct Sweep {
-    std::vector<Polyline> lines;
-    std::vector<Vec2> cache;  // per row v: the last point that rejected a candidate there
+    int v_lo = 0, v_hi = 0;        // the band: pre-warp rows [v_lo, v_hi)
+    std::vector<Polyline> pieces;
+    std::vector<std::uint32_t> piece_line;
+    std::vector<Mark> cache;       // per row v: the last mark that rejected a point there
     std::vector<Vec2> run;
     double run_length = 0;
-    bool have_prev = false;   // a valid warped point precedes in the current candidate
+    std::uint32_t line = 0;        // the candidate being swept
+    bool have_prev = false;        // a valid warped point precedes in the current candidate
     Vec2 prev;
-    std::uint64_t accepted = 0;
   };
 
   void end_run(Sweep& s) {
     if (s.run.size() >= 2 && s.run_length >= min_piece) {
-      for (const Vec2& p : s.run) grid.add(p);
+      for (const Vec2& p : s.run) grid.add({p, s.line});
       Polyline l;
       l.points = std::move(s.run);
-      s.lines.push_back(std::move(l));
-      ++s.accepted;
+      s.pieces.push_back(std::move(l));
+      s.piece_line.push_back(s.line);
     }
     s.run.clear();
     s.run_length = 0;
   }
 
-  // Tests a warped point (already known to lie on the object, with spacing om) and extends or
-  // ends the current run.
+  // Tests a warped point on the object (spacing om there) and extends or ends the current run.
   void consider(Sweep& s, const Vec2& q, double om, int row) {
-    Vec2& c = s.cache[static_cast<std::size_t>(row)];
-    const double ex = c.x - q.x, ey = c.y - q.y;
-    Vec2 hit;
-    if (ex * ex + ey * ey < om * om || grid.any_within(q, om, &hit)) {
-      if (!(ex * ex + ey * ey < om * om)) c = hit;
+    Mark& c = s.cache[static_cast<std::size_t>(row)];
+    const double ex = c.p.x - q.x, ey = c.p.y - q.y;
+    const bool cached = c.line != s.line && ex * ex + ey * ey < om * om;
+    if (cached || grid.any_within(q, om, s.line, &c)) {
       end_run(s);
       return;
     }
@@ -185,15 +201,24 @@ struct Hatcher {
     s.run.push_back(q);
   }
 
-  // A pre-warp point of a candidate, frame coordinates.
-  void feed(Sweep& s, double u, double v) {
-    const Vec2 b = to_xy(u, v);
-    int x, y;
-    Vec2 q = b;
-    if (inside(b, &x, &y)) q = b + disp[pixel(x, y)];
-    const int row = std::clamp(static_cast<int>(std::floor(v)), 0, Hv - 1);
-    double om = kInf;
-    if (inside(q, &x, &y)) om = omega[pixel(x, y)];
+  // A pre-warp point of the current candidate, frame coordinates. Points outside the band end
+  // the run; the last one before the band anchors the fill-in of a stretched first gap.
+  void feed(Sweep& s, double u, double v, double pu, double pv, bool have_p) {
+    const int row = static_cast<int>(std::floor(v));
+    if (row < s.v_lo || row >= s.v_hi) {
+      end_run(s);
+      s.have_prev = false;
+      return;
+    }
+    if (!s.have_prev && have_p && static_cast<int>(std::floor(pv)) < s.v_lo) {
+      const Vec2 a = warped(pu, pv);
+      if (omega_at(a) < kInf) {
+        s.prev = a;
+        s.have_prev = true;
+      }
+    }
+    const Vec2 q = warped(u, v);
+    const double om = omega_at(q);
     if (!(om < kInf)) {  // off the object, white, or thrown off the image
       end_run(s);
       s.have_prev = false;
@@ -209,8 +234,7 @@ struct Hatcher {
         const Vec2 a = s.prev;
         for (int k = 1; k < n; ++k) {
           const Vec2 m = a + (q - a) * (static_cast<double>(k) / n);
-          double om_m = kInf;
-          if (inside(m, &x, &y)) om_m = omega[pixel(x, y)];
+          const double om_m = omega_at(m);
           if (om_m < kInf) consider(s, m, om_m, row);
           else end_run(s);
         }
@@ -221,7 +245,9 @@ struct Hatcher {
     s.have_prev = true;
   }
 
-  void candidate(Sweep& s, double U, std::uint64_t key) {
+  // Candidate `line` at column U: a chain of prototypes (or a straight line) over the mask's
+  // extent, the same in every band; only its points in the sweep's band are fed.
+  void candidate(Sweep& s, double U, std::uint32_t line, std::uint64_t key) {
     const int c0 = std::max(0, static_cast<int>(std::floor(U - max_dev)));
     const int c1 = std::min(Wu - 1, static_cast<int>(std::floor(U + max_dev)));
     int lo = Hv, hi = -1;
@@ -229,25 +255,45 @@ struct Hatcher {
       lo = std::min(lo, col_lo[static_cast<std::size_t>(c)]);
       hi = std::max(hi, col_hi[static_cast<std::size_t>(c)]);
     }
+    lo = std::max(lo, s.v_lo - 1);
+    hi = std::min(hi, s.v_hi);
     if (lo > hi) return;
     std::uint64_t state = mix64(opt.seed ^ mix64(key + 0x68617463ULL));
     auto next = [&]() {
       state = mix64(state);
       return unit_double(state);
     };
+    s.line = line;
     s.have_prev = false;
     const double v_end = hi + 1.0;
     if (protos.empty()) {
-      for (double v = lo - next(); v <= v_end + 1; v += 1) feed(s, U, v);
+      // Rows at a random phase; the chain starts above the whole object so that every band
+      // sees the same points.
+      const double phase = next();
+      const double first = std::floor(lo - 1 - phase) + phase;
+      for (double v = first; v <= v_end; v += 1) feed(s, U, v, U, v - 1, v > first);
     } else {
       auto pick = [&]() -> const Prototype& {
         return protos[std::min(protos.size() - 1, static_cast<std::size_t>(next() * static_cast<double>(protos.size())))];
       };
+      // The chain starts at the column's top (all bands alike) and is skipped down to the band.
+      int top = Hv;
+      for (int c = c0; c <= c1; ++c) top = std::min(top, col_lo[static_cast<std::size_t>(c)]);
       const Prototype* p = &pick();
-      double v0 = lo - next() * p->length;
+      double v0 = top - next() * p->length;
       bool first = true;
+      double pu = 0, pv = 0;
+      bool have_p = false;
       while (v0 <= v_end) {
-        for (std::size_t k = first ? 0 : 1; k < p->points.size(); ++k) feed(s, U + p->points[k].x, v0 + p->points[k].y);
+        if (v0 + p->length >= lo - 1) {
+          for (std::size_t k = first ? 0 : 1; k < p->points.size(); ++k) {
+            const double u = U + p->points[k].x, v = v0 + p->points[k].y;
+            feed(s, u, v, pu, pv, have_p);
+            pu = u;
+            pv = v;
+            have_p = true;
+          }
+        }
         first = false;
         v0 += p->length;
         p = &pick();
@@ -278,7 +324,9 @@ double hatch_tone_at(const Image& tone, const Vec2& p) {
 }
 
 std::vector<Polyline> hatch_tone_lines(const Image& tone, const Image& normals, const Image& mask,
-                                       const std::vector<Polyline>& prototypes, const HatchOptions& options) {
+                                       const std::vector<Polyline>& prototypes, const HatchOptions& options,
+                                       std::vector<int>* line_of_piece) {
+  if (line_of_piece) line_of_piece->clear();
   const int W = tone.width(), H = tone.height();
   if (tone.empty()) return {};
   INKMAT_CHECK(mask.empty() || (mask.width() == W && mask.height() == H),
@@ -356,36 +404,41 @@ std::vector<Polyline> hatch_tone_lines(const Image& tone, const Image& normals, 
   const double u0 = std::floor(u_min - h.max_dev) + 0.5 * step;
   const std::size_t count = static_cast<std::size_t>(std::max(0.0, std::ceil((u_max + 1 + h.max_dev - u0) / step)));
 
-  // Strips of candidates, their width a function of the inputs only. Two strips of one pass
-  // are a strip apart; they cannot interact (nor share a grid cell) when that strip is wider
-  // than twice what a point can stray from its column plus the largest spacing.
-  const double reach = h.max_dev + max_disp + 1;
-  const double strip_px = std::max(128.0, 2 * reach + max_omega + 2 * PointGrid::kCell + 2);
-  const std::size_t per_strip = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(strip_px / step)));
-  const std::size_t strips = (count + per_strip - 1) / per_strip;
-  std::vector<Hatcher::Sweep> sweeps(strips);
+  // Bands of rows (pre-warp v), their height a function of the inputs only. Two bands of one
+  // pass are a band apart; they cannot interact (nor share a grid cell) when that band is
+  // taller than twice what a point can stray from its row plus the largest spacing.
+  const double band_px = std::max(128.0, 2 * (max_disp + 1) + max_omega + 2 * PointGrid::kCell + 2);
+  const int band_rows = static_cast<int>(std::ceil(band_px));
+  const int bands = (h.Hv + band_rows - 1) / band_rows;
+  std::vector<Hatcher::Sweep> sweeps(static_cast<std::size_t>(bands));
   for (int pass = 0; pass < 2; ++pass) {
-    const std::size_t n = (strips + 1 - static_cast<std::size_t>(pass)) / 2;
+    const std::size_t n = static_cast<std::size_t>(bands + 1 - pass) / 2;
     parallel_for(n, 1, [&](std::size_t b, std::size_t e, int) {
       for (std::size_t k = b; k < e; ++k) {
-        const std::size_t strip = 2 * k + static_cast<std::size_t>(pass);
-        Hatcher::Sweep& s = sweeps[strip];
-        s.cache.assign(static_cast<std::size_t>(h.Hv), Vec2{kInf, kInf});
-        const std::size_t j1 = std::min(count, (strip + 1) * per_strip);
-        for (std::size_t j = strip * per_strip; j < j1; ++j) {
+        const int band = 2 * static_cast<int>(k) + pass;
+        Hatcher::Sweep& s = sweeps[static_cast<std::size_t>(band)];
+        s.v_lo = band * band_rows;
+        s.v_hi = std::min(h.Hv, s.v_lo + band_rows);
+        s.cache.assign(static_cast<std::size_t>(h.Hv), Mark{{kInf, kInf}, 0});
+        for (std::size_t j = 0; j < count; ++j) {
           std::uint64_t key = j;
-          if (h.policy == 1) key = (strip << 32) + s.accepted;  // slot: a new chain after each accepted line
-          if (h.policy == 2) key = 0;                             // one chain for all
-          h.candidate(s, u0 + static_cast<double>(j) * step, key);
+          if (h.policy == 2) key = 0;  // one chain for all
+          h.candidate(s, u0 + static_cast<double>(j) * step, static_cast<std::uint32_t>(j), key);
         }
         s.cache = {};
       }
     });
   }
   std::vector<Polyline> out;
+  if (line_of_piece) line_of_piece->clear();
   for (int pass = 0; pass < 2; ++pass)
-    for (std::size_t k = static_cast<std::size_t>(pass); k < strips; k += 2)
-      for (Polyline& l : sweeps[k].lines) out.push_back(std::move(l));
+    for (int k = pass; k < bands; k += 2) {
+      Hatcher::Sweep& s = sweeps[static_cast<std::size_t>(k)];
+      for (std::size_t i = 0; i < s.pieces.size(); ++i) {
+        out.push_back(std::move(s.pieces[i]));
+        if (line_of_piece) line_of_piece->push_back(static_cast<int>(s.piece_line[i]));
+      }
+    }
   return out;
 }
 

@@ -74,7 +74,8 @@ double hatch_spacing_px(double tone, const HatchOptions& options);
 /// empty (the whole image); `prototypes` empty means straight lines. Never throws on empty,
 /// tiny or non-finite input; mismatched image sizes are a broken invariant (INKMAT_CHECK).
 std::vector<Polyline> hatch_tone_lines(const Image& tone, const Image& normals, const Image& mask,
-                                       const std::vector<Polyline>& prototypes, const HatchOptions& options);
+                                       const std::vector<Polyline>& prototypes, const HatchOptions& options,
+                                       std::vector<int>* line_of_piece = nullptr);
 
 /// The tone under a point as hatch_tone_lines reads it (the pixel containing it, clamped to
 /// [0, 1]; 1 outside the image or where not finite).
