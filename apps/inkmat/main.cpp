@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
@@ -57,6 +59,11 @@ std::string lower_extension(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The pipeline allocates and frees many image-sized buffers; glibc would hand each back to
+  // the kernel and fault fresh zero pages in for the next (about 0.1 s of a 1024² render).
+  // Keeping freed memory for reuse costs no peak memory.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{"inkmat — pen-and-ink drawings of physically described materials"};
   app.set_version_flag("--version", std::string("inkmat ") + INKMAT_VERSION);
   app.require_subcommand(1);

@@ -87,9 +87,14 @@ Image render_marks(int width, int height, const std::vector<MarkGroup>& groups, 
         if (s.closed) cairo_close_path(cr.get());
         cairo_stroke(cr.get());
       }
+      int in_path = 0;  // 16 dots to a fill, as in drawing_writer.cpp
       for (const Vec2& p : g.dots) {
         cairo_new_sub_path(cr.get());
         cairo_arc(cr.get(), p.x, p.y, 0.5 * pen_px, 0, 2 * kPi);
+        if (++in_path == 16) {
+          cairo_fill(cr.get());
+          in_path = 0;
+        }
       }
       cairo_fill(cr.get());
     }
