@@ -471,7 +471,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     marks = place_stipples(coverage, so);
   } else {
     const std::vector<Polyline> lines =
-        hatch_tone_lines(tone_draw, a.normal, a.mask, prototypes, hatch_options(style, pen, R, stats.omega_warp_px));
+        hatch_reproducing_tone(tone_draw, a.normal, a.mask, prototypes, hatch_options(style, pen, R, stats.omega_warp_px));
     cut_into_dashes(lines, 2 * pen, dashes, marks, dash_line);
   }
   stats.initial_tone_marks = static_cast<int>(marks.size());

@@ -98,7 +98,7 @@ HatchSphereEvaluation evaluate_hatching_on_sphere(int size, double pen_px, std::
   opt.warp_px = 0.25 * size;
   opt.seed = seed;
   const auto t0 = Clock::now();
-  const std::vector<Polyline> lines = hatch_tone_lines(tone, normals, mask, {}, opt);
+  const std::vector<Polyline> lines = hatch_reproducing_tone(tone, normals, mask, {}, opt);
   e.seconds = seconds_since(t0);
   e.lines = static_cast<int>(lines.size());
   double length = 0;

@@ -46,7 +46,7 @@ struct HatchSphereEvaluation {
   double pen_px = 0, mean_spacing_px = 0, blur_sigma_px = 0, seconds = 0;
   ToneFidelity image, disc;
 };
-/// Vertical hatching (straight prototypes, warped by the sphere's normals with omega_warp =
+/// Vertical hatching as the engine draws it (hatch_reproducing_tone, straight prototypes, warped by the sphere's normals with omega_warp =
 /// 0.25 size) of the shaded sphere; blur sigma = 2 x the mean line spacing (sphere area /
 /// total line length).
 HatchSphereEvaluation evaluate_hatching_on_sphere(int size, double pen_px, std::uint64_t seed);
