@@ -470,8 +470,16 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     so.seed = sub_seed(style.seed, SeedStream::stipple);
     marks = place_stipples(coverage, so);
   } else {
-    const std::vector<Polyline> lines =
-        hatch_reproducing_tone(tone_draw, a.normal, a.mask, prototypes, hatch_options(style, pen, R, stats.omega_warp_px));
+    // Tone lines are taken from the nearly straight prototypes (chord >= 0.85 of the length):
+    // a curl or a blob's outline turned upright repeats as a wiggle band across the object.
+    std::vector<Polyline> tone_prototypes;
+    for (const Polyline& p : prototypes) {
+      if (p.closed || p.points.size() < 2) continue;
+      const Vec2 a0 = p.points.front(), a1 = p.points.back();
+      if (std::hypot(a1.x - a0.x, a1.y - a0.y) >= 0.85 * polyline_length(p)) tone_prototypes.push_back(p);
+    }
+    const std::vector<Polyline> lines = hatch_reproducing_tone(tone_draw, a.normal, a.mask, tone_prototypes,
+                                                               hatch_options(style, pen, R, stats.omega_warp_px));
     cut_into_dashes(lines, 2 * pen, dashes, marks, dash_line);
   }
   stats.initial_tone_marks = static_cast<int>(marks.size());
