@@ -412,5 +412,18 @@ TEST_F(RenderCli, BadInputExitsWithCode2AndWritesNothing) {
   EXPECT_EQ(style_flag.exit_code, 2) << style_flag.output;
 }
 
+TEST_F(RenderCli, EvalReportsTheQualityMeasuresAsJson) {
+  const auto r = run_cli("eval --size 192 --stipples 1500 --json " + dir.file("q.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json q = nlohmann::json::parse(testing::read_text(dir.file("q.json")));
+  EXPECT_EQ(q["stipples"]["dots"], 1500);
+  EXPECT_LT(q["stipples"]["image"]["mae"].get<double>(), 0.03);
+  EXPECT_LT(q["flat"]["nn_cv"].get<double>(), 0.1);
+  EXPECT_LT(q["hatching"]["image"]["mae"].get<double>(), 0.08);
+  ASSERT_EQ(q["stipples"]["by_blur"].size(), 3u);
+  // A wider blur forgives more: the error falls with the blur.
+  EXPECT_GT(q["stipples"]["by_blur"][0]["mae"].get<double>(), q["stipples"]["by_blur"][2]["mae"].get<double>());
+}
+
 }  // namespace
 }  // namespace inkmat

@@ -17,6 +17,16 @@ nlohmann::json fidelity_json(const inkmat::ToneFidelity& f) {
   return {{"mae", f.mae}, {"ssim", f.ssim}, {"ink_ratio", f.ink_ratio}};
 }
 const char* verdict(bool ok) { return ok ? "meets" : "MISSES"; }
+void print_scales(const inkmat::FidelityByScale& scales, double spacing) {
+  std::printf("  blur    ");
+  for (const auto& [k, f] : scales) std::printf("  %g x spacing (%.1f px): MAE %.4f SSIM %.4f", k, k * spacing, f.mae, f.ssim);
+  std::printf("\n");
+}
+nlohmann::json scales_json(const inkmat::FidelityByScale& scales) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& [k, f] : scales) j.push_back({{"spacings", k}, {"mae", f.mae}, {"ssim", f.ssim}});
+  return j;
+}
 }  // namespace
 
 int run_eval(const EvalArgs& a) {
@@ -31,6 +41,7 @@ int run_eval(const EvalArgs& a) {
               st.image.mae, st.image.ssim, 100 * (st.image.ink_ratio - 1), verdict(st.image.mae <= 0.02),
               verdict(st.image.ssim >= 0.97), verdict(std::abs(st.image.ink_ratio - 1) <= 0.03));
   std::printf("  sphere  MAE %.4f  SSIM %.4f  ink %+.2f%%\n", st.disc.mae, st.disc.ssim, 100 * (st.disc.ink_ratio - 1));
+  print_scales(st.scales, st.mean_spacing_px);
 
   const double flat_d = st.diameter_px;
   const inkmat::FlatStippleEvaluation flat = inkmat::evaluate_flat_stipples(std::min(n, 512), 0.2, flat_d, a.seed);
@@ -46,6 +57,7 @@ int run_eval(const EvalArgs& a) {
   std::printf("  image   MAE %.4f  SSIM %.4f  ink %+.2f%%   [goal MAE <= 0.05: %s]\n", h.image.mae, h.image.ssim,
               100 * (h.image.ink_ratio - 1), verdict(h.image.mae <= 0.05));
   std::printf("  sphere  MAE %.4f  SSIM %.4f  ink %+.2f%%\n", h.disc.mae, h.disc.ssim, 100 * (h.disc.ink_ratio - 1));
+  print_scales(h.scales, h.mean_spacing_px);
 
   if (!a.json.empty()) {
     nlohmann::json j;
@@ -56,6 +68,7 @@ int run_eval(const EvalArgs& a) {
                      {"blur_sigma_px", st.blur_sigma_px},
                      {"image", fidelity_json(st.image)},
                      {"sphere", fidelity_json(st.disc)},
+                     {"by_blur", scales_json(st.scales)},
                      {"nn_cv", st.neighbours.cv}};
     j["flat"] = {{"dots", flat.dots},
                  {"nn_cv", flat.neighbours.cv},
@@ -68,7 +81,8 @@ int run_eval(const EvalArgs& a) {
                      {"seconds", h.seconds},
                      {"blur_sigma_px", h.blur_sigma_px},
                      {"image", fidelity_json(h.image)},
-                     {"sphere", fidelity_json(h.disc)}};
+                     {"sphere", fidelity_json(h.disc)},
+                     {"by_blur", scales_json(h.scales)}};
     const std::string text = j.dump(2) + "\n";
     inkmat::write_atomically(a.json, [&](const std::string& tmp) {
       std::ofstream out(tmp, std::ios::binary);

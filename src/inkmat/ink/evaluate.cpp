@@ -14,6 +14,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 double sphere_radius(int size) { return 0.46875 * size; }  // 480 px at 1024²
+FidelityByScale by_scale(const Image& drawn, const Image& target, double spacing) {
+  FidelityByScale out;
+  for (double k : {1.0, 2.0, 4.0}) out.emplace_back(k, tone_fidelity(drawn, target, k * spacing));
+  return out;
+}
 }  // namespace
 
 Image sphere_normals(int size, double radius_px) {
@@ -50,6 +55,7 @@ StippleSphereEvaluation evaluate_stipples_on_sphere(int size, int count, std::ui
   const Image drawn = rasterize_dots(dots, opt.dot_diameter_px, size, size);
   e.image = tone_fidelity(drawn, target, e.blur_sigma_px);
   e.disc = tone_fidelity(drawn, target, e.blur_sigma_px, mask);
+  e.scales = by_scale(drawn, target, e.mean_spacing_px);
   return e;
 }
 
@@ -108,6 +114,7 @@ HatchSphereEvaluation evaluate_hatching_on_sphere(int size, double pen_px, std::
   const Image drawn = rasterize_strokes(lines, pen_px, size, size);
   e.image = tone_fidelity(drawn, target, e.blur_sigma_px);
   e.disc = tone_fidelity(drawn, target, e.blur_sigma_px, mask);
+  e.scales = by_scale(drawn, target, e.mean_spacing_px);
   return e;
 }
 

@@ -7,6 +7,7 @@
 //           sphere of ink/quality.h, blurred at twice the marks' mean spacing; blue-noise
 //           quality of stipples on a flat tone (nearest-neighbour CV, power spectrum)
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <inkmat/core/image.h>
@@ -18,11 +19,16 @@ namespace inkmat {
 /// camera; (0, 0, 1) off the sphere).
 Image sphere_normals(int size, double radius_px);
 
+/// Tone fidelity over the whole image at blurs of 1, 2 and 4 mark spacings (the goals are
+/// stated at 2): (multiple of the spacing, fidelity).
+using FidelityByScale = std::vector<std::pair<double, ToneFidelity>>;
+
 struct StippleSphereEvaluation {
   int dots = 0;
   double diameter_px = 0, mean_spacing_px = 0, blur_sigma_px = 0, seconds = 0;
   ToneFidelity image;  // over the whole image
   ToneFidelity disc;   // over the sphere only
+  FidelityByScale scales;
   NeighbourStats neighbours;
 };
 /// `count` stipples on shaded_sphere_target(size, 0.46875 size), their diameter the one that
@@ -45,6 +51,7 @@ struct HatchSphereEvaluation {
   int lines = 0;
   double pen_px = 0, mean_spacing_px = 0, blur_sigma_px = 0, seconds = 0;
   ToneFidelity image, disc;
+  FidelityByScale scales;
 };
 /// Vertical hatching as the engine draws it (hatch_reproducing_tone, straight prototypes, warped by the sphere's normals with omega_warp =
 /// 0.25 size) of the shaded sphere; blur sigma = 2 x the mean line spacing (sphere area /
