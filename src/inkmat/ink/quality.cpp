@@ -22,22 +22,38 @@
 
 namespace inkmat {
 
+namespace {
+
+// Rows are rasterised in bands of kBand, in parallel; each item (a dot, a segment) is listed
+// in every band its rows [ya, yb] touch, so that a band's OR of sample masks is order-free.
+constexpr int kBand = 32;
+template <typename RowSpan>  // bool(std::size_t i, int& ya, int& yb): false to skip item i
+std::vector<std::vector<std::uint32_t>> items_by_band(std::size_t count, int height, RowSpan row_span) {
+  std::vector<std::vector<std::uint32_t>> by_band(static_cast<std::size_t>((height + kBand - 1) / kBand));
+  for (std::size_t i = 0; i < count; ++i) {
+    int ya = 0, yb = -1;
+    if (!row_span(i, ya, yb)) continue;
+    ya = std::max(0, ya), yb = std::min(height - 1, yb);
+    for (int b = ya / kBand; b <= yb / kBand && ya <= yb; ++b) by_band[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(i));
+  }
+  return by_band;
+}
+
+}  // namespace
+
 Image rasterize_dots(const std::vector<Vec2>& centres, double diameter_px, int width, int height) {
   Image out = Image::gray(std::max(0, width), std::max(0, height));
   if (out.empty() || centres.empty() || !(diameter_px > 0)) return out;
   const double r = 0.5 * diameter_px, r2 = r * r;
   constexpr int S = 8;
-  // Bands of rows; each dot is visited by every band its rows touch (OR is order-free).
-  const int band = 32;
+  const int band = kBand;
   const int bands = (height + band - 1) / band;
-  std::vector<std::vector<std::uint32_t>> by_band(static_cast<std::size_t>(bands));
-  for (std::size_t i = 0; i < centres.size(); ++i) {
+  const auto by_band = items_by_band(centres.size(), height, [&](std::size_t i, int& ya, int& yb) {
     const Vec2 c = centres[i];
-    if (!std::isfinite(c.x) || !std::isfinite(c.y)) continue;
-    const int ya = std::max(0, static_cast<int>(std::floor(c.y - r))), yb = std::min(height - 1, static_cast<int>(std::floor(c.y + r)));
-    if (ya > yb || c.x + r < 0 || c.x - r > width) continue;
-    for (int b = ya / band; b <= yb / band; ++b) by_band[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(i));
-  }
+    if (!std::isfinite(c.x) || !std::isfinite(c.y) || c.x + r < 0 || c.x - r > width) return false;
+    ya = static_cast<int>(std::floor(c.y - r)), yb = static_cast<int>(std::floor(c.y + r));
+    return true;
+  });
   parallel_for(static_cast<std::size_t>(bands), 1, [&](std::size_t b0, std::size_t b1, int) {
     std::vector<std::uint64_t> mask;
     for (std::size_t b = b0; b < b1; ++b) {
@@ -137,18 +153,16 @@ Image rasterize_strokes(const std::vector<Polyline>& lines, double width_px, int
       if (finite(p[i]) && finite(p[i + 1])) segments.push_back({p[i], p[i + 1]});
     if (line.closed && p.size() > 2 && finite(p.back()) && finite(p.front())) segments.push_back({p.back(), p.front()});
   }
-  // Bands of rows as in rasterize_dots; a segment is visited by every band its rows touch.
-  const int band = 32;
+  const int band = kBand;
   const int bands = (height + band - 1) / band;
-  std::vector<std::vector<std::uint32_t>> by_band(static_cast<std::size_t>(bands));
-  for (std::size_t i = 0; i < segments.size(); ++i) {
-    const Segment& s = segments[i];
-    const double ylo = std::min(s.a.y, s.b.y) - r, yhi = std::max(s.a.y, s.b.y) + r;
-    const double xlo = std::min(s.a.x, s.b.x) - r, xhi = std::max(s.a.x, s.b.x) + r;
-    if (yhi < 0 || ylo > height || xhi < 0 || xlo > width) continue;
-    const int ya = std::max(0, static_cast<int>(std::floor(ylo))), yb = std::min(height - 1, static_cast<int>(std::floor(yhi)));
-    for (int b = ya / band; b <= yb / band; ++b) by_band[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(i));
-  }
+  const auto by_band = items_by_band(segments.size(), height, [&](std::size_t i, int& ya, int& yb) {
+    const Segment& sg = segments[i];
+    const double ylo = std::min(sg.a.y, sg.b.y) - r, yhi = std::max(sg.a.y, sg.b.y) + r;
+    const double xlo = std::min(sg.a.x, sg.b.x) - r, xhi = std::max(sg.a.x, sg.b.x) + r;
+    if (yhi < 0 || ylo > height || xhi < 0 || xlo > width) return false;
+    ya = static_cast<int>(std::floor(ylo)), yb = static_cast<int>(std::floor(yhi));
+    return true;
+  });
   parallel_for(static_cast<std::size_t>(bands), 1, [&](std::size_t b0, std::size_t b1, int) {
     std::vector<std::uint64_t> mask;
     for (std::size_t b = b0; b < b1; ++b) {
