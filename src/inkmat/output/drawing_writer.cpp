@@ -13,6 +13,7 @@
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
+#include <inkmat/output/cairo_ptr.h>
 
 namespace inkmat {
 
@@ -40,14 +41,8 @@ std::string number(double v) {
 
 bool finite(const Vec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 
-struct CairoSurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct CairoDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, CairoSurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, CairoDeleter>;
+using SurfacePtr = CairoSurface;
+using ContextPtr = CairoContext;
 
 void check(cairo_status_t status, const std::string& path) {
   if (status != CAIRO_STATUS_SUCCESS)

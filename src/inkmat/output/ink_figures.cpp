@@ -11,17 +11,12 @@
 #include <cairo.h>
 
 #include <inkmat/core/image_io.h>
+#include <inkmat/output/cairo_ptr.h>
 
 namespace inkmat {
 
 namespace {
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
 
 // The paper's Fig. 10b colours.
 constexpr PlotColour kHighlightBlue{0.05, 0.12, 0.55};
@@ -51,12 +46,12 @@ Image render_marks(int width, int height, const std::vector<MarkGroup>& groups, 
                    const Image* background) {
   const int w = std::max(1, static_cast<int>(std::lround(width * scale)));
   const int h = std::max(1, static_cast<int>(std::lround(height * scale)));
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
+  CairoSurface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
   unsigned char* data = cairo_image_surface_get_data(surface.get());
   const int stride = cairo_image_surface_get_stride(surface.get());
   if (data == nullptr) return Image::rgb(w, h, 1.0f);
   {
-    std::unique_ptr<cairo_t, ContextDeleter> cr(cairo_create(surface.get()));
+    CairoContext cr(cairo_create(surface.get()));
     cairo_set_source_rgb(cr.get(), 1, 1, 1);
     cairo_paint(cr.get());
     if (background && background->width() == width && background->height() == height) {

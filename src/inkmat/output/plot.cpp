@@ -8,6 +8,8 @@
 
 #include <cairo.h>
 
+#include <inkmat/output/cairo_ptr.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -48,14 +50,8 @@ const char* const kFontFamily = "DejaVu Sans";
 
 // ---- cairo ownership -------------------------------------------------------------------------
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-using Surface = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using Context = std::unique_ptr<cairo_t, ContextDeleter>;
+using Surface = CairoSurface;  // output/cairo_ptr.h
+using Context = CairoContext;
 
 /// A surface and a context drawing on it. cairo never returns null here: on failure (size
 /// beyond its limits, no memory) both are "error objects" on which drawing does nothing.
