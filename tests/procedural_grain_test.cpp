@@ -103,11 +103,13 @@ TEST(ProceduralGrain, DeterministicPerSeed) {
 }
 
 TEST(ProceduralGrain, OneDominantOrientationAtTheRequestedAngle) {
-  const int s = test_size();
+  // Always the default 512² map with 24 ridges, also under the sanitizers: with 12 ridges the
+  // integer wave vector that tiles can only come within about 3 degrees of 30 (33.1 measured).
+  const int s = 512, ridges = 24;
   for (const double angle : {90.0, 0.0, 30.0, 150.0}) {
     for (const std::uint64_t seed : {1u, 2u, 3u}) {
       SCOPED_TRACE("angle " + std::to_string(angle) + ", seed " + std::to_string(seed));
-      const Orientations o = measure_orientations(grain_intensity(grain_height(s, test_ridges(), angle, 0.8, 3, seed)));
+      const Orientations o = measure_orientations(grain_intensity(grain_height(s, ridges, angle, 0.8, 3, seed)));
       ASSERT_EQ(o.dominant_orientations_rad.size(), 1u);
       EXPECT_LT(angle_diff_mod_pi(o.dominant_orientations_rad[0], angle * kDeg), 3 * kDeg)
           << "got " << o.dominant_orientations_rad[0] / kDeg << " deg";
