@@ -104,7 +104,7 @@ target_link_libraries(inkmat
   PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
 
-add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp)
+add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
 target_link_libraries(inkmat_cli PRIVATE inkmat::inkmat CLI11::CLI11)
 
@@ -137,6 +137,7 @@ if(INKMAT_BUILD_TESTS)
     tests/hatch_test.cpp
     tests/procedural_grain_test.cpp
     tests/engine_test.cpp
+    tests/material_library_test.cpp
   )
   target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE

@@ -42,4 +42,10 @@ struct EvalArgs {
 };
 int run_eval(const EvalArgs& args);
 
+struct MaterialsArgs {
+  std::string show;  // empty: list every material
+  std::string out;
+};
+int run_materials(const MaterialsArgs& args);
+
 }  // namespace inkmat_cli

@@ -119,6 +119,12 @@ int main(int argc, char** argv) {
   sheet->add_option("--cell", sheet_cell, "width of each picture in pixels")->check(CLI::Range(16, 4096));
   sheet->add_option("items", sheet_items, "PICTURE.png CAPTION pairs")->required();
 
+  inkmat_cli::MaterialsArgs materials_args;
+  CLI::App* materials = app.add_subcommand("materials", "list the built-in materials, one per line (name first)");
+  CLI::App* materials_show = materials->add_subcommand("show", "write one built-in material's maps and parameters");
+  materials_show->add_option("name", materials_args.show, "the material's name")->required();
+  materials_show->add_option("--out", materials_args.out, "output folder")->required();
+
   CLI::App* scene_cmd = app.add_subcommand("default-scene", "print the built-in default scene as JSON (a starting point)");
 
   try {
@@ -146,6 +152,7 @@ int main(int argc, char** argv) {
     if (*render) return inkmat_cli::run_render(render_scene, render_args);
     if (*draw) return inkmat_cli::run_draw(draw_input, draw_args);
     if (*eval) return inkmat_cli::run_eval(eval_args);
+    if (*materials) return inkmat_cli::run_materials(materials_args);
     SceneArgs& args = *photoreal ? photo_args : (*gbuffer ? gb_args : an_args);
     const std::string& out_dir = *gbuffer ? gb_out : an_out;
     if ((*gbuffer || *analyze) && std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir))
