@@ -136,6 +136,7 @@ if(INKMAT_BUILD_TESTS)
     tests/sketchy_test.cpp
     tests/hatch_test.cpp
     tests/procedural_grain_test.cpp
+    tests/procedural_weave_test.cpp
     tests/engine_test.cpp
     tests/material_library_test.cpp
   )

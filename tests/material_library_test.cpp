@@ -1,6 +1,7 @@
 // The built-in material library (material/presets.h): every preset loads with its maps, the
 // classes of the paper's Fig. 3 are covered, woods have one dominant orientation and stones
 // none, a gloss series orders by specular sharpness, and `inkmat materials` lists and shows them.
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -52,11 +53,11 @@ TEST(MaterialLibrary, EveryPresetLoadsWithItsMapsAndTheClassesAreCovered) {
       EXPECT_TRUE(cited || chosen) << p.description;
     }
   }
-  for (const char* c : {"stone", "organic", "synthetic", "metal"}) EXPECT_TRUE(seen.count(c)) << c;
-  EXPECT_GE(material_presets().size(), 13u);
+  EXPECT_EQ(seen, classes);
+  EXPECT_GE(material_presets().size(), 16u);
 }
 
-TEST(MaterialLibrary, WoodsHaveOneDominantOrientationStonesNone) {
+TEST(MaterialLibrary, WoodsAndBrushedMetalHaveOneDominantOrientationStonesNone) {
   for (const char* wood : {"oak", "walnut", "bark"}) {
     const Abstraction& a = abstraction_of(wood);
     ASSERT_EQ(a.orientations.dominant_orientations_rad.size(), 1u) << wood;
@@ -64,6 +65,11 @@ TEST(MaterialLibrary, WoodsHaveOneDominantOrientationStonesNone) {
   }
   for (const char* stone : {"porous-stone", "granite", "sandstone"})
     EXPECT_TRUE(abstraction_of(stone).orientations.dominant_orientations_rad.empty()) << stone;
+  // Brushed metal: its scratches run along u.
+  const Abstraction& brushed = abstraction_of("brushed-metal");
+  ASSERT_EQ(brushed.orientations.dominant_orientations_rad.size(), 1u);
+  const double d = brushed.orientations.dominant_orientations_rad[0];
+  EXPECT_LT(std::min(d, kPi - d), 0.05) << d;
 }
 
 TEST(MaterialLibrary, GlossSeriesRisesInSpecularSharpness) {

@@ -45,6 +45,7 @@ int run_eval(const EvalArgs& args);
 struct MaterialsArgs {
   std::string show;  // empty: list every material
   std::string out;
+  bool tsv = false;  // the list as tab-separated fields
 };
 int run_materials(const MaterialsArgs& args);
 

@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
 
   inkmat_cli::MaterialsArgs materials_args;
   CLI::App* materials = app.add_subcommand("materials", "list the built-in materials, one per line (name first)");
+  materials->add_flag("--tsv", materials_args.tsv, "tab-separated fields (name, class, brdf, maps, description)");
   CLI::App* materials_show = materials->add_subcommand("show", "write one built-in material's maps and parameters");
   materials_show->add_option("name", materials_args.show, "the material's name")->required();
   materials_show->add_option("--out", materials_args.out, "output folder")->required();

@@ -37,6 +37,14 @@ std::string map_summary(const nlohmann::json& material, const char* key) {
 }  // namespace
 
 int run_materials(const MaterialsArgs& a) {
+  if (a.show.empty() && a.tsv) {
+    std::printf("name\tclass\tbrdf\tnormal_map\tdiffuse_map\tdescription\n");
+    for (const inkmat::MaterialPreset& p : inkmat::material_presets())
+      std::printf("%s\t%s\t%s\t%s\t%s\t%s\n", p.name.c_str(), p.material_class.c_str(),
+                  load_preset(p.name).brdf.summary().c_str(), map_summary(p.material, "normal_map").c_str(),
+                  map_summary(p.material, "diffuse_map").c_str(), p.description.c_str());
+    return 0;
+  }
   if (a.show.empty()) {
     std::printf("%-18s %-10s %-54s %-12s %-12s %s\n", "name", "class", "brdf", "normal map", "diffuse map", "description");
     for (const inkmat::MaterialPreset& p : inkmat::material_presets()) {

@@ -161,6 +161,45 @@ const char* const kPresetTable = R"json([
       "normal_map": {"procedural": "fbm", "size": 512, "frequency": 96, "octaves": 2, "amplitude": 5, "seed": 121},
       "uv_scale": [4.0, 2.0]
     }
+  },
+  {
+    "name": "burlap",
+    "class": "fabric",
+    "description": "coarse, irregular burlap weave (MERL beige-fabric, Ngan et al. 2005 one-lobe fit)",
+    "material": {
+      "brdf": {"model": "lafortune", "form": "ngan", "rho_d": [0.241, 0.141, 0.0842],
+               "lobes": [{"cxy": -0.707, "cz": 5.09e-8, "n": 2.29, "rho_s": [0.1, 0.0653, 0.0371]}]},
+      "normal_map": {"procedural": "weave", "size": 512, "threads": 12, "gap": 0.25, "irregularity": 0.9, "fuzz": 0.4,
+                     "amplitude": 6, "seed": 131},
+      "diffuse_map": {"procedural": "weave", "size": 512, "threads": 12, "gap": 0.25, "irregularity": 0.9, "fuzz": 0.4,
+                      "low": 0.35, "high": 1.0, "seed": 131},
+      "uv_scale": [2.0, 1.0]
+    }
+  },
+  {
+    "name": "woven-cloth",
+    "class": "fabric",
+    "description": "fine, regular red woven cloth (MERL red-fabric, Ngan et al. 2005 one-lobe fit)",
+    "material": {
+      "brdf": {"model": "lafortune", "form": "ngan", "rho_d": [0.189, 0.02, 0.00395],
+               "lobes": [{"cxy": -0.669, "cz": 0.326, "n": 4.48, "rho_s": [0.0888, 0.019, 0.00901]}]},
+      "normal_map": {"procedural": "weave", "size": 512, "threads": 48, "gap": 0.1, "irregularity": 0.1, "fuzz": 0.15,
+                     "amplitude": 4, "seed": 141},
+      "diffuse_map": {"procedural": "weave", "size": 512, "threads": 48, "gap": 0.1, "irregularity": 0.1, "fuzz": 0.15,
+                      "low": 0.6, "high": 1.0, "seed": 141},
+      "uv_scale": [2.0, 1.0]
+    }
+  },
+  {
+    "name": "brushed-metal",
+    "class": "metal",
+    "description": "brushed aluminium, fine parallel scratches (MERL aluminium, Ngan et al. 2005 one-lobe fit)",
+    "material": {
+      "brdf": {"model": "lafortune", "form": "ngan", "rho_d": [0.0335, 0.0287, 0.024],
+               "lobes": [{"cxy": -0.577, "cz": 0.577, "n": 7510, "rho_s": [0.0759, 0.0576, 0.0281]}]},
+      "normal_map": {"procedural": "scratches", "size": 512, "density": 400, "angle_deg": 0, "amplitude": 2, "seed": 151},
+      "uv_scale": [2.0, 1.0]
+    }
   }
 ])json";
 

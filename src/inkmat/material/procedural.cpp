@@ -195,6 +195,144 @@ Image grain_height(int size, int ridges, double angle_deg, double waviness, int 
   return img;
 }
 
+namespace {
+
+// Rescales h to [0, 1] (0.5 everywhere for a constant field) into a gray image.
+Image normalized_image(int size, const std::vector<double>& h) {
+  const auto [lo, hi] = std::minmax_element(h.begin(), h.end());
+  const double range = *hi - *lo;
+  Image img = Image::gray(size, size);
+  for (std::size_t i = 0; i < h.size(); ++i) img.data()[i] = static_cast<float>(range > 0 ? (h[i] - *lo) / range : 0.5);
+  return img;
+}
+
+// Per-thread random numbers in [-1, 1].
+double thread_random(std::uint64_t seed, int set, int index, int what) {
+  const std::uint64_t key = mix64(seed ^ mix64((static_cast<std::uint64_t>(set) << 40) ^
+                                               (static_cast<std::uint64_t>(what) << 32) ^
+                                               static_cast<std::uint32_t>(index)));
+  return 2 * unit_double(key) - 1;
+}
+
+struct Thread {
+  double centre;                // in pitches, thread i nominally at i + 0.5
+  double half_width;            // in pitches
+  double a1, p1, a2, p2;        // slow thickness variation along the thread (1 and 2..3 cycles per map)
+  int f2;
+};
+
+}  // namespace
+
+Image weave_height(int size, int threads, double gap, double irregularity, double fuzz, std::uint64_t seed) {
+  threads = std::max(2, threads + (threads % 2));
+  gap = std::clamp(gap, 0.0, 0.9);
+  irregularity = std::clamp(irregularity, 0.0, 1.0);
+  fuzz = std::clamp(fuzz, 0.0, 1.0);
+  const std::size_t n = static_cast<std::size_t>(size) * static_cast<std::size_t>(size);
+  // set 0: warp (columns, running along v), set 1: weft (rows, running along u).
+  std::vector<Thread> sets[2];
+  for (int set = 0; set < 2; ++set) {
+    for (int i = 0; i < threads; ++i) {
+      Thread t;
+      t.centre = i + 0.5 + 0.12 * irregularity * thread_random(seed, set, i, 0);
+      t.half_width = 0.5 * (1 - gap) * (1 + 0.15 * irregularity * thread_random(seed, set, i, 1));
+      t.a1 = 0.1 * irregularity * (0.5 + 0.5 * thread_random(seed, set, i, 2));
+      t.p1 = thread_random(seed, set, i, 3);
+      t.a2 = 0.05 * irregularity * (0.5 + 0.5 * thread_random(seed, set, i, 4));
+      t.p2 = thread_random(seed, set, i, 5);
+      t.f2 = 2 + (thread_random(seed, set, i, 6) > 0 ? 1 : 0);
+      sets[set].push_back(t);
+    }
+  }
+  const std::vector<double> fibres =
+      fuzz > 0 ? standard_fbm(size, std::min(size, 4 * threads), 3, mix64(seed ^ 0x66757a7aULL)) : std::vector<double>(n, 0.0);
+  const double pitch_px = static_cast<double>(size) / threads;
+  std::vector<double> h(n);
+  parallel_for_rows(size, 16, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < size; ++x) {
+        // Position in pitches: u across the warp threads, v (rows, down) across the weft threads.
+        const double u = (x + 0.5) / pitch_px, v = (y + 0.5) / pitch_px;
+        double best = 0;  // the gaps between threads
+        for (int set = 0; set < 2; ++set) {
+          const double across = set == 0 ? u : v, along = set == 0 ? v : u;
+          const double along_map = along / threads;  // 0..1 along the thread over the map
+          const int base = static_cast<int>(std::floor(across));
+          for (int di = -1; di <= 1; ++di) {
+            const int i = base + di;
+            const int wrapped = ((i % threads) + threads) % threads;
+            const Thread& t = sets[set][static_cast<std::size_t>(wrapped)];
+            const double centre = t.centre + (i - wrapped);
+            const double width = t.half_width * (1 + t.a1 * std::sin(2 * kPi * (along_map + t.p1)) +
+                                                 t.a2 * std::sin(2 * kPi * (t.f2 * along_map + t.p2)));
+            const double d = (across - centre) / width;
+            if (std::fabs(d) >= 1) continue;
+            // Over at crossing j when i + j is even (warp) or odd (weft): the thread's height
+            // follows cos(pi (along - 0.5)) with the sign of its index.
+            const double sign = ((wrapped + set) % 2 == 0) ? 1.0 : -1.0;
+            const double undulation = sign * std::cos(kPi * (along - 0.5));
+            const double profile = std::sqrt(1 - d * d);
+            best = std::max(best, 0.35 + 0.3 * undulation + 0.35 * profile);
+          }
+        }
+        const std::size_t k = static_cast<std::size_t>(y) * static_cast<std::size_t>(size) + static_cast<std::size_t>(x);
+        h[k] = best + 0.25 * fuzz * fibres[k];
+      }
+  });
+  return normalized_image(size, h);
+}
+
+Image scratches_height(int size, int density, double angle_deg, std::uint64_t seed) {
+  density = std::max(0, density);
+  const std::size_t n = static_cast<std::size_t>(size) * static_cast<std::size_t>(size);
+  const double theta = std::fmod(std::fmod(angle_deg * kPi / 180, kPi) + kPi, kPi);
+  // Direction in pixel coordinates (x right, rows down).
+  const double dx = std::cos(theta), dy = -std::sin(theta);
+  std::vector<double> h(n, 0.0);
+  {
+    const std::vector<double> base = standard_fbm(size, 8, 4, mix64(seed ^ 0x6d6574616cULL));
+    for (std::size_t i = 0; i < n; ++i) h[i] = 0.03 * base[i];
+  }
+  std::mt19937_64 rng(mix64(seed ^ 0x7363726174ULL));
+  auto uniform = [&] { return unit_double(rng()); };
+  const bool along_x = std::fabs(dx) >= std::fabs(dy);
+  auto add = [&](int px, int py, double value) {
+    const int wx = ((px % size) + size) % size, wy = ((py % size) + size) % size;
+    h[static_cast<std::size_t>(wy) * static_cast<std::size_t>(size) + static_cast<std::size_t>(wx)] -= value;
+  };
+  for (int s = 0; s < density; ++s) {
+    const double sx = uniform() * size, sy = uniform() * size;
+    const double length = (0.3 + 0.7 * uniform()) * size;
+    const double depth = 0.3 + 0.7 * uniform();
+    const double sigma = 0.45 + 0.55 * uniform();
+    const double taper = 0.15 * length;
+    const double reach = 3 * sigma;
+    // Endpoints (unwrapped); walk the major axis in whole pixels, the minor one across the groove.
+    const double ex = sx + dx * length, ey = sy + dy * length;
+    const double major = along_x ? std::fabs(dx) : std::fabs(dy);
+    const double half_span = reach / major + 1;
+    const double m0 = std::floor(std::min(along_x ? sx : sy, along_x ? ex : ey) - reach);
+    const double m1 = std::ceil(std::max(along_x ? sx : sy, along_x ? ex : ey) + reach);
+    for (int m = static_cast<int>(m0); m <= static_cast<int>(m1); ++m) {
+      const double mc = m + 0.5;
+      // The line's minor coordinate at this major coordinate.
+      const double t_line = along_x ? (mc - sx) / dx : (mc - sy) / dy;
+      const double minor_c = along_x ? sy + dy * t_line : sx + dx * t_line;
+      for (int q = static_cast<int>(std::floor(minor_c - half_span)); q <= static_cast<int>(std::ceil(minor_c + half_span)); ++q) {
+        const double px = along_x ? mc : q + 0.5, py = along_x ? q + 0.5 : mc;
+        const double rx = px - sx, ry = py - sy;
+        const double t = rx * dx + ry * dy;          // along the scratch
+        const double dist = std::fabs(-rx * dy + ry * dx);  // across it
+        if (t < 0 || t > length || dist > reach) continue;
+        const double e = std::clamp(std::min(t, length - t) / taper, 0.0, 1.0);
+        const double end = e * e * (3 - 2 * e);
+        add(along_x ? m : q, along_x ? q : m, depth * end * std::exp(-0.5 * dist * dist / (sigma * sigma)));
+      }
+    }
+  }
+  return normalized_image(size, h);
+}
+
 Image normals_from_height(const Image& height, double amplitude) {
   const int w = height.width(), h = height.height();
   Image n(w, h, {"X", "Y", "Z"});

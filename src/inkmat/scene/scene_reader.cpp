@@ -139,7 +139,7 @@ struct Reader {
       return img;
     }
     if (!n.is_object()) n.fail("expected a file name or a {\"procedural\": ...} object, got " + describe_json(n.raw()));
-    const std::string kind = n.at("procedural").as_enum({"fbm", "bumps", "flat", "grain"});
+    const std::string kind = n.at("procedural").as_enum({"fbm", "bumps", "flat", "grain", "weave", "scratches"});
     source = "procedural:" + kind;
     const int size = n.int_or("size", 512, 8, kMaxMapSize);
     const std::uint64_t seed = n.get("seed") ? n.at("seed").as_uint64() : 1;
@@ -159,6 +159,18 @@ struct Reader {
       const double waviness = n.number_or("waviness", 0.8, NumberRange::closed(0, 10));
       const int octaves = n.int_or("octaves", 3, 1, 12);
       height = grain_height(size, ridges, angle, waviness, octaves, seed);
+    } else if (kind == "weave") {
+      const int threads = n.int_or("threads", std::min(32, size / 4) / 2 * 2, 2, size / 4);
+      if (threads % 2 != 0)
+        n.at("threads").fail("expected an even integer (a plain weave repeats every 2 threads), got " + std::to_string(threads));
+      const double gap = n.number_or("gap", 0.15, NumberRange::closed(0, 0.9));
+      const double irregularity = n.number_or("irregularity", 0.3, NumberRange::closed(0, 1));
+      const double fuzz = n.number_or("fuzz", 0.15, NumberRange::closed(0, 1));
+      height = weave_height(size, threads, gap, irregularity, fuzz, seed);
+    } else if (kind == "scratches") {
+      const int density = n.int_or("density", 400, 1, 1000000);
+      const double angle = n.number_or("angle_deg", 0, NumberRange::any());
+      height = scratches_height(size, density, angle, seed);
     } else {
       height = Image::gray(size, size, 0.5f);
     }
