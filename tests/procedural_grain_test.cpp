@@ -34,34 +34,6 @@ int test_size() { return testing::sanitized() ? 256 : 512; }
 /// 24 ridges on 512 pixels (the scene defaults); a smaller map keeps the ridge spacing.
 int test_ridges() { return 24 * test_size() / 512; }
 
-/// Mean and maximum absolute difference between horizontally (or vertically) adjacent pixels:
-/// over the interior pairs, and over the wrap-around pairs (last column/row to the first).
-struct EdgeStats {
-  double interior_mean = 0, interior_max = 0, wrap_mean = 0, wrap_max = 0;
-};
-EdgeStats neighbour_differences(const Image& h, bool horizontal) {
-  const int w = h.width(), ht = h.height();
-  EdgeStats s;
-  std::size_t interior_count = 0, wrap_count = 0;
-  for (int y = 0; y < ht; ++y)
-    for (int x = 0; x < w; ++x) {
-      const bool wraps = horizontal ? x == w - 1 : y == ht - 1;
-      const int x1 = horizontal ? (x + 1) % w : x, y1 = horizontal ? y : (y + 1) % ht;
-      const double d = std::fabs(static_cast<double>(h.at(x1, y1) - h.at(x, y)));
-      if (wraps) {
-        s.wrap_mean += d;
-        s.wrap_max = std::max(s.wrap_max, d);
-        ++wrap_count;
-      } else {
-        s.interior_mean += d;
-        s.interior_max = std::max(s.interior_max, d);
-        ++interior_count;
-      }
-    }
-  s.interior_mean /= static_cast<double>(interior_count);
-  s.wrap_mean /= static_cast<double>(wrap_count);
-  return s;
-}
 
 Image grain_intensity(const Image& height) { return intensity_from_normals(normals_from_height(height, 8)); }
 
@@ -83,7 +55,7 @@ TEST(ProceduralGrain, TilesInBothDirections) {
     const Image h = grain_height(256, 20, angle, 1.0, 4, 7);
     for (const bool horizontal : {true, false}) {
       SCOPED_TRACE(horizontal ? "left/right" : "top/bottom");
-      const EdgeStats s = neighbour_differences(h, horizontal);
+      const testing::EdgeStats s = testing::neighbour_differences(h, horizontal);
       EXPECT_GT(s.interior_mean, 0.0);
       EXPECT_LT(s.wrap_mean, 1.5 * s.interior_mean) << "interior " << s.interior_mean << ", wrap " << s.wrap_mean;
       EXPECT_LE(s.wrap_max, 1.2 * s.interior_max) << "interior " << s.interior_max << ", wrap " << s.wrap_max;

@@ -31,55 +31,11 @@ double angle_diff_mod_pi(double a, double b) {
   return std::min(d, kPi - d);
 }
 
-/// Mean and maximum absolute difference between horizontally (or vertically) adjacent pixels:
-/// over the interior pairs, and over the wrap-around pairs (last column/row to the first).
-/// With a `period`, only the interior pairs across a multiple of it count, and interior_mean is
-/// the largest mean over those lines: the seam of a weave lies between two threads, where the
-/// height drops at their (jittered) edges, so it is compared with the other boundaries between
-/// threads (measured: their means vary 0.017..0.064 with irregularity 1), not the thread tops.
-struct EdgeStats {
-  double interior_mean = 0, interior_max = 0, wrap_mean = 0, wrap_max = 0;
-};
-EdgeStats neighbour_differences(const Image& h, bool horizontal, int period = 1) {
-  const int w = h.width(), ht = h.height();
-  EdgeStats s;
-  std::size_t interior_count = 0, wrap_count = 0;
-  for (int y = 0; y < ht; ++y)
-    for (int x = 0; x < w; ++x) {
-      const bool wraps = horizontal ? x == w - 1 : y == ht - 1;
-      if (!wraps && ((horizontal ? x : y) + 1) % period != 0) continue;
-      const int x1 = horizontal ? (x + 1) % w : x, y1 = horizontal ? y : (y + 1) % ht;
-      const double d = std::fabs(static_cast<double>(h.at(x1, y1) - h.at(x, y)));
-      if (wraps) {
-        s.wrap_mean += d;
-        s.wrap_max = std::max(s.wrap_max, d);
-        ++wrap_count;
-      } else {
-        s.interior_mean += d;
-        s.interior_max = std::max(s.interior_max, d);
-        ++interior_count;
-      }
-    }
-  s.interior_mean /= static_cast<double>(interior_count);
-  s.wrap_mean /= static_cast<double>(wrap_count);
-  if (period > 1) {
-    s.interior_mean = 0;
-    const int lines = horizontal ? w : ht, along = horizontal ? ht : w;
-    for (int p = period - 1; p + 1 < lines; p += period) {
-      double m = 0;
-      for (int q = 0; q < along; ++q)
-        m += horizontal ? std::fabs(static_cast<double>(h.at(p + 1, q) - h.at(p, q)))
-                        : std::fabs(static_cast<double>(h.at(q, p + 1) - h.at(q, p)));
-      s.interior_mean = std::max(s.interior_mean, m / along);
-    }
-  }
-  return s;
-}
 
 void expect_tiles(const Image& h, int period = 1) {
   for (const bool horizontal : {true, false}) {
     SCOPED_TRACE(horizontal ? "left/right" : "top/bottom");
-    const EdgeStats s = neighbour_differences(h, horizontal, period);
+    const testing::EdgeStats s = testing::neighbour_differences(h, horizontal, period);
     EXPECT_GT(s.interior_mean, 0.0);
     EXPECT_LT(s.wrap_mean, 1.5 * s.interior_mean) << "interior " << s.interior_mean << ", wrap " << s.wrap_mean;
     EXPECT_LE(s.wrap_max, 1.2 * s.interior_max) << "interior " << s.interior_max << ", wrap " << s.wrap_max;

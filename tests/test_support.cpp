@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -84,6 +85,42 @@ bool well_formed_xml(const std::string& text, std::string& why) {
   }
   if (!open.empty()) { why = "unclosed <" + open.back() + ">"; return false; }
   return true;
+}
+
+EdgeStats neighbour_differences(const Image& h, bool horizontal, int period) {
+  const int w = h.width(), ht = h.height();
+  EdgeStats s;
+  std::size_t interior_count = 0, wrap_count = 0;
+  for (int y = 0; y < ht; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool wraps = horizontal ? x == w - 1 : y == ht - 1;
+      if (!wraps && ((horizontal ? x : y) + 1) % period != 0) continue;
+      const int x1 = horizontal ? (x + 1) % w : x, y1 = horizontal ? y : (y + 1) % ht;
+      const double d = std::fabs(static_cast<double>(h.at(x1, y1) - h.at(x, y)));
+      if (wraps) {
+        s.wrap_mean += d;
+        s.wrap_max = std::max(s.wrap_max, d);
+        ++wrap_count;
+      } else {
+        s.interior_mean += d;
+        s.interior_max = std::max(s.interior_max, d);
+        ++interior_count;
+      }
+    }
+  s.interior_mean /= static_cast<double>(interior_count);
+  s.wrap_mean /= static_cast<double>(wrap_count);
+  if (period > 1) {
+    s.interior_mean = 0;
+    const int lines = horizontal ? w : ht, along = horizontal ? ht : w;
+    for (int p = period - 1; p + 1 < lines; p += period) {
+      double m = 0;
+      for (int q = 0; q < along; ++q)
+        m += horizontal ? std::fabs(static_cast<double>(h.at(p + 1, q) - h.at(p, q)))
+                        : std::fabs(static_cast<double>(h.at(q, p + 1) - h.at(q, p)));
+      s.interior_mean = std::max(s.interior_mean, m / along);
+    }
+  }
+  return s;
 }
 
 }  // namespace inkmat::testing

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <inkmat/core/image.h>
+
 namespace inkmat::testing {
 
 /// ../shared/data beside the clone, or "" when absent.
@@ -47,6 +49,18 @@ CommandResult run_cli(const std::string& args);
 /// A small XML well-formedness check: every tag closes in order, attribute quotes balance.
 /// On failure `why` says what is wrong.
 bool well_formed_xml(const std::string& text, std::string& why);
+
+/// Mean and maximum absolute difference between horizontally (or vertically) adjacent pixels
+/// of `h`: over the interior pairs, and over the wrap-around pairs (last column/row to the
+/// first) — a tileable map's seam looks like its interior. With `period` > 1, interior pairs
+/// are only those across every period-th line, and interior_mean is the largest mean over
+/// those lines: the seam of a weave lies between two threads, where the height drops at their
+/// (jittered) edges, so it is compared with the other boundaries between threads, not the
+/// thread tops.
+struct EdgeStats {
+  double interior_mean = 0, interior_max = 0, wrap_mean = 0, wrap_max = 0;
+};
+EdgeStats neighbour_differences(const Image& h, bool horizontal, int period = 1);
 
 /// True when the suite runs under ASan/UBSan (tests that are slow there use smaller sizes).
 bool sanitized();

@@ -173,12 +173,7 @@ void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkSty
   settings["inkmat"] = INKMAT_VERSION;
   const std::string sp = settings_path(a.svg);
   const std::string text = settings.dump(2) + "\n";
-  inkmat::write_atomically(sp, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw inkmat::InputError(sp, "", "cannot write the file");
-  });
+  inkmat::write_text_atomically(sp, text);
   written.push_back(sp);
   lap("output: write files");
   if (!a.debug_dir.empty()) {

@@ -84,12 +84,7 @@ int run_eval(const EvalArgs& a) {
                      {"sphere", fidelity_json(h.disc)},
                      {"by_blur", scales_json(h.scales)}};
     const std::string text = j.dump(2) + "\n";
-    inkmat::write_atomically(a.json, [&](const std::string& tmp) {
-      std::ofstream out(tmp, std::ios::binary);
-      out << text;
-      out.close();
-      if (!out) throw inkmat::InputError(a.json, "--json", "cannot write the file");
-    });
+    inkmat::write_text_atomically(a.json, text);
   }
   return 0;
 }

@@ -74,12 +74,7 @@ int run_materials(const MaterialsArgs& a) {
                                            {"material", p.material}})
                                .dump(2) +
                            "\n";
-  inkmat::write_atomically(json_path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw inkmat::InputError(json_path, "", "cannot write the file");
-  });
+  inkmat::write_text_atomically(json_path, text);
   written.push_back(json_path);
   if (m.normal_map) {
     // Viewable: tangent-space normals as colours, (n + 1) / 2; the EXR keeps them exactly.

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <new>
 #include <sstream>
@@ -655,6 +656,15 @@ void write_atomically(const std::string& path, const std::function<void(const st
     fs::remove(temp, ec);
     throw;
   }
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  write_atomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) fail(path, "cannot write the file");
+  });
 }
 
 double srgb_to_linear(double encoded) {

@@ -35,6 +35,8 @@ void write_exr(const Image& image, const std::string& path);
 /// temporary is removed and the exception passes on. The temporary keeps the extension of
 /// `path` (encoders choose the format from it).
 void write_atomically(const std::string& path, const std::function<void(const std::string& temp_path)>& write);
+/// Writes `text` to `path` atomically (write_atomically); failure throws InputError naming it.
+void write_text_atomically(const std::string& path, const std::string& text);
 
 double srgb_to_linear(double encoded);
 double linear_to_srgb(double linear);
