@@ -22,14 +22,7 @@ namespace {
 
 using ::inkmat::testing::sanitized;
 
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : g_(seed) {}
-  double uniform() { return static_cast<double>(g_() >> 11) * 0x1p-53; }
-
- private:
-  std::mt19937_64 g_;
-};
+using ::inkmat::testing::Rng;
 
 /// One mirror-axis ngan lobe (cxy = -1, cz = 1): at normal incidence its albedo is rho_s exactly.
 LafortuneBrdf ngan(double n, double rho_s = 0.2, double rho_d = 0.3) {

@@ -181,15 +181,7 @@ TEST(ProceduralGrainScene, GrainDiffuseMapUsesLowAndHigh) {
 }
 
 void expect_scene_error(const std::string& normal_map, const std::string& where, const std::vector<std::string>& fragments) {
-  try {
-    load_scene_json(grain_scene(normal_map), "grain.json", "");
-    ADD_FAILURE() << "accepted: " << normal_map;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "grain.json") << e.what();
-    EXPECT_EQ(e.where(), where) << e.what();
-    const std::string what = e.what();
-    for (const std::string& f : fragments) EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in: " << what;
-  }
+  testing::expect_scene_input_error(grain_scene(normal_map), "grain.json", where, fragments);
 }
 
 TEST(ProceduralGrainScene, RejectsBadKeysAtTheirPath) {

@@ -192,15 +192,7 @@ TEST(ProceduralWeaveScene, DiffuseMapsUseLowAndHigh) {
 }
 
 void expect_scene_error(const std::string& normal_map, const std::string& where, const std::vector<std::string>& fragments) {
-  try {
-    load_scene_json(map_scene("normal_map", normal_map), "weave.json", "");
-    ADD_FAILURE() << "accepted: " << normal_map;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "weave.json") << e.what();
-    EXPECT_EQ(e.where(), where) << e.what();
-    const std::string what = e.what();
-    for (const std::string& f : fragments) EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in: " << what;
-  }
+  testing::expect_scene_input_error(map_scene("normal_map", normal_map), "weave.json", where, fragments);
 }
 
 TEST(ProceduralWeaveScene, RejectsBadKeysAtTheirPath) {

@@ -21,15 +21,7 @@ using ::inkmat::testing::sanitized;
 
 constexpr long double kPiL = 3.141592653589793238462643383279502884L;
 
-// mt19937_64 is fully specified by the standard; the conversion to [0,1) is done here.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : g_(seed) {}
-  double uniform() { return static_cast<double>(g_() >> 11) * 0x1p-53; }
-
- private:
-  std::mt19937_64 g_;
-};
+using ::inkmat::testing::Rng;
 
 Vec3 from_angles(double t, double p) { return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)}; }
 Vec3 uniform_sphere(Rng& rng) { return from_angles(std::acos(1 - 2 * rng.uniform()), 2 * kPi * rng.uniform()); }

@@ -1,5 +1,8 @@
 #include "test_support.h"
 
+#include <inkmat/core/error.h>
+#include <inkmat/scene/scene.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -121,6 +124,19 @@ EdgeStats neighbour_differences(const Image& h, bool horizontal, int period) {
     }
   }
   return s;
+}
+
+void expect_scene_input_error(const std::string& scene_text, const std::string& file_label, const std::string& where,
+                              const std::vector<std::string>& fragments) {
+  try {
+    load_scene_json(scene_text, file_label, "");
+    ADD_FAILURE() << "accepted: " << scene_text;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), file_label) << e.what();
+    EXPECT_EQ(e.where(), where) << e.what();
+    const std::string what = e.what();
+    for (const std::string& f : fragments) EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in: " << what;
+  }
 }
 
 }  // namespace inkmat::testing

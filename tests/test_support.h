@@ -1,7 +1,10 @@
 #pragma once
 // Shared helpers for the test suite: where ../shared/data is, temporary folders, running the CLI.
+#include <cstdint>
 #include <filesystem>
+#include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -61,6 +64,22 @@ struct EdgeStats {
   double interior_mean = 0, interior_max = 0, wrap_mean = 0, wrap_max = 0;
 };
 EdgeStats neighbour_differences(const Image& h, bool horizontal, int period = 1);
+
+/// Uniform doubles in [0, 1) from mt19937_64 (fully specified by the standard; the conversion is
+/// ours, so the numbers are the same on every platform).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : g_(seed) {}
+  double uniform() { return static_cast<double>(g_() >> 11) * 0x1p-53; }
+
+ private:
+  std::mt19937_64 g_;
+};
+
+/// Expects load_scene_json(scene_text) to throw InputError naming `file_label`, at JSON path
+/// `where`, with every fragment in its message.
+void expect_scene_input_error(const std::string& scene_text, const std::string& file_label, const std::string& where,
+                              const std::vector<std::string>& fragments);
 
 /// True when the suite runs under ASan/UBSan (tests that are slow there use smaller sizes).
 bool sanitized();
