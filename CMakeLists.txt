@@ -61,6 +61,7 @@ add_library(inkmat STATIC
   # 1. scene: the JSON scene and what it names
   src/inkmat/scene/geometry.cpp
   src/inkmat/scene/mesh.cpp
+  src/inkmat/scene/builtin_meshes.cpp
   src/inkmat/scene/camera.cpp
   src/inkmat/scene/environment.cpp
   src/inkmat/scene/scene_reader.cpp
@@ -117,6 +118,7 @@ if(INKMAT_BUILD_TESTS)
     tests/image_io_test.cpp
     tests/geometry_test.cpp
     tests/mesh_test.cpp
+    tests/builtin_meshes_test.cpp
     tests/environment_test.cpp
     tests/lafortune_test.cpp
     tests/scene_reader_test.cpp

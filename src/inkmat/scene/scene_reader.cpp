@@ -9,6 +9,7 @@
 #include <inkmat/material/presets.h>
 #include <inkmat/material/procedural.h>
 #include <inkmat/scene/scene.h>
+#include <inkmat/scene/builtin_meshes.h>
 
 namespace inkmat {
 
@@ -85,14 +86,23 @@ struct Reader {
       o.shape = sp;
     } else {
       const JsonNode m = n.at("mesh");
-      const std::string name = m.as_string();
-      if (name.empty()) m.fail("expected an OBJ file name, got an empty string");
       MeshObject mo;
-      mo.path = resolve(name);
-      try {
-        mo.mesh = std::make_shared<TriangleMesh>(load_obj(mo.path));
-      } catch (const InputError& e) {
-        m.fail("cannot load mesh '" + mo.path + "'" + (e.where().empty() ? "" : " (" + e.where() + ")") + ": " + e.expected());
+      if (m.is_object()) {
+        // {"builtin": NAME}: a generated mesh (scene/builtin_meshes.h), no file needed.
+        const std::string name = m.at("builtin").as_enum({"torus", "vase", "knot"});  // builtin_mesh_names()
+        m.finish();
+        mo.path = "builtin:" + name;
+        mo.mesh = std::make_shared<TriangleMesh>(make_builtin_mesh(name));
+      } else {
+        if (!m.raw().is_string()) m.fail("expected an OBJ file name or {\"builtin\": NAME}, got " + describe_json(m.raw()));
+        const std::string name = m.as_string();
+        if (name.empty()) m.fail("expected an OBJ file name, got an empty string");
+        mo.path = resolve(name);
+        try {
+          mo.mesh = std::make_shared<TriangleMesh>(load_obj(mo.path));
+        } catch (const InputError& e) {
+          m.fail("cannot load mesh '" + mo.path + "'" + (e.where().empty() ? "" : " (" + e.where() + ")") + ": " + e.expected());
+        }
       }
       o.shape = mo;
     }
