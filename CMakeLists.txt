@@ -97,6 +97,9 @@ add_library(inkmat STATIC
   src/inkmat/output/abstraction_figures.cpp
   src/inkmat/output/drawing_writer.cpp
   src/inkmat/output/ink_figures.cpp
+  # 6. gallery: every material and the paper's figures as a web page
+  src/inkmat/gallery/gallery.cpp
+  src/inkmat/gallery/gallery_pages.cpp
 )
 add_library(inkmat::inkmat ALIAS inkmat)
 target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -105,7 +108,7 @@ target_link_libraries(inkmat
   PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
 
-add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp)
+add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
 target_link_libraries(inkmat_cli PRIVATE inkmat::inkmat CLI11::CLI11)
 
@@ -150,6 +153,10 @@ if(INKMAT_BUILD_TESTS)
   add_dependencies(inkmat_tests inkmat_cli)
   include(GoogleTest)
   gtest_discover_tests(inkmat_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # The gallery's pages in headless Chromium: every image loads.
+  add_test(NAME GalleryInChromium.EveryImageLoads
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/gallery_browser_test.sh $<TARGET_FILE:inkmat_cli>)
+  set_tests_properties(GalleryInChromium.EveryImageLoads PROPERTIES TIMEOUT 900)
 endif()
 
 if(INKMAT_BUILD_BENCH)

@@ -4,7 +4,7 @@ BUILD_ASAN ?= build-asan
 JOBS       ?= $(shell nproc)
 DEMO_OUT   ?= out/demo
 
-.PHONY: deps build demo test test-asan bench clean
+.PHONY: deps build demo test test-asan bench gallery clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -44,6 +44,13 @@ bench: build
 	@./$(BUILD)/inkmat render -q --default --resolution 1024 -o /tmp/inkmat-bench.svg --png /tmp/inkmat-bench.png --timings >/dev/null
 	@./$(BUILD)/inkmat render -q --default --resolution 1024 --style hatch -o /tmp/inkmat-bench.svg --png /tmp/inkmat-bench.png --timings >/dev/null
 	@./$(BUILD)/inkmat eval
+
+# Every built-in material and the paper's figures as a web page (docs/BENCHMARKS.md times it);
+# Fig. 11 adds the real light probes when ../shared/data is beside the clone.
+GALLERY_OUT ?= out/gallery
+ENVMAPS     ?= ../shared/data/envmaps
+gallery: build
+	@./$(BUILD)/inkmat gallery --out $(GALLERY_OUT) $(if $(wildcard $(ENVMAPS)),--envmaps $(ENVMAPS))
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN) out

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages inkmat needs to build, test and benchmark. Idempotent: only
+# Installs the Debian packages inkmat needs to build, test and benchmark (chromium: the
+# gallery's browser test opens its pages headless). Idempotent: only
 # missing packages are installed. Needs root (or sudo) on Debian 12.
 set -euo pipefail
 
@@ -11,6 +12,7 @@ packages=(
   libembree-dev libtinyobjloader-dev
   libfftw3-dev libeigen3-dev libcairo2-dev fonts-dejavu-core
   libgtest-dev libbenchmark-dev
+  chromium
 )
 
 missing=()

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -48,5 +49,15 @@ struct MaterialsArgs {
   bool tsv = false;  // the list as tab-separated fields
 };
 int run_materials(const MaterialsArgs& args);
+
+struct GalleryArgs {
+  std::string out;
+  int resolution = 512;
+  std::vector<std::string> materials;
+  std::string envmaps;
+  int concurrent = 2;
+  bool quiet = false;
+};
+int run_gallery(const GalleryArgs& args);
 
 }  // namespace inkmat_cli

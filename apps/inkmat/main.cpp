@@ -126,6 +126,17 @@ int main(int argc, char** argv) {
   materials_show->add_option("name", materials_args.show, "the material's name")->required();
   materials_show->add_option("--out", materials_args.out, "output folder")->required();
 
+  inkmat_cli::GalleryArgs gallery_args;
+  CLI::App* gallery = app.add_subcommand(
+      "gallery", "render every built-in material and the paper's figures into a web page (DIR/index.html)");
+  gallery->add_option("--out", gallery_args.out, "output folder")->required();
+  gallery->add_option("--resolution", gallery_args.resolution, "view size of every render, in pixels")->check(CLI::Range(32, 4096));
+  gallery->add_option("--materials", gallery_args.materials, "only these built-in materials (default: all)")->delimiter(',');
+  gallery->add_option("--envmaps", gallery_args.envmaps,
+                      "a folder with the real light probes (probulator_ennis.hdr, probulator_grace.hdr) for Fig. 11");
+  gallery->add_option("--concurrent", gallery_args.concurrent, "renders at a time")->check(CLI::Range(1, 64));
+  gallery->add_flag("-q,--quiet", gallery_args.quiet, "print no progress");
+
   CLI::App* scene_cmd = app.add_subcommand("default-scene", "print the built-in default scene as JSON (a starting point)");
 
   try {
@@ -154,6 +165,7 @@ int main(int argc, char** argv) {
     if (*draw) return inkmat_cli::run_draw(draw_input, draw_args);
     if (*eval) return inkmat_cli::run_eval(eval_args);
     if (*materials) return inkmat_cli::run_materials(materials_args);
+    if (*gallery) return inkmat_cli::run_gallery(gallery_args);
     SceneArgs& args = *photoreal ? photo_args : (*gbuffer ? gb_args : an_args);
     const std::string& out_dir = *gbuffer ? gb_out : an_out;
     if ((*gbuffer || *analyze) && std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir))
