@@ -1,5 +1,6 @@
 #include <inkmat/scene/environment.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -203,6 +204,75 @@ Image make_sky_image(const SkyParams& p) {
         }
       img.set_rgb(x, y, sum / 16.0);
     }
+  return img;
+}
+
+namespace {
+
+double smoothstep(double e0, double e1, double x) {
+  if (e1 <= e0) return x < e0 ? 0.0 : 1.0;
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+
+// One soft box: its frame and its extent, in radians.
+struct SoftBox {
+  Vec3 c, r, u;
+  double half_w, half_h, soft, radiance;
+  SoftBox(const Vec3& centre, double half_w_deg, double half_h_deg, double soft_deg, double radiance_)
+      : c(normalize(centre)), half_w(half_w_deg * kPi / 180), half_h(half_h_deg * kPi / 180),
+        soft(std::max(0.0, soft_deg) * kPi / 180), radiance(radiance_) {
+    const Vec3 h = cross(c, Vec3{0, 1, 0});
+    r = length(h) > 1e-6 ? normalize(h) : Vec3{1, 0, 0};
+    u = normalize(cross(r, c));
+  }
+  // 1 inside, 0 outside, a smoothstep across each edge.
+  double mask(const Vec3& d) const {
+    const double dc = dot(d, c);
+    if (dc <= 0) return 0;
+    const double a = std::abs(std::atan2(dot(d, r), dc)), b = std::abs(std::atan2(dot(d, u), dc));
+    const double ma = 1 - smoothstep(half_w - soft / 2, half_w + soft / 2, a);
+    const double mb = 1 - smoothstep(half_h - soft / 2, half_h + soft / 2, b);
+    return ma * mb;
+  }
+};
+
+struct Studio {
+  SoftBox key, fill;
+  double wall, floor;
+  explicit Studio(const StudioParams& p)
+      : key(p.key_direction, p.key_half_width_deg, p.key_half_height_deg, p.edge_softness_deg, p.key_radiance),
+        fill(p.fill_direction, p.fill_half_width_deg, p.fill_half_height_deg, p.edge_softness_deg, p.fill_radiance),
+        wall(p.wall_radiance), floor(p.floor_radiance) {}
+  double operator()(const Vec3& d) const {
+    // The cyc's curve: floor below -8 degrees, wall from the horizon up.
+    const double k = smoothstep(std::sin(-8 * kPi / 180), 0.0, d.y);
+    const double bg = floor * (1 - k) + wall * k;
+    const double mk = key.mask(d), mf = fill.mask(d);
+    return std::max(0.0, bg + (key.radiance - bg) * mk + (fill.radiance - bg) * mf);
+  }
+};
+
+}  // namespace
+
+double studio_radiance(const StudioParams& p, const Vec3& dir) { return Studio(p)(normalize(dir)); }
+
+Image make_studio_image(const StudioParams& p) {
+  const int w = std::max(16, p.width), h = w / 2;
+  Image img = Image::rgb(w, h);
+  const Studio studio(p);
+  parallel_for_rows(h, 4, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        // 4x4 sub-samples: the soft edges and the cyc's curve are antialiased into the texels.
+        double sum = 0;
+        for (int sy = 0; sy < 4; ++sy)
+          for (int sx = 0; sx < 4; ++sx)
+            sum += studio(latlong_direction((x + (sx + 0.5) / 4) / w, (y + (sy + 0.5) / 4) / h));
+        const double v = sum / 16;
+        img.set_rgb(x, y, {v, v, v});
+      }
+  });
   return img;
 }
 

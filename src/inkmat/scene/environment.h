@@ -1,6 +1,6 @@
 #pragma once
 // Environment maps: radiance arriving from every direction, from a lat-long or an angular
-// (light-probe) image, or built in (procedural sky and sun).
+// (light-probe) image, or built in (procedural sky and sun; a photographer's studio).
 //
 // Lat-long convention (OpenEXR's, ImfEnvmap.h): longitude = atan2(d.x, d.z), latitude =
 // asin(d.y). The left edge of the image is longitude +pi, the right edge -pi, the top row
@@ -70,5 +70,37 @@ struct SkyParams {
 /// A lat-long sky: blue-white gradient above the horizon, a darker warm ground below, a
 /// soft-edged sun disc. Deterministic.
 Image make_sky_image(const SkyParams& params = {});
+
+/// A photographer's studio: two rectangular soft boxes in a dim neutral room. A box is the set
+/// of directions d (with dot(d, centre) > 0) whose angles from the centre, measured in the
+/// box's own frame, lie within the half-width and half-height: horizontal angle
+/// atan2(d.r, d.c) and vertical angle atan2(d.u, d.c), where c is the centre direction,
+/// r = normalize(cross(c, +y)) (the box's horizontal axis, level with the floor) and
+/// u = cross(r, c) (its upward axis; a box straight up or down uses r = +x). The boxes are rectangles in the tangent plane at c, so
+/// they keep straight edges and their shape wherever they hang. Each edge fades over
+/// edge_softness_deg with a smoothstep (centred on the nominal edge), so a box is exactly
+/// its radiance inside (half-size - softness/2) and exactly background outside
+/// (half-size + softness/2). The key box is up-left-front of the default camera (at +z
+/// looking at -z: left is -x), the fill/rim box right-back; the key is the larger and
+/// brighter. Background: a grey cyclorama (wall_radiance) above the horizon, a darker floor
+/// (floor_radiance) below it, blended with a smoothstep over the 8 degrees below the horizon
+/// (the cyc's curve). Neutral grey throughout (r = g = b).
+struct StudioParams {
+  Vec3 key_direction = normalize(Vec3{-0.6, 0.45, 0.65});   // world direction to the key box centre
+  double key_half_width_deg = 20, key_half_height_deg = 14;
+  double key_radiance = 10;
+  Vec3 fill_direction = normalize(Vec3{0.75, 0.3, -0.6});   // world direction to the fill/rim box centre
+  double fill_half_width_deg = 8, fill_half_height_deg = 18;  // a tall strip
+  double fill_radiance = 3;
+  double edge_softness_deg = 4;   // width of each edge's smoothstep ramp
+  double wall_radiance = 0.10;    // cyclorama above the horizon
+  double floor_radiance = 0.06;   // floor below it
+  int width = 512;                // lat-long size (height = width/2)
+};
+/// The studio as a lat-long image, 4x4 supersampled per texel. Deterministic.
+Image make_studio_image(const StudioParams& params = {});
+/// The studio's radiance (grey, one channel) in an exact direction, without supersampling:
+/// what make_studio_image averages, for tests and references.
+double studio_radiance(const StudioParams& params, const Vec3& dir);
 
 }  // namespace inkmat

@@ -292,12 +292,13 @@ struct Reader {
     } else {
       EnvironmentLight e;
       const bool has_file = n.has("file"), has_builtin = n.has("builtin");
-      if (has_file == has_builtin) n.fail(has_file ? "expected one of 'file' or 'builtin', got both" : "expected 'file' (an .hdr or .exr image) or 'builtin' (\"sky\")");
+      if (has_file == has_builtin) n.fail(has_file ? "expected one of 'file' or 'builtin', got both" : "expected 'file' (an .hdr or .exr image) or 'builtin' (\"sky\" or \"studio\")");
       const std::string mapping = n.enum_or("mapping", "latlong", {"latlong", "angular"});
       const double rotation = n.number_or("rotation_deg", 0.0);
       const double intensity = n.number_or("intensity", 1.0, NumberRange::non_negative());
       Image img;
       if (has_file) {
+        if (n.has("to_sun")) n.at("to_sun").fail("'to_sun' applies only to the built-in sky (\"builtin\": \"sky\"), not to an image");
         img = read_named_image(n.at("file"), e.source);
         if (mapping == "latlong" && img.width() != 2 * img.height())
           n.at("file").fail("a lat-long map must be twice as wide as it is high; '" + e.source + "' is " +
@@ -308,12 +309,19 @@ struct Reader {
         for (float v : img.data())
           if (!std::isfinite(v) || v < 0) n.at("file").fail("expected non-negative finite radiance in '" + e.source + "'");
       } else {
-        n.at("builtin").as_enum({"sky"});
+        const std::string builtin = n.at("builtin").as_enum({"sky", "studio"});
         if (mapping != "latlong") n.at("mapping").fail("built-in environments are lat-long");
-        SkyParams sky;
-        if (const auto s = n.get("to_sun")) sky.to_sun = s->as_direction();
-        e.source = "builtin:sky";
-        img = make_sky_image(sky);
+        if (builtin == "sky") {
+          SkyParams sky;
+          if (const auto s = n.get("to_sun")) sky.to_sun = s->as_direction();
+          img = make_sky_image(sky);
+        } else {
+          if (n.has("to_sun"))
+            n.at("to_sun").fail("'to_sun' applies only to the built-in sky; the studio's soft boxes stay where they are "
+                                "(turn the whole studio with 'rotation_deg')");
+          img = make_studio_image();
+        }
+        e.source = "builtin:" + builtin;
       }
       if (img.channels() < 3) {
         Image rgb = Image::rgb(img.width(), img.height());
