@@ -1,7 +1,9 @@
 // Gloss parameters of paper §4.2 (gloss.h): Pellacini's contrast on hand-computed values and a
-// lobe albedo against Monte Carlo; the specular sharpness of a flat map against the lobe's own
+// lobe albedo against Monte Carlo; its peak over incidence (the contrast's rho_s) against a scan,
+// for MERL shapes whose lobe is weak at normal incidence; the specular sharpness of a flat map against the lobe's own
 // cutoff and its large-n closed form, its monotonicity in bump amplitude and exponent, the band
 // limit against its truncation rule, and normals against mirror directions.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -72,8 +74,8 @@ TEST(GlossContrast, LambertianHasNone) {
 }
 
 TEST(GlossContrast, LobeAlbedoMatchesMonteCarlo) {
-  // rho_s of the contrast is the lobes' directional albedo at normal incidence, against a
-  // seeded Monte Carlo estimate by uniform hemisphere samples (jittered on a 1000 x 1000 grid
+  // rho_s of the contrast is the lobes' peak directional albedo, at normal incidence for this
+  // mirror-axis lobe, against a seeded Monte Carlo estimate by uniform hemisphere samples (jittered on a 1000 x 1000 grid
   // in (cos theta, phi), 10^6 samples): integral of f(wi, z) cos(theta_i) d wi.
   const LafortuneBrdf brdf = ngan(50, 0.3, 0.1);
   const SpecularContrast c = specular_contrast(brdf);
@@ -92,6 +94,105 @@ TEST(GlossContrast, LobeAlbedoMatchesMonteCarlo) {
   EXPECT_NEAR(c.rho_s, 0.3, 1e-3);  // the ngan normalisation makes it rho_s itself
   EXPECT_NEAR(c.rho_d, 0.1, 1e-15);
   EXPECT_NEAR(c.contrast, std::cbrt(c.rho_s + 0.05) - std::cbrt(0.05), 1e-15);
+}
+
+/// A one-lobe ngan BRDF of the given shape (the MERL fits' form).
+LafortuneBrdf ngan_shape(double cxy, double cz, double n, double rho_s, double rho_d = 0.1) {
+  LafortuneParams p;
+  p.form = LafortuneForm::ngan;
+  p.rho_d = {rho_d, rho_d, rho_d};
+  LafortuneLobeParams l;
+  l.cxy = {cxy, cxy, cxy};
+  l.cz = {cz, cz, cz};
+  l.n = n;
+  l.rho_s = {rho_s, rho_s, rho_s};
+  p.lobes = {l};
+  return LafortuneBrdf(p);
+}
+
+// Shapes of MERL one-lobe fits (Ngan et al. 2005): C_xy, C_z, n.
+struct Shape {
+  const char* name;
+  double cxy, cz, n;
+};
+constexpr Shape kGrayPlastic{"gray-plastic", -0.579, 0.573, 978};
+constexpr Shape kMerlShapes[] = {kGrayPlastic,
+                                 {"pure-rubber", -0.638, 0.432, 29.9},
+                                 {"special-walnut-224", -0.629, 0.456, 27.9},
+                                 {"beige-fabric", -0.707, 5.09e-8, 2.29},
+                                 {"chrome", -0.577, 0.577, 6630}};
+
+TEST(GlossContrast, AnNganLobeWithCzBelowCxyIsWeakAtNormalIncidence) {
+  // The defect the peak albedo fixes: at normal incidence the lobe's axis is (0, 0, C_z /
+  // max(|C_xy|, C_z)), so its albedo there is exactly rho_s (C_z/|C_xy|)^n: 4e-5 rho_s for
+  // gray-plastic, whose fit then had a contrast of 0.0000.
+  for (const Shape& s : kMerlShapes) {
+    const double ratio = std::min(1.0, s.cz / std::fabs(s.cxy));
+    const LafortuneBrdf brdf = ngan_shape(s.cxy, s.cz, s.n, 0.3);
+    EXPECT_NEAR(luminance(brdf.lobe_albedo({0, 0, 1})), 0.3 * std::pow(ratio, s.n), 1e-3 * 0.3 * std::pow(ratio, s.n))
+        << s.name;
+  }
+  const LafortuneBrdf gray = ngan_shape(kGrayPlastic.cxy, kGrayPlastic.cz, kGrayPlastic.n, 0.3);
+  EXPECT_LT(luminance(gray.lobe_albedo({0, 0, 1})), 1e-4 * 0.3);
+}
+
+TEST(GlossContrast, PeakAlbedoIsTheMaximumOverIncidence) {
+  // Against a plain scan of the incidence angle; the search must find at least the scan's
+  // maximum and not much more (the scan's step bounds how far it can miss the top).
+  const int steps = sanitized() ? 45 : 180;
+  for (const Shape& s : kMerlShapes) {
+    const LafortuneBrdf brdf = ngan_shape(s.cxy, s.cz, s.n, 0.3);
+    double scan = 0, at = 0;
+    for (int i = 0; i <= steps; ++i) {
+      const double t = 0.5 * kPi * i / steps;
+      const double a = luminance(brdf.lobe_albedo({std::sin(t), 0, std::cos(t)}));
+      if (a > scan) {
+        scan = a;
+        at = t;
+      }
+    }
+    const LobeAlbedoPeak peak = peak_lobe_albedo(brdf);
+    std::cout << "[ report ] " << s.name << ": albedo at normal incidence " << luminance(brdf.lobe_albedo({0, 0, 1}))
+              << ", peak " << peak.albedo << " at " << peak.incidence_rad * 180 / kPi << " deg (rho_s 0.3)\n";
+    EXPECT_GE(peak.albedo, scan * (1 - 1e-12)) << s.name;
+    EXPECT_LE(peak.albedo, scan * (1 + 1e-3)) << s.name;
+    EXPECT_NEAR(peak.incidence_rad, at, 0.5 * kPi / steps + 1e-6) << s.name;
+    EXPECT_EQ(specular_contrast(brdf).rho_s, peak.albedo) << s.name;
+  }
+  EXPECT_EQ(peak_lobe_albedo(lambertian(0.5)).albedo, 0);
+}
+
+TEST(GlossContrast, MirrorAxisLobeKeepsItsNormalIncidenceValue) {
+  // |C_xy| = C_z: the lobe has its full strength at every incidence and its albedo falls with
+  // the cosine and the horizon, so the peak is normal incidence's, exactly as before.
+  for (double n : {4.0, 50.0, 1000.0, 7700.0}) {
+    const LafortuneBrdf brdf = ngan(n, 0.2);
+    const LobeAlbedoPeak peak = peak_lobe_albedo(brdf);
+    EXPECT_EQ(peak.albedo, luminance(brdf.lobe_albedo({0, 0, 1}))) << n;
+    EXPECT_EQ(peak.incidence_rad, 0) << n;
+    EXPECT_NEAR(peak.albedo, 0.2, 1e-3) << n;
+  }
+}
+
+TEST(GlossContrast, GrayPlasticStandsOutAndContrastRisesWithRhoS) {
+  // MERL gray-plastic's fit (rho_d, rho_s as luminance): 0.0000 at normal incidence; the peak
+  // albedo (0.040 at 77 degrees) gives 0.083.
+  const LafortuneBrdf gray = ngan_shape(kGrayPlastic.cxy, kGrayPlastic.cz, kGrayPlastic.n, 0.3003, 0.0931);
+  const SpecularContrast c = specular_contrast(gray);
+  EXPECT_GT(c.contrast, 0.05);
+  EXPECT_LT(c.contrast, 0.15);
+  // A controlled series: one shape, rho_d fixed, rho_s doubled in steps. The albedo is linear
+  // in rho_s, so its peak keeps its angle and scales with it, and the contrast rises.
+  for (const Shape& s : {kGrayPlastic, kMerlShapes[1], kMerlShapes[4]}) {
+    double previous = 0;
+    const double unit = peak_lobe_albedo(ngan_shape(s.cxy, s.cz, s.n, 1.0)).albedo;
+    for (double rho_s : {0.025, 0.05, 0.1, 0.2, 0.4, 0.8}) {
+      const SpecularContrast ci = specular_contrast(ngan_shape(s.cxy, s.cz, s.n, rho_s, 0.2));
+      EXPECT_NEAR(ci.rho_s, rho_s * unit, 1e-9 * unit) << s.name << " " << rho_s;
+      EXPECT_GT(ci.contrast, previous + 1e-3) << s.name << " " << rho_s;
+      previous = ci.contrast;
+    }
+  }
 }
 
 // ------------------------------------------------------------------------------------------

@@ -55,9 +55,55 @@ double mixture_total_energy(const std::vector<LobeTerm>& terms) {
 
 double pellacini_contrast(double rho_s, double rho_d) { return std::cbrt(rho_s + rho_d / 2) - std::cbrt(rho_d / 2); }
 
+LobeAlbedoPeak peak_lobe_albedo(const LafortuneBrdf& brdf) {
+  LobeAlbedoPeak best;
+  if (!brdf.has_lobes()) return best;
+  // Lobes are isotropic (one cxy), so the azimuth of the view does not matter.
+  auto albedo_at = [&](double theta) { return luminance(brdf.lobe_albedo({std::sin(theta), 0, std::cos(theta)})); };
+  // One lobe's albedo has one hump in theta (the search below would do); the 2.8-degree grid
+  // finds the right hump when several lobes peak at different angles.
+  constexpr int kGrid = 32;
+  const double step = 0.5 * kPi / kGrid;
+  int best_i = 0;
+  for (int i = 0; i <= kGrid; ++i) {
+    const double a = albedo_at(i * step);
+    if (a > best.albedo) {
+      best = {a, i * step};
+      best_i = i;
+    }
+  }
+  // Golden-section search between the best grid point's neighbours; a refined value only
+  // replaces the grid's when larger, so a mirror-axis lobe keeps its value at exactly 0.
+  double lo = std::max(0, best_i - 1) * step, hi = std::min(kGrid, best_i + 1) * step;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+  double f1 = albedo_at(x1), f2 = albedo_at(x2);
+  for (int it = 0; it < 24; ++it) {
+    if (f1 >= f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - g * (hi - lo);
+      f1 = albedo_at(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + g * (hi - lo);
+      f2 = albedo_at(x2);
+    }
+  }
+  const double x = f1 >= f2 ? x1 : x2, f = std::max(f1, f2);
+  if (f > best.albedo) best = {f, x};
+  return best;
+}
+
 SpecularContrast specular_contrast(const LafortuneBrdf& brdf, double diffuse_map_mean_luminance) {
   SpecularContrast c;
-  c.rho_s = luminance(brdf.lobe_albedo({0, 0, 1}));
+  // Paper §4.2 (after Pellacini et al.) compares the specular energy with the diffuse albedo:
+  // the peak over incidence, not normal incidence alone, where many MERL fits reflect ~nothing
+  // (see peak_lobe_albedo).
+  c.rho_s = peak_lobe_albedo(brdf).albedo;
   c.rho_d = luminance(brdf.rho_d()) * diffuse_map_mean_luminance;
   c.contrast = pellacini_contrast(c.rho_s, c.rho_d);
   return c;

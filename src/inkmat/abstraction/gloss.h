@@ -15,12 +15,27 @@ namespace inkmat {
 /// Pellacini et al. 2000's contrast c = cbrt(rho_s + rho_d/2) - cbrt(rho_d/2), on luminance.
 struct SpecularContrast {
   double rho_d = 0;     // diffuse albedo: luminance(rho_d) x mean diffuse-map luminance
-  double rho_s = 0;     // lobes' directional albedo at normal incidence (numerical, luminance)
+  double rho_s = 0;     // the lobes' peak directional albedo over incidence (peak_lobe_albedo)
   double contrast = 0;
   bool operator==(const SpecularContrast&) const = default;
 };
 double pellacini_contrast(double rho_s, double rho_d);
 SpecularContrast specular_contrast(const LafortuneBrdf& brdf, double diffuse_map_mean_luminance = 1.0);
+
+/// The largest directional albedo of the lobes (luminance of LafortuneBrdf::lobe_albedo) over
+/// the incidence angle, and where it is reached. Paper §4.2 takes rho_s as Ward's specular
+/// energy, which hardly depends on incidence; a Lafortune lobe's does: a mirror-axis lobe
+/// (|cxy| = cz) is strongest at normal incidence, but most MERL fits (Ngan et al. 2005) have
+/// cz < |cxy|, and the ngan normalisation leaves them (cz/|cxy|)^n of their strength there
+/// (gray-plastic: 4e-5), rising towards grazing. The peak is the albedo at normal incidence for
+/// a mirror-axis lobe, and what such a lobe does reflect at its best otherwise.
+/// Grid of 33 angles over [0, pi/2] (0 and pi/2 included), then a golden-section search
+/// around the best. A BRDF without lobes gives {0, 0}.
+struct LobeAlbedoPeak {
+  double albedo = 0;
+  double incidence_rad = 0;  // angle of the view (incidence) to the normal
+};
+LobeAlbedoPeak peak_lobe_albedo(const LafortuneBrdf& brdf);
 
 /// Which distribution is convolved with the lobe. The paper convolves the distribution of
 /// *normals* (§4.2, Eq. 2) and we follow it by default so that figures compare with its numbers;
@@ -61,7 +76,9 @@ struct SpecularSharpness {
 
 /// The lobe mixture rho(t) = sum_k w_k (n_k+1)/(2 pi) max(0,t)^n_k: each Lafortune lobe becomes
 /// a cosine power around its axis (the paper's assumption that rho depends only on the angle to
-/// the mirror direction), weighted by its albedo at normal incidence (luminance).
+/// the mirror direction), weighted by its albedo at normal incidence (luminance): the view
+/// along the normal that the convolution assumes (unlike the contrast's peak). Only the weights'
+/// ratios matter, so a single lobe's sharpness depends on n alone, however weak it is there.
 std::vector<double> lobe_zonal_coefficients(const LafortuneBrdf& brdf, int band_limit);
 
 /// `normal_map` may be null (flat). Normals are read as stored (unit, +z out of the surface).
