@@ -57,6 +57,66 @@ Polyline line(Vec2 a, Vec2 b) {
   return l;
 }
 
+/// Two spheres seen from +z, the smaller one in front and overlapping the larger: camera-space
+/// normals and the mask of what is visible.
+void two_spheres(int size, Image& mask, Image& normals) {
+  mask = Image::gray(size, size);
+  normals = Image(size, size, {"X", "Y", "Z"});
+  const struct { double cx, cy, r, z; } spheres[2] = {{90, 128, 70, 0}, {170, 128, 55, 100}};  // the second is nearer
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      double best = -1e9;
+      for (const auto& s : spheres) {
+        const double dx = (x + 0.5 - s.cx) / s.r, dy = (y + 0.5 - s.cy) / s.r, d2 = dx * dx + dy * dy;
+        if (d2 >= 1) continue;
+        const double nz = std::sqrt(1 - d2);
+        if (s.z + nz * s.r <= best) continue;
+        best = s.z + nz * s.r;
+        mask.at(x, y) = 1;
+        normals.at(x, y, 0) = static_cast<float>(dx);
+        normals.at(x, y, 1) = static_cast<float>(-dy);
+        normals.at(x, y, 2) = static_cast<float>(nz);
+      }
+    }
+}
+
+TEST(IsoLines, OccludingContourInsideTheSilhouetteIsTraced) {
+  Image mask, normals;
+  two_spheres(256, mask, normals);
+  const std::vector<Polyline> outline = object_contour(mask);
+  const std::vector<Polyline> both = object_and_occluding_contours(mask, normals);
+  // The front sphere's rim over the back sphere: the arc of the front circle (centre 170, r 55)
+  // that lies inside the back disc (centre 90, r 70). Count contour points within 2.5 px of it.
+  const auto on_inner_arc = [](const Vec2& p) {
+    return std::fabs(std::hypot(p.x - 170, p.y - 128) - 55) < 2.5 && std::hypot(p.x - 90, p.y - 128) < 68;
+  };
+  int plain = 0, occluding = 0;
+  for (const Polyline& l : outline)
+    for (const Vec2& p : l.points) plain += on_inner_arc(p);
+  for (const Polyline& l : both)
+    for (const Vec2& p : l.points) occluding += on_inner_arc(p);
+  EXPECT_EQ(plain, 0);
+  // The arc is about 2 * 55 * asin(...) ~ 80 px long and is outlined on both sides of the cut.
+  EXPECT_GT(occluding, 80);
+}
+
+TEST(IsoLines, OccludingContoursOfASingleSmoothSphereAreItsOutline) {
+  const int size = 200;
+  Image mask = radial(size, {100, 100}, 80, true), normals(size, size, {"X", "Y", "Z"});
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const double dx = (x + 0.5 - 100) / 80, dy = (y + 0.5 - 100) / 80, d2 = dx * dx + dy * dy;
+      if (d2 >= 1) continue;
+      normals.at(x, y, 0) = static_cast<float>(dx);
+      normals.at(x, y, 1) = static_cast<float>(-dy);
+      normals.at(x, y, 2) = static_cast<float>(std::sqrt(1 - d2));
+    }
+  const std::vector<Polyline> outline = object_contour(mask), both = object_and_occluding_contours(mask, normals);
+  ASSERT_EQ(outline.size(), 1u);
+  ASSERT_EQ(both.size(), 1u);
+  EXPECT_NEAR(polyline_length(both[0]), polyline_length(outline[0]), 0.01 * polyline_length(outline[0]));
+}
+
 TEST(Sketchy, StrokesFollowTheCurveWithinTheJitterAndOvershootTheEnds) {
   SketchyOptions o;
   const std::vector<Polyline> s = sketchy_strokes({line({50, 50}, {200, 50})}, o, 7);

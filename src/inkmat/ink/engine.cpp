@@ -555,7 +555,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   stats.demarcation = demarcate;
   stats.demarcation_strokes = static_cast<int>(highlight_layer.strokes.size());
   if (style.contour) {
-    const std::vector<Polyline> outline = object_contour(a.mask, 4 * pen);
+    const std::vector<Polyline> outline = object_and_occluding_contours(a.mask, a.normal, 4 * pen);
     contour_layer.strokes = to_strokes(sketchy_strokes(outline, sketchy, sub_seed(style.seed, SeedStream::contour)));
   }
   stats.contour_strokes = static_cast<int>(contour_layer.strokes.size());

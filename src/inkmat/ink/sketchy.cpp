@@ -129,6 +129,32 @@ std::vector<Polyline> object_contour(const Image& mask, double min_length_px) {
   return iso_lines(soft, 0.5, min_length_px);
 }
 
+std::vector<Polyline> object_and_occluding_contours(const Image& mask, const Image& normals, double min_length_px,
+                                                    double crease_deg) {
+  if (mask.empty() || normals.width() != mask.width() || normals.height() != mask.height() || normals.channels() < 3)
+    return object_contour(mask, min_length_px);
+  const int w = mask.width(), h = mask.height();
+  const double cos_crease = std::cos(crease_deg * 3.14159265358979323846 / 180);
+  Image cut = mask;
+  const auto normal = [&](int x, int y) { return Vec3{normals.at(x, y, 0), normals.at(x, y, 1), normals.at(x, y, 2)}; };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (mask.at(x, y) < 0.5f) continue;
+      const Vec3 n = normal(x, y);
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        const int qx = x + dx, qy = y + dy;
+        if (qx >= w || qy >= h || mask.at(qx, qy) < 0.5f) continue;
+        const Vec3 m = normal(qx, qy);
+        if (dot(n, m) < cos_crease && std::min(n.z, m.z) < 0.5) {
+          cut.at(x, y) = 0;
+          cut.at(qx, qy) = 0;
+        }
+      }
+    }
+  }
+  return object_contour(cut, min_length_px);
+}
+
 namespace {
 
 struct Arc {

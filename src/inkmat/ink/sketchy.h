@@ -24,6 +24,16 @@ std::vector<Polyline> iso_lines(const Image& map, double level, double min_lengt
 /// 45-degree chamfers (a disc's outline 5.5% too long, measured).
 std::vector<Polyline> object_contour(const Image& mask, double min_length_px = 0);
 
+/// The silhouette and the occluding contours inside it (a mesh that passes in front of
+/// itself, paper Fig. 15): where two neighbouring pixels' camera-space normals differ by more
+/// than `crease_deg` and the nearer-grazing one faces away from the camera (n_z below 1/2), the
+/// surface folds out of sight there, and both pixels are cut out of the mask before its
+/// outline is traced. A smooth surface's neighbours differ by far less except in the last
+/// pixel at the silhouette, which is the outline anyway. The cut is two pixels wide, so it is
+/// outlined on both sides: the occluding contour comes out as a double, heavier line.
+std::vector<Polyline> object_and_occluding_contours(const Image& mask, const Image& normals, double min_length_px = 0,
+                                                    double crease_deg = 50);
+
 struct SketchyOptions {
   int strokes = 3;                 // strokes per curve
   double jitter_px = 2.0;          // amplitude of the smooth sideways wobble of each stroke

@@ -86,7 +86,7 @@ struct PointLight {
   Vec3 intensity{1, 1, 1};  // W/sr per channel
 };
 struct EnvironmentLight {
-  std::string source;  // file path or "builtin:sky"
+  std::string source;  // file path, "builtin:sky" or "builtin:studio"
   std::shared_ptr<const EnvironmentMap> map;
 };
 using Light = std::variant<DirectionalLight, PointLight, EnvironmentLight>;
