@@ -119,13 +119,17 @@ std::vector<std::string> chosen_materials(const GalleryOptions& o) {
 
 /// The real probes of ../shared/data/envmaps used for Fig. 11 when the folder has them
 /// (docs/SCENE.md "Real light probes" gives each file's mapping and orientation).
-std::vector<std::pair<std::string, std::string>> probes_in(const std::string& dir) {
-  std::vector<std::pair<std::string, std::string>> found;
+struct Probe {
+  std::string label, path;
+  double rotation_deg;
+};
+std::vector<Probe> probes_in(const std::string& dir) {
+  std::vector<Probe> found;
   if (dir.empty()) return found;
-  for (const auto& [label, file] : {std::pair<std::string, std::string>{"Ennis-Brown House (probe)", "probulator_ennis.hdr"},
-                                    {"Grace Cathedral (probe)", "probulator_grace.hdr"}}) {
-    const fs::path p = fs::path(dir) / file;
-    if (fs::is_regular_file(p)) found.emplace_back(label, fs::absolute(p).string());
+  for (const Probe& p : {Probe{"Ennis-Brown House (light probe)", "probulator_ennis.hdr", -30},
+                         Probe{"Grace Cathedral (light probe)", "probulator_grace.hdr", -20}}) {
+    const fs::path file = fs::path(dir) / p.path;
+    if (fs::is_regular_file(file)) found.push_back({p.label, fs::absolute(file).string(), p.rotation_deg});
   }
   return found;
 }
@@ -147,18 +151,25 @@ GalleryPlan plan_gallery(const GalleryOptions& o) {
   }
 
   // Fig. 11: one glossy material, the same view, different light. The built-in sky (a sun
-  // disc) and studio (two soft boxes) always; the real probes when their folder is given.
-  const std::string glossy = "glossy-bumps";
+  // disc) and studio (two soft boxes) always; the real probes when their folder is given,
+  // turned so that their main light is behind-left of the camera (docs/SCENE.md). The
+  // material is smooth (no texture marks) so that only the highlights' shapes differ.
+  const json glossy = {{"brdf",
+                        {{"model", "lafortune"},
+                         {"form", "ngan"},
+                         {"rho_d", 0.3},
+                         {"lobes", {{{"cxy", -1}, {"cz", 1}, {"n", 150}, {"rho_s", 0.4}}}}}}};
   std::vector<std::pair<std::string, json>> environments = {
       {"built-in sky and sun", sky()}, {"built-in studio, two soft boxes", {{"type", "environment"}, {"builtin", "studio"}}}};
-  for (const auto& [label, path] : probes_in(o.envmaps_dir))
-    environments.emplace_back(label, json{{"type", "environment"}, {"file", path}});
+  for (const auto& [label, path, rotation] : probes_in(o.envmaps_dir))
+    environments.emplace_back(label, json{{"type", "environment"}, {"file", path}, {"rotation_deg", rotation}});
   for (std::size_t i = 0; i < environments.size(); ++i) {
     GalleryJob j;
     j.id = "fig11-" + std::to_string(i + 1);
     j.title = environments[i].first;
     j.group = "fig11";
-    j.scene = scene_with({{"preset", glossy}}, json::array({environments[i].second}), res);
+    j.scene = scene_with(glossy, json::array({environments[i].second}), res);
+    j.scene["style"] = {{"texture", {{"enabled", false}}}};
     plan.jobs.push_back(j);
   }
 

@@ -58,6 +58,7 @@ figure { margin: 0; } figcaption { font-size: 13px; color: #444; margin-top: 4px
 .pair { display: flex; gap: 6px; }
 .pair img, .grid img { width: 240px; height: auto; }
 .large img { width: 420px; }
+table.strip td { vertical-align: top; font-size: 13px; padding: 4px; } table.strip img { width: 220px; height: auto; }
 pre { background: #f6f6f6; padding: 10px; overflow-x: auto; font-size: 12px; }
 .notice { background: #fee; border: 1px solid #c66; padding: 8px; }
 .muted { color: #777; font-size: 13px; }
@@ -251,6 +252,28 @@ std::string group_page(const std::vector<GalleryRender>& renders, const std::str
   return page(title, b.str());
 }
 
+/// One column per render, drawings over photoreal images, as the paper lays out its series.
+std::string strip_page(const std::vector<GalleryRender>& renders, const std::string& group, const std::string& title,
+                       const std::string& intro) {
+  std::vector<const GalleryRender*> row;
+  for (const GalleryRender& r : renders)
+    if (r.job.group == group) row.push_back(&r);
+  std::ostringstream b;
+  b << "<p>" << intro << "</p>\n<table class=\"strip\">\n<tr>";
+  for (const GalleryRender* r : row) b << "<td>" << image(render_file(*r, "stipple.png"), r->job.title + ", stipples", render_file(*r, "stipple.svg")) << "</td>";
+  b << "</tr>\n<tr>";
+  for (const GalleryRender* r : row) b << "<td>" << image(render_file(*r, "photoreal.png"), r->job.title + ", photoreal") << "</td>";
+  b << "</tr>\n<tr>";
+  for (const GalleryRender* r : row) {
+    const json& st = r->parameters.at("stipple");
+    b << "<td><b>" << escape(r->job.title) << "</b><br>sharpness " << number(r->parameters.at("specular_sharpness").get<double>(), "%.1f")
+      << "<br>" << st.at("highlight_marks").get<int>() << " highlight marks removed" << (st.at("demarcation").get<bool>() ? "<br>demarcated" : "")
+      << "</td>";
+  }
+  b << "</tr>\n</table>\n";
+  return page(title, b.str());
+}
+
 std::string fig14_page(const std::vector<GalleryRender>& renders) {
   const std::vector<std::string> eight = {"polished-metal", "brushed-metal", "smooth-plastic", "rough-rubber",
                                           "oak",            "granite",       "burlap",         "leather"};
@@ -277,15 +300,16 @@ std::vector<std::string> write_gallery_pages(const GalleryPlan& /*plan*/, const 
   pages.emplace_back("index.html", index_page(renders, o, report));
   pages.emplace_back("fig01.html", fig01_page(renders));
   pages.emplace_back("fig11.html", group_page(renders, "fig11", "Fig. 11 — one glossy material, different light",
-                                              "The same glossy material (<code>glossy-bumps</code>) and view under different "
-                                              "environments: the highlights in the drawings move and change shape with the light "
-                                              "(paper Fig. 11, there Ennis-Brown House and Eucalyptus Grove).",
+                                              "One smooth glossy material (Lafortune lobe n = 150, no texture) and one view under "
+                                              "different environments: the highlights in the drawings move and change shape with "
+                                              "the light — one sun, two soft boxes, a window bay (paper Fig. 11, there Ennis-Brown "
+                                              "House and Eucalyptus Grove). The real probes appear when the gallery is given "
+                                              "<code>--envmaps</code>.",
                                               true));
-  pages.emplace_back("fig13.html", group_page(renders, "fig13", "Fig. 13 — rising gloss",
+  pages.emplace_back("fig13.html", strip_page(renders, "fig13", "Fig. 13 — rising gloss",
                                               "One material with its lobe's exponent n rising and everything else fixed (no "
                                               "texture, one exposure). The measured sharpness rises; the highlight shrinks and "
-                                              "hardens, and above p_sharp it is demarcated by sketchy lines (paper Fig. 13).",
-                                              false));
+                                              "hardens, and above p_sharp it is demarcated by sketchy lines (paper Fig. 13)."));
   pages.emplace_back("fig14.html", fig14_page(renders));
   pages.emplace_back("fig15.html", group_page(renders, "fig15", "Fig. 15 — shape on meshes",
                                               "Built-in meshes (<code>{\"mesh\": {\"builtin\": ...}}</code>): tone, texture "
