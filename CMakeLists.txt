@@ -145,6 +145,7 @@ if(INKMAT_BUILD_TESTS)
     tests/engine_test.cpp
     tests/material_library_test.cpp
     tests/material_ordering_test.cpp
+    tests/gallery_test.cpp
   )
   target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE

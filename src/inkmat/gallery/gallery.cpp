@@ -67,8 +67,9 @@ json abstraction_json(const Abstraction& a) {
           {"exposure", a.exposure}};
 }
 
-/// One render: the scene through the pipeline, its files into DIR/renders/ID/.
-GalleryRender run_render(const GalleryJob& job, const std::string& out_dir) {
+}  // namespace
+
+GalleryRender run_gallery_render(const GalleryJob& job, const std::string& out_dir) {
   const auto t0 = Clock::now();
   GalleryRender r;
   r.job = job;
@@ -104,6 +105,8 @@ GalleryRender run_render(const GalleryJob& job, const std::string& out_dir) {
   write_text_atomically((dir / "parameters.json").string(), r.parameters.dump(2) + "\n");
   return r;
 }
+
+namespace {
 
 std::vector<std::string> chosen_materials(const GalleryOptions& o) {
   if (o.materials.empty()) return material_preset_names();
@@ -231,7 +234,7 @@ GalleryReport make_gallery(const GalleryOptions& o) {
       const std::size_t i = next.fetch_add(1);
       if (i >= plan.jobs.size()) return;
       try {
-        results[i] = run_render(plan.jobs[i], o.out_dir);
+        results[i] = run_gallery_render(plan.jobs[i], o.out_dir);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();

@@ -42,6 +42,10 @@ struct GalleryRender {
 /// unknown material name.
 GalleryPlan plan_gallery(const GalleryOptions& options);
 
+/// Runs one render into DIR/renders/ID/ (scene.json, photoreal.png, the drawings, the
+/// abstraction figures when asked, parameters.json) and returns what it measured.
+GalleryRender run_gallery_render(const GalleryJob& job, const std::string& out_dir);
+
 /// Writes every page (each atomically) and returns their paths, index first.
 std::vector<std::string> write_gallery_pages(const GalleryPlan& plan, const std::vector<GalleryRender>& renders,
                                              const GalleryOptions& options, const GalleryReport& report);
