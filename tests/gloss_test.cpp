@@ -140,6 +140,7 @@ TEST(GlossContrast, PeakAlbedoIsTheMaximumOverIncidence) {
   // Against a plain scan of the incidence angle; the search must find at least the scan's
   // maximum and not much more (the scan's step bounds how far it can miss the top).
   const int steps = sanitized() ? 45 : 180;
+  const double slack = sanitized() ? 1e-2 : 1e-3;  // gray-plastic's hump is the narrowest: 0.35% at 45
   for (const Shape& s : kMerlShapes) {
     const LafortuneBrdf brdf = ngan_shape(s.cxy, s.cz, s.n, 0.3);
     double scan = 0, at = 0;
@@ -155,7 +156,7 @@ TEST(GlossContrast, PeakAlbedoIsTheMaximumOverIncidence) {
     std::cout << "[ report ] " << s.name << ": albedo at normal incidence " << luminance(brdf.lobe_albedo({0, 0, 1}))
               << ", peak " << peak.albedo << " at " << peak.incidence_rad * 180 / kPi << " deg (rho_s 0.3)\n";
     EXPECT_GE(peak.albedo, scan * (1 - 1e-12)) << s.name;
-    EXPECT_LE(peak.albedo, scan * (1 + 1e-3)) << s.name;
+    EXPECT_LE(peak.albedo, scan * (1 + slack)) << s.name;
     EXPECT_NEAR(peak.incidence_rad, at, 0.5 * kPi / steps + 1e-6) << s.name;
     EXPECT_EQ(specular_contrast(brdf).rho_s, peak.albedo) << s.name;
   }
