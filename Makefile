@@ -44,6 +44,9 @@ bench: build
 	@./$(BUILD)/inkmat render -q --default --resolution 1024 -o /tmp/inkmat-bench.svg --png /tmp/inkmat-bench.png --timings >/dev/null
 	@./$(BUILD)/inkmat render -q --default --resolution 1024 --style hatch -o /tmp/inkmat-bench.svg --png /tmp/inkmat-bench.png --timings >/dev/null
 	@./$(BUILD)/inkmat eval
+	@echo ""
+	@echo "inkmat gallery: every built-in material and the figure pages at 512x512 (issue 5's goal: <= 60 s):"
+	@rm -rf /tmp/inkmat-bench-gallery && /usr/bin/time -f "gallery: %e s wall, %U s user, %M KB peak" ./$(BUILD)/inkmat gallery -q --out /tmp/inkmat-bench-gallery
 
 # Every built-in material and the paper's figures as a web page (docs/BENCHMARKS.md times it);
 # Fig. 11 adds the real light probes when ../shared/data is beside the clone.

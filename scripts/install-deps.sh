@@ -12,7 +12,7 @@ packages=(
   libembree-dev libtinyobjloader-dev
   libfftw3-dev libeigen3-dev libcairo2-dev fonts-dejavu-core
   libgtest-dev libbenchmark-dev
-  chromium
+  chromium time
 )
 
 missing=()
