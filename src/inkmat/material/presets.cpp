@@ -169,9 +169,9 @@ const char* const kPresetTable = R"json([
     "material": {
       "brdf": {"model": "lafortune", "form": "ngan", "rho_d": [0.241, 0.141, 0.0842],
                "lobes": [{"cxy": -0.707, "cz": 5.09e-8, "n": 2.29, "rho_s": [0.1, 0.0653, 0.0371]}]},
-      "normal_map": {"procedural": "weave", "size": 512, "threads": 12, "gap": 0.25, "irregularity": 0.9, "fuzz": 0.4,
+      "normal_map": {"procedural": "weave", "size": 512, "threads": 12, "gap": 0.4, "irregularity": 0.9, "fuzz": 0.2,
                      "amplitude": 6, "seed": 131},
-      "diffuse_map": {"procedural": "weave", "size": 512, "threads": 12, "gap": 0.25, "irregularity": 0.9, "fuzz": 0.4,
+      "diffuse_map": {"procedural": "weave", "size": 512, "threads": 12, "gap": 0.4, "irregularity": 0.9, "fuzz": 0.2,
                       "low": 0.35, "high": 1.0, "seed": 131},
       "uv_scale": [2.0, 1.0]
     }

@@ -223,6 +223,15 @@ struct Thread {
 
 }  // namespace
 
+// The thread's height: base + undulation x (+1 over a crossing, -1 under) + profile x the round
+// cross-section. Chosen so that each stretch of thread over a crossing is an island of its own
+// at the middle height, where the binary threshold of §4.3 falls: its crest (over, centre) is 1,
+// its edges there 0.75, and where it dives under the next thread (undulation 0) at most 0.4, like
+// the gaps (0). Its iso-line is then the outline of that stretch, sides along the thread, as a
+// thresholded photograph of burlap outlines its threads (paper Fig. 8a). (Before, the dive only
+// dropped to 0.7: the threads formed one connected plateau and the iso-lines ringed the holes.)
+constexpr double kWeaveUndulation = 0.6, kWeaveProfile = 0.25, kWeaveBase = 0.15;
+
 Image weave_height(int size, int threads, double gap, double irregularity, double fuzz, std::uint64_t seed) {
   threads = std::max(2, threads + (threads % 2));
   gap = std::clamp(gap, 0.0, 0.9);
@@ -272,7 +281,7 @@ Image weave_height(int size, int threads, double gap, double irregularity, doubl
             const double sign = ((wrapped + set) % 2 == 0) ? 1.0 : -1.0;
             const double undulation = sign * std::cos(kPi * (along - 0.5));
             const double profile = std::sqrt(1 - d * d);
-            best = std::max(best, 0.35 + 0.3 * undulation + 0.35 * profile);
+            best = std::max(best, kWeaveBase + kWeaveUndulation * undulation + kWeaveProfile * profile);
           }
         }
         const std::size_t k = static_cast<std::size_t>(y) * static_cast<std::size_t>(size) + static_cast<std::size_t>(x);
