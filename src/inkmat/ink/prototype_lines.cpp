@@ -123,11 +123,17 @@ std::vector<Polyline> prototype_lines(const std::vector<Polyline>& feature_lines
                                       const std::vector<double>& dominant, double roughness_px,
                                       double resolution_px, double scale, const PrototypeOptions& o) {
   const double min_length = o.length_fraction * resolution_px;
-  const double sigma = 0.5 * std::max(0.0, roughness_px) * scale;  // drawing px = samples
+  const double sigma_px = 0.5 * std::max(0.0, roughness_px) * scale;  // drawing px
+  // The turning window is at most omega_length / 4, and when it is capped the sampling step
+  // shrinks with it (the window keeps its number of samples): the selection then scales with
+  // the drawing, a 256 px drawing picking the segments a 512 px one does, at half size. A fixed
+  // 6 px window at 1 px samples spans twice as much of each shape at 256 px, and split a weave's
+  // thread outlines (a pitch is about 2 omega_length) into pieces shorter than omega_length.
+  const double step = o.turn_window_px > 0 ? std::min(1.0, 0.25 * min_length / o.turn_window_px) : 1.0;
   const int half = std::max(1, static_cast<int>(std::lround(0.5 * o.turn_window_px)));
   std::vector<Polyline> segments;
   for (const Polyline& f : feature_lines) {
-    std::vector<Vec2> p = smooth(resample(f, scale, 1.0), sigma, f.closed);
+    std::vector<Vec2> p = smooth(resample(f, scale, step), sigma_px / step, f.closed);
     if (p.size() < 3 || arc_length(p, 0, p.size() - 1) < min_length) continue;
     const std::vector<double> turning = window_turning(p, half);
     if (!dominant.empty()) {

@@ -28,7 +28,7 @@ namespace inkmat {
 struct PrototypeOptions {
   double length_fraction = 0.05;         // omega_length / resolution (paper)
   double angle_tolerance_rad = 0.01 * kPi;  // omega_angle (paper)
-  double turn_window_px = 6;             // drawing px over which turning is summed
+  double turn_window_px = 6;             // drawing px over which turning is summed (at most omega_length / 4)
   double split_turn_rad = 0.35;          // ~20 degrees within the window: a corner
   double straight_turn_rad = 0.08;       // ~5 degrees within the window: straight
   double min_straightness = 0.9;         // chord / arc length of a kept oriented segment
