@@ -4,6 +4,7 @@
 // `inkmat render` / `inkmat draw` end to end.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -423,6 +424,96 @@ TEST_F(RenderCli, EvalReportsTheQualityMeasuresAsJson) {
   ASSERT_EQ(q["stipples"]["by_blur"].size(), 3u);
   // A wider blur forgives more: the error falls with the blur.
   EXPECT_GT(q["stipples"]["by_blur"][0]["mae"].get<double>(), q["stipples"]["by_blur"][2]["mae"].get<double>());
+}
+
+}  // namespace
+}  // namespace inkmat
+
+namespace inkmat {
+namespace {
+
+// The default scene with a built-in material, at size x size.
+Abstraction preset_abstraction(const std::string& preset, int size) {
+  // Appended piece by piece: GCC 12 at -O3 flags "\"" + string + "\"" with -Wrestrict.
+  const auto swap = [](const std::string& t, const std::string& from, const std::string& to) {
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at == std::string::npos) return t;
+    std::string out = t.substr(0, at);
+    out.append(to).append(t, at + from.size(), std::string::npos);
+    return out;
+  };
+  std::string name = "\"", res = "[";
+  name.append(preset).push_back('"');
+  res.append(std::to_string(size)).append(", ").append(std::to_string(size)).push_back(']');
+  const std::string text = swap(swap(default_scene_json(), "\"glossy-bumps\"", name), "[512, 512]", res);
+  const Scene s = load_scene_json(text, preset + ".json", "");
+  return compute_abstraction(s, render_gbuffer(s));
+}
+
+// §5.4: a finely speckled map (granite: ~185 prototypes, claim 0.61 at 256², 0.51 at 512²,
+// texture ink 0.185 of the object before the cap) keeps its texture, thinned so that the tone
+// has room: the claim stays at the cap (measured 0.349 at both sizes), the ink under 0.15
+// (measured 0.103 / 0.127), and at least 40 texture marks remain (measured 123 / 170).
+TEST(EngineTextureDensity, GraniteTextureIsThinnedButPresent) {
+  for (const int size : testing::sanitized() ? std::vector<int>{256} : std::vector<int>{256, 512}) {
+    SCOPED_TRACE("size " + std::to_string(size));
+    const Abstraction a = preset_abstraction("granite", size);
+    ASSERT_TRUE(a.orientations.dominant_orientations_rad.empty());
+    InkStats st;
+    draw_ink(a, InkStyle{}, &st);
+    std::printf("granite %d: %d prototypes, %d dropped, %d marks, claim %.3f, ink %.3f\n", size, st.prototype_lines,
+                st.texture_dropped_prototypes, st.texture_marks, st.texture_claim, st.texture_coverage);
+    EXPECT_GT(st.texture_dropped_prototypes, 0);
+    EXPECT_LE(st.texture_claim, 0.35);
+    EXPECT_GT(st.texture_claim, 0.2) << "the cap should bind, not empty the texture";
+    EXPECT_LT(st.texture_coverage, 0.15);
+    EXPECT_GE(st.texture_marks, 40);
+  }
+}
+
+// Oriented textures are not thinned at their usual density (brushed metal's claim is 0.42 at
+// 256², under the oriented cap 0.5).
+TEST(EngineTextureDensity, BrushedMetalKeepsAllItsScratches) {
+  const Abstraction a = preset_abstraction("brushed-metal", 256);
+  ASSERT_FALSE(a.orientations.dominant_orientations_rad.empty());
+  InkStats st;
+  draw_ink(a, InkStyle{}, &st);
+  EXPECT_EQ(st.texture_dropped_prototypes, 0);
+  EXPECT_GT(st.texture_marks, 100);
+}
+
+// Burlap's texture marks follow its threads: short strokes along the warp and the weft. Each
+// mark's chord direction (mod pi): measured, 256² and 512², about 90% within 10 degrees of 0 or
+// 90 degrees, both directions at 35..65% of those; marks of median chord >= 0.25 thread pitch
+// (pitch = 512 / 12 texture px x the on-screen scale; measured about 0.6).
+TEST(EngineTextureDensity, BurlapMarksRunAlongWarpAndWeft) {
+  for (const int size : testing::sanitized() ? std::vector<int>{256} : std::vector<int>{256, 512}) {
+    SCOPED_TRACE("size " + std::to_string(size));
+    const Abstraction a = preset_abstraction("burlap", size);
+    InkStats st;
+    InkStages stages;
+    draw_ink(a, InkStyle{}, &st, &stages);
+    ASSERT_GE(stages.texture_lines.size(), 20u);
+    int horizontal = 0, vertical = 0;
+    std::vector<double> chords;
+    for (const Polyline& l : stages.texture_lines) {
+      const Vec2 d = l.points.back() - l.points.front();
+      chords.push_back(length(d));
+      const double deg = std::atan2(std::fabs(d.y), std::fabs(d.x)) * 180 / kPi;  // 0..90
+      if (deg < 10) ++horizontal;
+      if (deg > 80) ++vertical;
+    }
+    std::sort(chords.begin(), chords.end());
+    const double pitch = 512.0 / 12 * st.texture_scale;
+    const double n = static_cast<double>(stages.texture_lines.size());
+    std::printf("burlap %d: %zu marks, %d along u, %d along v, median chord %.1f px = %.2f pitch\n", size,
+                stages.texture_lines.size(), horizontal, vertical, chords[chords.size() / 2], chords[chords.size() / 2] / pitch);
+    EXPECT_GT((horizontal + vertical) / n, 0.75);
+    EXPECT_GT(horizontal, 0.25 * (horizontal + vertical));
+    EXPECT_GT(vertical, 0.25 * (horizontal + vertical));
+    EXPECT_GE(chords[chords.size() / 2], 0.25 * pitch);
+  }
 }
 
 }  // namespace

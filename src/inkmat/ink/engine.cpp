@@ -123,7 +123,8 @@ double distance_at(const cv::Mat& dist, const Vec2& p) {
 /// anchored so that the texture's uv at the most camera-facing pixel matches the view, then
 /// resampled, warped by alpha w(nx, ny) and clipped to the object.
 std::vector<Polyline> lay_out_texture(const Abstraction& a, const std::vector<Polyline>& prototypes, double tile_w,
-                                      double tile_h, double scale, double omega_warp, double min_length) {
+                                      double tile_h, double scale, double omega_warp, double min_length,
+                                      std::vector<int>& prototype_of) {
   const Image& mask = a.mask;
   const int W = mask.width(), H = mask.height();
   int x0 = W, y0 = H, x1 = -1, y1 = -1;
@@ -156,10 +157,12 @@ std::vector<Polyline> lay_out_texture(const Abstraction& a, const std::vector<Po
     for (int i = i0; i <= i1; ++i) tiles.emplace_back(i, j);
 
   std::vector<std::vector<Polyline>> per_tile(tiles.size());
+  std::vector<std::vector<int>> per_tile_proto(tiles.size());
   parallel_for(tiles.size(), 1, [&](std::size_t b, std::size_t e, int) {
     for (std::size_t t = b; t < e; ++t) {
       const double ox = origin_x + tiles[t].first * tile_w, oy = origin_y + tiles[t].second * tile_h;
-      for (const Polyline& proto : prototypes) {
+      for (std::size_t pi = 0; pi < prototypes.size(); ++pi) {
+        const Polyline& proto = prototypes[pi];
         std::vector<Vec2> pts;
         pts.reserve(proto.points.size() + (proto.closed ? 1 : 0));
         bool near = false;
@@ -174,13 +177,95 @@ std::vector<Polyline> lay_out_texture(const Abstraction& a, const std::vector<Po
         for (Vec2& q : dense) q = warp_point(q, a.normal, mask, omega_warp);
         std::vector<Polyline> pieces;
         split_runs(dense, min_length, [&](const Vec2& q) { return on_object(mask, q); }, pieces);
-        for (Polyline& piece : pieces) per_tile[t].push_back({simplify(piece.points, 0.2), false});
+        for (Polyline& piece : pieces) {
+          per_tile[t].push_back({simplify(piece.points, 0.2), false});
+          per_tile_proto[t].push_back(static_cast<int>(pi));
+        }
       }
     }
   });
-  for (auto& lines : per_tile)
-    for (auto& l : lines) out.push_back(std::move(l));
+  prototype_of.clear();
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    for (auto& l : per_tile[t]) out.push_back(std::move(l));
+    prototype_of.insert(prototype_of.end(), per_tile_proto[t].begin(), per_tile_proto[t].end());
+  }
   return out;
+}
+
+/// §5.4 asks texture to stay a visible, dominant element; a finely speckled map (granite,
+/// rubber) gives hundreds of small feature lines whose marks, with the clearance tone marks keep
+/// from them, would leave no room for the tone or the highlight. The texture's claim on the
+/// object — the area within the clearance (at the object's median tone) of a texture mark — is
+/// capped: prototypes are taken longest first, each with all its tiled copies, until the next
+/// one would go over the cap; it and every shorter one are dropped. Tangled lines (no dominant
+/// orientation, §5.1's curved prototypes) get the lower cap; parallel ones (grain, scratches)
+/// leave regular room for tone between them. Measured claims before thinning, default scene
+/// at 256² / 512²: glossy-bumps 0.15 / 0.17, granite 0.61 / 0.51, rough-rubber 0.56 / 0.63
+/// (tangled); bark 0.10 / 0.10, oak 0.30 / 0.26, brushed-metal 0.42 / 0.37, burlap 0.07 / 0.06
+/// (oriented). 0.35 keeps granite's and rubber's speckle visible with tone between it.
+constexpr double kMaxTextureClaimTangled = 0.35;
+constexpr double kMaxTextureClaimOriented = 0.5;
+
+struct TextureThinning {
+  double claimed = 0;       // fraction of the object within the clearance of the kept marks
+  double coverage = 0;      // fraction of the object covered by texture ink (pen x length)
+  int dropped_prototypes = 0;
+};
+
+TextureThinning thin_texture(const Image& mask, const std::vector<Polyline>& prototypes, std::vector<Polyline>& lines,
+                             const std::vector<int>& prototype_of, double band_px, double pen_px, double cap) {
+  TextureThinning r;
+  const int W = mask.width(), H = mask.height();
+  cv::Mat object(H, W, CV_8U);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) object.at<std::uint8_t>(y, x) = mask.at(x, y) >= 0.5f ? 255 : 0;
+  const double area = cv::countNonZero(object);
+  if (!(area > 0) || lines.empty()) return r;
+  std::vector<std::vector<std::size_t>> copies(prototypes.size());
+  for (std::size_t i = 0; i < lines.size(); ++i) copies[static_cast<std::size_t>(prototype_of[i])].push_back(i);
+  std::vector<std::size_t> order(prototypes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) {
+    return polyline_length(prototypes[p]) > polyline_length(prototypes[q]);
+  });
+  cv::Mat claimed(H, W, CV_8U, cv::Scalar(0));
+  const int thickness = std::max(1, static_cast<int>(std::lround(2 * band_px)));
+  std::vector<bool> keep(lines.size(), false);
+  double ink_length = 0;
+  bool full = false;
+  for (std::size_t p : order) {
+    if (copies[p].empty()) continue;
+    if (full) {
+      ++r.dropped_prototypes;
+      continue;
+    }
+    cv::Mat next = claimed.clone();
+    for (std::size_t i : copies[p]) {
+      std::vector<cv::Point> pts;
+      for (const Vec2& q : lines[i].points) pts.emplace_back(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y)));
+      cv::polylines(next, pts, false, cv::Scalar(255), thickness, cv::LINE_8);
+    }
+    cv::Mat inside;
+    cv::bitwise_and(next, object, inside);
+    const double fraction = cv::countNonZero(inside) / area;
+    if (fraction > cap) {
+      full = true;
+      ++r.dropped_prototypes;
+      continue;
+    }
+    claimed = next;
+    r.claimed = fraction;
+    for (std::size_t i : copies[p]) {
+      keep[i] = true;
+      ink_length += polyline_length(lines[i]);
+    }
+  }
+  std::vector<Polyline> kept;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (keep[i]) kept.push_back(std::move(lines[i]));
+  lines = std::move(kept);
+  r.coverage = ink_length * pen_px / area;
+  return r;
 }
 
 /// Dots along lines, `spacing` apart (the stipple rendering of texture marks).
@@ -449,7 +534,24 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
                                  style.prototype);
     tile_w = a.intensity.width() * scale;
     tile_h = a.intensity.height() * scale;
-    texture_lines = lay_out_texture(a, prototypes, tile_w, tile_h, scale, stats.omega_warp_px, 2 * pen);
+    std::vector<int> prototype_of;
+    texture_lines = lay_out_texture(a, prototypes, tile_w, tile_h, scale, stats.omega_warp_px, 2 * pen, prototype_of);
+    std::vector<float> tones;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (a.mask.at(x, y) >= 0.5f) tones.push_back(tone_draw.at(x, y));
+    double median_tone = 1;
+    if (!tones.empty()) {
+      std::nth_element(tones.begin(), tones.begin() + static_cast<long>(tones.size() / 2), tones.end());
+      median_tone = tones[tones.size() / 2];
+    }
+    const TextureThinning thin = thin_texture(a.mask, prototypes, texture_lines, prototype_of,
+                                              texture_clearance_px(median_tone, style, pen, R), pen,
+                                              a.orientations.dominant_orientations_rad.empty() ? kMaxTextureClaimTangled
+                                                                                               : kMaxTextureClaimOriented);
+    stats.texture_claim = thin.claimed;
+    stats.texture_coverage = thin.coverage;
+    stats.texture_dropped_prototypes = thin.dropped_prototypes;
   }
   lap("prototype lines + texture layout (§5.1, §5.2)");
   stats.texture_scale = scale;

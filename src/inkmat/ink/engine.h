@@ -37,6 +37,12 @@ struct InkStats {
   double omega_warp_px = 0;       // §5.2
   int prototype_lines = 0;
   int texture_marks = 0;          // strokes (or dots)
+  /// §5.4 thinning (engine.cpp, kMaxTextureClaim): the fraction of the object within the tone
+  /// marks' clearance of a texture mark, the fraction covered by texture ink (length x pen),
+  /// and the prototypes dropped (shortest first) to keep the claim under the cap.
+  double texture_claim = 0;
+  double texture_coverage = 0;
+  int texture_dropped_prototypes = 0;
   int initial_tone_marks = 0;     // before the swap and removal (dots, or dashes of lines)
   int highlight_marks = 0;        // removed by the gloss step
   int swaps = 0;
