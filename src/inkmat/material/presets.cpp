@@ -183,9 +183,9 @@ const char* const kPresetTable = R"json([
     "material": {
       "brdf": {"model": "lafortune", "form": "ngan", "rho_d": [0.189, 0.02, 0.00395],
                "lobes": [{"cxy": -0.669, "cz": 0.326, "n": 4.48, "rho_s": [0.0888, 0.019, 0.00901]}]},
-      "normal_map": {"procedural": "weave", "size": 512, "threads": 48, "gap": 0.1, "irregularity": 0.1, "fuzz": 0.15,
+      "normal_map": {"procedural": "weave", "size": 512, "threads": 48, "gap": 0.3, "irregularity": 0.1, "fuzz": 0.05,
                      "amplitude": 4, "seed": 141},
-      "diffuse_map": {"procedural": "weave", "size": 512, "threads": 48, "gap": 0.1, "irregularity": 0.1, "fuzz": 0.15,
+      "diffuse_map": {"procedural": "weave", "size": 512, "threads": 48, "gap": 0.3, "irregularity": 0.1, "fuzz": 0.05,
                       "low": 0.6, "high": 1.0, "seed": 141},
       "uv_scale": [2.0, 1.0]
     }
