@@ -121,7 +121,8 @@ void print_stats(const inkmat::InkStats& s, const inkmat::InkStyle& style) {
   std::printf("pen_width_px        %.2f (%.2f mm)\n", s.pen_width_px, style.page.pen_width_mm);
   std::printf("texture_scale       %.3f drawing px per texture px\n", s.texture_scale);
   std::printf("prototype_lines     %d (omega_length %.1f px)\n", s.prototype_lines, s.omega_length_px);
-  std::printf("texture_marks       %d\n", s.texture_marks);
+  std::printf("texture_marks       %d (%d shortest prototypes dropped; %.3f of the object claimed, %.3f inked)\n",
+              s.texture_marks, s.texture_dropped_prototypes, s.texture_claim, s.texture_coverage);
   std::printf("tone_marks          %d placed, %d highlight removed (%d swaps), %d clipped near texture, %d drawn\n",
               s.initial_tone_marks, s.highlight_marks, s.swaps, s.clipped_by_texture, s.tone_marks);
   std::printf("demarcation         %s (%d strokes; specular sharpness %.2f, p_sharp %.2f)\n", s.demarcation ? "yes" : "no",
@@ -134,7 +135,9 @@ nlohmann::json stats_json(const inkmat::InkStats& s) {
           {"specular_sharpness", s.specular_sharpness}, {"specular_contrast", s.specular_contrast},
           {"texture_scale", s.texture_scale},     {"omega_length_px", s.omega_length_px},
           {"omega_warp_px", s.omega_warp_px},     {"prototype_lines", s.prototype_lines},
-          {"texture_marks", s.texture_marks},     {"initial_tone_marks", s.initial_tone_marks},
+          {"texture_marks", s.texture_marks},     {"texture_dropped_prototypes", s.texture_dropped_prototypes},
+          {"texture_claim", s.texture_claim},     {"texture_coverage", s.texture_coverage},
+          {"initial_tone_marks", s.initial_tone_marks},
           {"highlight_marks", s.highlight_marks}, {"swaps", s.swaps},
           {"clipped_by_texture", s.clipped_by_texture}, {"tone_marks", s.tone_marks},
           {"demarcation", s.demarcation},         {"demarcation_strokes", s.demarcation_strokes},

@@ -48,6 +48,7 @@ json scene_with(const json& material, const json& lights, int resolution, const 
 json stats_json(const InkStats& s) {
   return {{"pen_width_px", s.pen_width_px},         {"texture_scale", s.texture_scale},
           {"prototype_lines", s.prototype_lines},   {"texture_marks", s.texture_marks},
+          {"texture_claim", s.texture_claim},       {"texture_coverage", s.texture_coverage},
           {"initial_tone_marks", s.initial_tone_marks}, {"highlight_marks", s.highlight_marks},
           {"swaps", s.swaps},                       {"clipped_by_texture", s.clipped_by_texture},
           {"tone_marks", s.tone_marks},             {"demarcation", s.demarcation},
