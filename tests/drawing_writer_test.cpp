@@ -1,7 +1,7 @@
 // Drawing output (output/drawing_writer.h): SVG with the four named Inkscape layers, page size
 // and pen in millimetres, byte-identical for the same drawing; PDF; PNG of black ink on white.
 #include <filesystem>
-#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -119,7 +119,16 @@ TEST(DrawingPdf, WritesAPdfOfThePageSize) {
   const std::string pdf = testing::read_text(dir.file("d.pdf"));
   ASSERT_TRUE(pdf.starts_with("%PDF-")) << pdf.substr(0, 20);
   // 100 x 50 mm = 283.46 x 141.73 pt.
-  EXPECT_TRUE(std::regex_search(pdf, std::regex("MediaBox \\[ ?0 0 283\\.4[0-9]* 141\\.7[0-9]* ?\\]"))) << "no 100x50 mm MediaBox";
+  // (Parsed by hand: std::regex trips a false -Wmaybe-uninitialized in g++ 12 under the sanitizers.)
+  const std::size_t at = pdf.find("MediaBox [");
+  ASSERT_NE(at, std::string::npos) << "no MediaBox";
+  std::istringstream box(pdf.substr(at + 10, 64));
+  double x0 = -1, y0 = -1, x1 = 0, y1 = 0;
+  box >> x0 >> y0 >> x1 >> y1;
+  EXPECT_EQ(x0, 0);
+  EXPECT_EQ(y0, 0);
+  EXPECT_NEAR(x1, 100 / 25.4 * 72, 0.01);
+  EXPECT_NEAR(y1, 50 / 25.4 * 72, 0.01);
 }
 
 TEST(DrawingOutput, UnwritablePathThrowsInputErrorAndLeavesNothing) {
