@@ -110,7 +110,8 @@ TEST(Engine, RemovesExactlyTheUntexturedHighlightsCountOfMarks) {
     draw_ink(bumpy(), style, &stats, &st);
     // The marks over the untextured highlight, counted here from the map itself.
     int over_highlight = 0;
-    for (const Vec2& m : st.marks) {
+    for (std::size_t i = 0; i < st.marks.size(); ++i) {
+      const Vec2& m = st.marks[i];
       const double x = m.x - 0.5, y = m.y - 0.5;
       const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
       const double fx = x - x0, fy = y - y0;
@@ -119,7 +120,11 @@ TEST(Engine, RemovesExactlyTheUntexturedHighlightsCountOfMarks) {
         return static_cast<double>(s.at(std::clamp(xx, 0, s.width() - 1), std::clamp(yy, 0, s.height() - 1)));
       };
       const double v = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) + fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
-      over_highlight += v > style.highlight_threshold ? 1 : 0;
+      // Each mark's own threshold (soft highlight edges, gloss_swap.h), as the engine seeds it.
+      over_highlight += v > mark_highlight_threshold(style.highlight_threshold, style.highlight_softness,
+                                                     st.highlight_seed, i)
+                            ? 1
+                            : 0;
     }
     const int removed = static_cast<int>(std::count(st.gloss.keep.begin(), st.gloss.keep.end(), false));
     EXPECT_GT(over_highlight, 20) << to_string(style.marks);
@@ -309,6 +314,7 @@ TEST(Style, RoundTripsEveryField) {
   s.prototype.fallback_count = 3;
   s.gloss = InkStyle::GlossMethod::threshold;
   s.highlight_threshold = 0.42;
+  s.highlight_softness = 0.2;
   s.p_sharp = 12.5;
   s.demarcation = InkStyle::Demarcation::never;
   s.texture_gap = 0.9;
@@ -331,6 +337,7 @@ TEST(Style, BadValuesNameTheFileAndTheJsonPath) {
       {R"({"hatch": {"direction": "diagonal"}})", "style.hatch.direction"},
       {R"({"texture": {"scale": "big"}})", "style.texture.scale"},
       {R"({"gloss": {"highlight_threshold": "high"}})", "style.gloss.highlight_threshold"},
+      {R"({"gloss": {"highlight_softness": 1.5}})", "style.gloss.highlight_softness"},
       {R"({"sketchy": {"strokes": 0}})", "style.sketchy.strokes"},
       {R"({"contour": {"enabeld": true}})", "style.contour: unknown key 'enabeld'"},
       {R"({"stipples": {}})", "style: unknown key 'stipples'"},

@@ -91,6 +91,69 @@ TEST(GlossSwap, NoHighlightKeepsEveryMark) {
   EXPECT_EQ(off.highlight_count, 0);
 }
 
+TEST(GlossSwap, MarkThresholdsSpreadEvenlyOverTheSoftBand) {
+  const double t = 0.3, soft = 0.5;
+  double lo = 1e9, hi = -1e9, sum = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double ti = mark_highlight_threshold(t, soft, 11, static_cast<std::size_t>(i));
+    lo = std::min(lo, ti), hi = std::max(hi, ti), sum += ti;
+  }
+  EXPECT_GE(lo, t * (1 - soft));
+  EXPECT_LT(hi, t * (1 + soft));
+  EXPECT_LT(lo, t * (1 - soft) + 0.001);  // the whole band is used
+  EXPECT_GT(hi, t * (1 + soft) - 0.001);
+  EXPECT_NEAR(sum / n, t, 0.002);
+  EXPECT_EQ(mark_highlight_threshold(t, 0, 11, 5), t);
+  EXPECT_NE(mark_highlight_threshold(t, soft, 11, 5), mark_highlight_threshold(t, soft, 12, 5));
+}
+
+/// Radius (from the highlight's centre) inside which a fraction of the marks is removed: the
+/// highlight's edge. `width` is the falloff's scale: a broad lobe falls slowly.
+struct Edge {
+  double inner = 0, outer = 0;  // radii where 90% and 10% of the marks are removed
+};
+Edge highlight_edge(double width, double softness) {
+  const int size = 256;
+  Image spec = Image::gray(size, size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const double r = std::hypot(x + 0.5 - 128, y + 0.5 - 128);
+      spec.at(x, y) = static_cast<float>(std::exp(-(r * r) / (2 * width * width)));
+    }
+  const std::vector<Vec2> marks = jittered_grid(size, 2, 5);
+  const GlossSwap s = gloss_preserving_swap(marks, spec, spec, 0.3, softness, 9);
+  // Removed fraction in rings of 2 px.
+  std::vector<int> total(100), removed(100);
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    const int ring = static_cast<int>(std::hypot(marks[i].x - 128, marks[i].y - 128) / 2);
+    if (ring >= 100) continue;
+    ++total[static_cast<std::size_t>(ring)];
+    removed[static_cast<std::size_t>(ring)] += !s.keep[i];
+  }
+  Edge e;
+  for (std::size_t k = 0; k < 100; ++k) {
+    const double f = total[k] ? static_cast<double>(removed[k]) / total[k] : 0;
+    if (f >= 0.9) e.inner = 2.0 * (k + 1);
+    if (f >= 0.1) e.outer = 2.0 * (k + 1);
+  }
+  return e;
+}
+
+TEST(GlossSwap, SoftEdgesAreWideForBroadLobesAndNarrowForSharpOnes) {
+  // Hard thresholds: the edge is one ring whatever the falloff.
+  const Edge hard_broad = highlight_edge(40, 0), hard_sharp = highlight_edge(8, 0);
+  EXPECT_LE(hard_broad.outer - hard_broad.inner, 4.0);
+  EXPECT_LE(hard_sharp.outer - hard_sharp.inner, 4.0);
+  // Soft: 90% of the marks go where the specular value is 0.42 (thresholds uniform in
+  // [0.15, 0.45]), 10% where it is 0.18: radii 1.32 and 1.85 sigma of the Gaussian falloff, a
+  // band of 0.54 sigma — 21 px at sigma 40, 4 px at sigma 8.
+  const Edge soft_broad = highlight_edge(40, 0.5), soft_sharp = highlight_edge(8, 0.5);
+  EXPECT_GE(soft_broad.outer - soft_broad.inner, 16.0);
+  EXPECT_LE(soft_sharp.outer - soft_sharp.inner, 4.0);
+  EXPECT_GT(soft_broad.outer - soft_broad.inner, 3 * (soft_sharp.outer - soft_sharp.inner));
+}
+
 TEST(Warp, AlphaVanishesFacingAndOnTheSilhouetteAndPeaksHalfway) {
   EXPECT_EQ(warp_alpha(0.0, 100), 0.0);
   EXPECT_EQ(warp_alpha(1.0, 100), 0.0);

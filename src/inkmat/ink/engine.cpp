@@ -23,7 +23,7 @@ namespace inkmat {
 namespace {
 
 // Sub-seeds, so that changing one stage's randomness leaves the others' alone.
-enum class SeedStream : std::uint64_t { stipple = 1, hatch = 2, contour = 3, demarcation = 4 };
+enum class SeedStream : std::uint64_t { stipple = 1, hatch = 2, contour = 3, demarcation = 4, highlight = 5 };
 std::uint64_t sub_seed(std::uint64_t seed, SeedStream s) { return mix64(seed ^ mix64(static_cast<std::uint64_t>(s))); }
 
 bool on_object(const Image& mask, const Vec2& p) {
@@ -589,8 +589,10 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
 
   // Gloss: highlight labels from the untextured highlight, the swap, removal.
   GlossSwap gloss;
+  const std::uint64_t highlight_seed = sub_seed(style.seed, SeedStream::highlight);
   if (style.gloss == InkStyle::GlossMethod::swap) {
-    gloss = gloss_preserving_swap(marks, a.specular_textured, a.specular_untextured, style.highlight_threshold);
+    gloss = gloss_preserving_swap(marks, a.specular_textured, a.specular_untextured, style.highlight_threshold,
+                                  style.highlight_softness, highlight_seed);
   } else {
     // threshold: the usual removal where the textured highlight is bright; plain and none:
     // every mark stays.
@@ -598,7 +600,8 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     gloss.keep.assign(marks.size(), true);
     if (style.gloss == InkStyle::GlossMethod::threshold)
       for (std::size_t i = 0; i < marks.size(); ++i)
-        if (sample_nearest(a.specular_textured, marks[i]) > style.highlight_threshold) {
+        if (sample_nearest(a.specular_textured, marks[i]) >
+            mark_highlight_threshold(style.highlight_threshold, style.highlight_softness, highlight_seed, i)) {
           gloss.initial[i] = MarkLabel::highlight;
           gloss.keep[i] = false;
           ++gloss.highlight_count;
@@ -672,6 +675,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     stages->marks = marks;
     stages->mark_dashes = dashes;
     stages->gloss = gloss;
+    stages->highlight_seed = highlight_seed;
     stages->clipped = clipped;
     stages->drawing = d;
   }

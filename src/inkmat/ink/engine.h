@@ -65,6 +65,7 @@ struct InkStages {
   std::vector<Vec2> marks;
   std::vector<Polyline> mark_dashes;     // hatching only: the dash of each mark
   GlossSwap gloss;
+  std::uint64_t highlight_seed = 0;      // of the marks' own highlight thresholds (gloss_swap.h)
   std::vector<bool> clipped;             // §5.4: per mark, removed near texture marks
   Drawing drawing;
 };

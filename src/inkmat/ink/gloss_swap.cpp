@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/hash.h>
 
 namespace inkmat {
 
@@ -26,8 +27,16 @@ double lookup(const Image& img, const Vec2& p) {
 
 }  // namespace
 
+double mark_highlight_threshold(double threshold, double softness, std::uint64_t seed, std::size_t i) {
+  if (softness <= 0) return threshold;
+  const std::uint64_t h = mix64(seed ^ mix64(static_cast<std::uint64_t>(i) + 0x9E3779B97F4A7C15ull));
+  const double xi = unit_double(h);
+  return threshold * (1 + softness * (2 * xi - 1));
+}
+
 GlossSwap gloss_preserving_swap(const std::vector<Vec2>& marks, const Image& specular_textured,
-                                const Image& specular_untextured, double highlight_threshold) {
+                                const Image& specular_untextured, double highlight_threshold, double softness,
+                                std::uint64_t seed) {
   INKMAT_CHECK(specular_textured.width() == specular_untextured.width() &&
                    specular_textured.height() == specular_untextured.height(),
                "specular maps differ in size");
@@ -41,7 +50,7 @@ GlossSwap gloss_preserving_swap(const std::vector<Vec2>& marks, const Image& spe
     if (!(p.x >= 0 && p.y >= 0 && p.x <= w && p.y <= h)) continue;  // off the view: a tone mark
     const double u = lookup(specular_untextured, marks[i]);
     diff[i] = lookup(specular_textured, marks[i]) - u;
-    if (u > highlight_threshold) r.initial[i] = MarkLabel::highlight;
+    if (u > mark_highlight_threshold(highlight_threshold, softness, seed, i)) r.initial[i] = MarkLabel::highlight;
   }
   r.swapped = r.initial;
 

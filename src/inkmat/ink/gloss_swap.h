@@ -11,6 +11,7 @@
 //   input:  mark positions (pixels of the view), the textured and untextured specular maps
 //           (view size, exposed luminance), the highlight threshold
 //   output: per mark, its label before and after the swap, and which marks remain
+#include <cstdint>
 #include <vector>
 
 #include <inkmat/core/image.h>
@@ -28,11 +29,21 @@ struct GlossSwap {
   int swaps = 0;                   // label pairs exchanged
 };
 
-/// A mark is a highlight mark when the untextured specular map at its position exceeds
-/// `highlight_threshold` (bilinear lookup; marks outside the map are tone marks). Swaps pair the
-/// tone mark of largest positive difference with the highlight mark of most negative
-/// difference, and so on, while both remain. Deterministic (ties by index).
+/// Mark i's own highlight threshold: `threshold` x (1 + softness (2 xi_i - 1)), xi_i uniform in
+/// [0, 1) from (seed, i). With softness 0 every mark has the one threshold and a highlight is a
+/// hard-edged region; with softness s > 0 the edge becomes a band, over the specular values
+/// from (1 - s) to (1 + s) times the threshold, in which marks thin out gradually. Where a
+/// broad lobe's specular map falls slowly the band is wide and the highlight soft; a sharp
+/// lobe's falls steeply and its highlight stays crisp — the hardness the paper's §5.3 says a
+/// highlight must show.
+double mark_highlight_threshold(double threshold, double softness, std::uint64_t seed, std::size_t i);
+
+/// A mark is a highlight mark when the untextured specular map at its position exceeds its
+/// threshold (mark_highlight_threshold; bilinear lookup; marks outside the map are tone marks).
+/// Swaps pair the tone mark of largest positive difference with the highlight mark of most
+/// negative difference, and so on, while both remain. Deterministic (ties by index).
 GlossSwap gloss_preserving_swap(const std::vector<Vec2>& marks, const Image& specular_textured,
-                                const Image& specular_untextured, double highlight_threshold);
+                                const Image& specular_untextured, double highlight_threshold,
+                                double softness = 0, std::uint64_t seed = 0);
 
 }  // namespace inkmat

@@ -112,6 +112,7 @@ InkStyle parse_style(const nlohmann::json& style, const std::string& file, const
     gloss->require_object();
     read_enum(*gloss, "method", kGloss, s.gloss);
     read_number(*gloss, "highlight_threshold", s.highlight_threshold, NumberRange::non_negative());
+    read_number(*gloss, "highlight_softness", s.highlight_softness, NumberRange::unit());
     read_number(*gloss, "p_sharp", s.p_sharp, NumberRange::non_negative());
     read_enum(*gloss, "demarcation", kDemarcation, s.demarcation);
     gloss->finish();
@@ -161,6 +162,7 @@ nlohmann::json style_to_json(const InkStyle& s) {
   else j["texture"]["scale"] = "auto";
   j["gloss"] = {{"method", name_of(kGloss, s.gloss)},
                 {"highlight_threshold", s.highlight_threshold},
+                {"highlight_softness", s.highlight_softness},
                 {"p_sharp", s.p_sharp},
                 {"demarcation", name_of(kDemarcation, s.demarcation)}};
   j["combine"] = {{"texture_gap", s.texture_gap}};
