@@ -1,6 +1,7 @@
 // The gallery's HTML pages (gallery_pages.h).
 #include <inkmat/gallery/gallery_pages.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -62,6 +63,7 @@ table.strip td { vertical-align: top; font-size: 13px; padding: 4px; } table.str
 pre { background: #f6f6f6; padding: 10px; overflow-x: auto; font-size: 12px; }
 .notice { background: #fee; border: 1px solid #c66; padding: 8px; }
 .muted { color: #777; font-size: 13px; }
+.contents a { margin-right: 6px; } .contents .class { margin-left: 4px; }
 )";
 
 const char* kImageCheck = R"(<script>
@@ -124,7 +126,8 @@ std::string parameter_list(const json& p) {
     if (!p.contains(style)) continue;
     const json& st = p.at(style);
     row(std::string(style) + " marks", std::to_string(st.at("tone_marks").get<int>()) + " tone, " +
-                                           std::to_string(st.at("texture_marks").get<int>()) + " texture");
+                                           std::to_string(st.at("texture_marks").get<int>()) + " texture (" +
+                                           number(100 * st.at("texture_coverage").get<double>(), "%.0f") + "% ink)");
     if (std::string(style) == "stipple")
       row("highlight", std::to_string(st.at("highlight_marks").get<int>()) + " removed, " + std::to_string(st.at("swaps").get<int>()) +
                            " swapped" + (st.at("demarcation").get<bool>() ? ", demarcated" : ""));
@@ -165,12 +168,33 @@ std::string index_page(const std::vector<GalleryRender>& renders, const GalleryO
     << "<p class=\"muted\">" << materials << " materials, " << report.renders << " renders in " << number(report.seconds, "%.1f")
     << " s (" << number(report.render_seconds, "%.1f") << " s of rendering, " << o.concurrent_renders << " at a time, "
     << thread_count() << " threads each).</p>\n";
+  // Materials grouped by class in the order of the paper's Fig. 3 (stable within a class), and
+  // a contents line, so a reader can jump to the material they want.
+  const std::vector<std::string> class_order = {"stone", "fabric", "organic", "synthetic", "metal"};
+  const auto rank = [&](const std::string& cls) {
+    return static_cast<std::size_t>(std::find(class_order.begin(), class_order.end(), cls) - class_order.begin());
+  };
+  std::vector<const GalleryRender*> rows;
+  for (const GalleryRender& r : renders)
+    if (r.job.group == "material") rows.push_back(&r);
+  std::stable_sort(rows.begin(), rows.end(), [&](const GalleryRender* x, const GalleryRender* y) {
+    return rank(material_class(x->job.id)) < rank(material_class(y->job.id));
+  });
+  b << "<p class=\"contents\">";
+  std::string current;
+  for (const GalleryRender* r : rows) {
+    const std::string cls = material_class(r->job.id);
+    if (cls != current) b << (current.empty() ? "" : "&nbsp; ") << "<span class=\"class\">" << escape(cls) << "</span> ";
+    current = cls;
+    b << "<a href=\"#" << escape(r->job.id) << "\">" << escape(r->job.id) << "</a> ";
+  }
+  b << "</p>\n";
   b << "<table class=\"materials\">\n<tr><th>material</th><th>photoreal</th><th>stipples</th><th>hatching</th>"
     << "<th>tone · specular · feature lines</th><th>measured</th></tr>\n";
-  for (const GalleryRender& r : renders) {
-    if (r.job.group != "material") continue;
+  for (const GalleryRender* row : rows) {
+    const GalleryRender& r = *row;
     const std::string& n = r.job.id;
-    b << "<tr><td class=\"name\"><a href=\"" << escape(n) << ".html\">" << escape(n) << "</a><div class=\"class\">"
+    b << "<tr id=\"" << escape(n) << "\"><td class=\"name\"><a href=\"" << escape(n) << ".html\">" << escape(n) << "</a><div class=\"class\">"
       << escape(material_class(n)) << "</div><p class=\"desc\">" << escape(material_description(n)) << "</p><p class=\"desc\">"
       << escape(r.parameters.at("brdf").get<std::string>()) << "</p></td>\n"
       << "<td class=\"thumb\">" << image(render_file(r, "photoreal.png"), n + ", photoreal") << "</td>\n"
