@@ -130,20 +130,6 @@ void print_stats(const inkmat::InkStats& s, const inkmat::InkStyle& style) {
   std::printf("contour_strokes     %d\n", s.contour_strokes);
 }
 
-nlohmann::json stats_json(const inkmat::InkStats& s) {
-  return {{"resolution_px", s.resolution_px},     {"pen_width_px", s.pen_width_px},
-          {"specular_sharpness", s.specular_sharpness}, {"specular_contrast", s.specular_contrast},
-          {"texture_scale", s.texture_scale},     {"omega_length_px", s.omega_length_px},
-          {"omega_warp_px", s.omega_warp_px},     {"prototype_lines", s.prototype_lines},
-          {"texture_marks", s.texture_marks},     {"texture_dropped_prototypes", s.texture_dropped_prototypes},
-          {"texture_claim", s.texture_claim},     {"texture_coverage", s.texture_coverage},
-          {"initial_tone_marks", s.initial_tone_marks},
-          {"highlight_marks", s.highlight_marks}, {"swaps", s.swaps},
-          {"clipped_by_texture", s.clipped_by_texture}, {"tone_marks", s.tone_marks},
-          {"demarcation", s.demarcation},         {"demarcation_strokes", s.demarcation_strokes},
-          {"contour_strokes", s.contour_strokes}};
-}
-
 /// Draws, writes every requested file (each atomically) and the settings beside the SVG.
 void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkStyle& style, const DrawArgs& a,
                     nlohmann::json settings, inkmat::StageTimings& timings) {
@@ -172,7 +158,7 @@ void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkSty
   settings["style"] = inkmat::style_to_json(style);
   settings["resolution"] = {d.width, d.height};
   settings["page_mm"] = {d.width * inkmat::mm_per_pixel(d, style.page), d.height * inkmat::mm_per_pixel(d, style.page)};
-  settings["stats"] = stats_json(stats);
+  settings["stats"] = inkmat::ink_stats_json(stats);
   settings["inkmat"] = INKMAT_VERSION;
   const std::string sp = settings_path(a.svg);
   const std::string text = settings.dump(2) + "\n";

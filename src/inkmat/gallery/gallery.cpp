@@ -45,16 +45,6 @@ json scene_with(const json& material, const json& lights, int resolution, const 
           {"seed", 1}};
 }
 
-json stats_json(const InkStats& s) {
-  return {{"pen_width_px", s.pen_width_px},         {"texture_scale", s.texture_scale},
-          {"prototype_lines", s.prototype_lines},   {"texture_marks", s.texture_marks},
-          {"texture_claim", s.texture_claim},       {"texture_coverage", s.texture_coverage},
-          {"initial_tone_marks", s.initial_tone_marks}, {"highlight_marks", s.highlight_marks},
-          {"swaps", s.swaps},                       {"clipped_by_texture", s.clipped_by_texture},
-          {"tone_marks", s.tone_marks},             {"demarcation", s.demarcation},
-          {"demarcation_strokes", s.demarcation_strokes}, {"contour_strokes", s.contour_strokes}};
-}
-
 json abstraction_json(const Abstraction& a) {
   json orientations = json::array();
   for (double r : a.orientations.dominant_orientations_rad) orientations.push_back(std::round(r * 180 / kPi * 10) / 10);
@@ -99,7 +89,7 @@ GalleryRender run_gallery_render(const GalleryJob& job, const std::string& out_d
     const std::string name = hatch ? "hatch" : "stipple";
     write_svg(d, style.page, (dir / (name + ".svg")).string());
     write_drawing_png(d, style.page, (dir / (name + ".png")).string());
-    r.parameters[name] = stats_json(stats);
+    r.parameters[name] = ink_stats_json(stats);
   }
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.parameters["seconds"] = std::round(r.seconds * 100) / 100;

@@ -683,4 +683,18 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   return d;
 }
 
+nlohmann::json ink_stats_json(const InkStats& s) {
+  return {{"resolution_px", s.resolution_px},     {"pen_width_px", s.pen_width_px},
+          {"specular_sharpness", s.specular_sharpness}, {"specular_contrast", s.specular_contrast},
+          {"texture_scale", s.texture_scale},     {"omega_length_px", s.omega_length_px},
+          {"omega_warp_px", s.omega_warp_px},     {"prototype_lines", s.prototype_lines},
+          {"texture_marks", s.texture_marks},     {"texture_dropped_prototypes", s.texture_dropped_prototypes},
+          {"texture_claim", s.texture_claim},     {"texture_coverage", s.texture_coverage},
+          {"initial_tone_marks", s.initial_tone_marks},
+          {"highlight_marks", s.highlight_marks}, {"swaps", s.swaps},
+          {"clipped_by_texture", s.clipped_by_texture}, {"tone_marks", s.tone_marks},
+          {"demarcation", s.demarcation},         {"demarcation_strokes", s.demarcation_strokes},
+          {"contour_strokes", s.contour_strokes}};
+}
+
 }  // namespace inkmat

@@ -81,6 +81,10 @@ double texture_clearance_px(double tone, const InkStyle& style, double pen_width
 /// object). 0 when the abstraction has no texture to lay out.
 double measure_texture_scale(const Abstraction& a);
 
+/// Every number of InkStats (not the timings) as JSON, under the field names, for the settings
+/// file beside a drawing and the gallery's parameters.
+nlohmann::json ink_stats_json(const InkStats& stats);
+
 /// Draws the abstraction. Deterministic for a style (seed included). Uses both cores.
 Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats = nullptr, InkStages* stages = nullptr);
 
