@@ -25,10 +25,7 @@ namespace {
 
 constexpr double kDeg = kPi / 180;
 
-double angle_diff_mod_pi(double a, double b) {
-  const double d = std::fmod(std::fabs(a - b), kPi);
-  return std::min(d, kPi - d);
-}
+using testing::angle_diff_mod;
 
 int test_size() { return testing::sanitized() ? 256 : 512; }
 /// 24 ridges on 512 pixels (the scene defaults); a smaller map keeps the ridge spacing.
@@ -83,7 +80,7 @@ TEST(ProceduralGrain, OneDominantOrientationAtTheRequestedAngle) {
       SCOPED_TRACE("angle " + std::to_string(angle) + ", seed " + std::to_string(seed));
       const Orientations o = measure_orientations(grain_intensity(grain_height(s, ridges, angle, 0.8, 3, seed)));
       ASSERT_EQ(o.dominant_orientations_rad.size(), 1u);
-      EXPECT_LT(angle_diff_mod_pi(o.dominant_orientations_rad[0], angle * kDeg), 3 * kDeg)
+      EXPECT_LT(angle_diff_mod(o.dominant_orientations_rad[0], angle * kDeg), 3 * kDeg)
           << "got " << o.dominant_orientations_rad[0] / kDeg << " deg";
       const double peak = *std::max_element(o.tophat.begin(), o.tophat.end()) * OrientationOptions{}.bins;
       std::printf("grain %5.1f deg seed %d: dominant %6.2f deg, top-hat peak %.2f / bins\n", angle,
@@ -97,7 +94,7 @@ TEST(ProceduralGrain, NegativeAndLargeAnglesAreTakenModulo180) {
   EXPECT_EQ(a.data(), grain_height(128, 16, 210, 0.8, 4, 5).data());
   const Orientations o = measure_orientations(grain_intensity(grain_height(256, 24, -30, 0.8, 4, 5)));
   ASSERT_EQ(o.dominant_orientations_rad.size(), 1u);
-  EXPECT_LT(angle_diff_mod_pi(o.dominant_orientations_rad[0], 150 * kDeg), 3 * kDeg);
+  EXPECT_LT(angle_diff_mod(o.dominant_orientations_rad[0], 150 * kDeg), 3 * kDeg);
 }
 
 TEST(ProceduralGrain, GivesLongFeatureLinesAlongTheRidges) {
@@ -116,7 +113,7 @@ TEST(ProceduralGrain, GivesLongFeatureLinesAlongTheRidges) {
         const double len = std::hypot(d.x, d.y);
         total += len;
         // Points are y-down texture pixels; angles are y up.
-        if (angle_diff_mod_pi(std::atan2(-d.y, d.x), angle * kDeg) < 30 * kDeg) along += len;
+        if (angle_diff_mod(std::atan2(-d.y, d.x), angle * kDeg) < 30 * kDeg) along += len;
       }
     }
     std::sort(lengths.begin(), lengths.end());

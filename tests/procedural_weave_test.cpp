@@ -26,10 +26,7 @@ namespace {
 
 constexpr double kDeg = kPi / 180;
 
-double angle_diff_mod_pi(double a, double b) {
-  const double d = std::fmod(std::fabs(a - b), kPi);
-  return std::min(d, kPi - d);
-}
+using testing::angle_diff_mod;
 
 
 void expect_tiles(const Image& h, int period = 1, double mean_factor = 1.5) {
@@ -106,8 +103,8 @@ TEST(ProceduralWeave, WeaveHasWarpAndWeftOrientationsAndOneOutlinePerCrossing) {
       ASSERT_EQ(o.dominant_orientations_rad.size(), 2u);
       // One near 0 (which may read as just under 180 degrees), one near 90.
       const double a = o.dominant_orientations_rad[0], b = o.dominant_orientations_rad[1];
-      const double to_axes = std::min(angle_diff_mod_pi(a, 0) + angle_diff_mod_pi(b, 90 * kDeg),
-                                      angle_diff_mod_pi(b, 0) + angle_diff_mod_pi(a, 90 * kDeg));
+      const double to_axes = std::min(angle_diff_mod(a, 0) + angle_diff_mod(b, 90 * kDeg),
+                                      angle_diff_mod(b, 0) + angle_diff_mod(a, 90 * kDeg));
       EXPECT_LT(to_axes, 3 * kDeg) << a / kDeg << ", " << b / kDeg << " deg";
       const double crossings = std::pow(threads * s / 512, 2);
       EXPECT_GT(static_cast<double>(lines.size()), 0.7 * crossings);
@@ -150,7 +147,7 @@ TEST(ProceduralWeave, ScratchesHaveOneDominantOrientationAtTheRequestedAngle) {
       SCOPED_TRACE("angle " + std::to_string(angle) + ", seed " + std::to_string(seed));
       const Orientations o = measure_orientations(intensity(scratches_height(s, 400 * s / 512, angle, seed)));
       ASSERT_EQ(o.dominant_orientations_rad.size(), 1u);
-      EXPECT_LT(angle_diff_mod_pi(o.dominant_orientations_rad[0], angle * kDeg), 3 * kDeg)
+      EXPECT_LT(angle_diff_mod(o.dominant_orientations_rad[0], angle * kDeg), 3 * kDeg)
           << "got " << o.dominant_orientations_rad[0] / kDeg << " deg";
       std::printf("scratches %5.1f deg seed %d (%d px): dominant %6.2f deg, top-hat peak %.2f / bins\n", angle,
                   static_cast<int>(seed), s, o.dominant_orientations_rad[0] / kDeg, tophat_peak(o));

@@ -126,6 +126,11 @@ EdgeStats neighbour_differences(const Image& h, bool horizontal, int period) {
   return s;
 }
 
+double angle_diff_mod(double a, double b, double period) {
+  const double d = std::fmod(std::fabs(a - b), period);
+  return std::min(d, period - d);
+}
+
 void expect_scene_input_error(const std::string& scene_text, const std::string& file_label, const std::string& where,
                               const std::vector<std::string>& fragments) {
   try {

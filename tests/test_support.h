@@ -81,6 +81,10 @@ class Rng {
 void expect_scene_input_error(const std::string& scene_text, const std::string& file_label, const std::string& where,
                               const std::vector<std::string>& fragments);
 
+/// |a - b| folded into [0, period / 2]: the distance between two orientations (period pi) or
+/// directions (2 pi).
+double angle_diff_mod(double a, double b, double period = 3.14159265358979323846);
+
 /// True when the suite runs under ASan/UBSan (tests that are slow there use smaller sizes).
 bool sanitized();
 

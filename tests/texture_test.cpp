@@ -64,10 +64,7 @@ double correlation(const Image& a, const Image& b) {
   return sab / std::sqrt(saa * sbb);
 }
 
-double angle_diff_mod(double a, double b, double period) {
-  double d = std::fmod(std::fabs(a - b), period);
-  return std::min(d, period - d);
-}
+using testing::angle_diff_mod;
 
 // ---------------------------------------------------------------------------------------------
 // Roughness
