@@ -250,7 +250,7 @@ GalleryReport make_gallery(const GalleryOptions& o) {
   report.renders = static_cast<int>(results.size());
   for (const GalleryRender& r : results) report.render_seconds += r.seconds;
   report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  report.pages = write_gallery_pages(plan, results, o, report);
+  report.pages = write_gallery_pages(results, o, report);
   report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return report;
 }

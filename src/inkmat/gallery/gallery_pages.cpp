@@ -317,8 +317,8 @@ std::string fig14_page(const std::vector<GalleryRender>& renders) {
 
 }  // namespace
 
-std::vector<std::string> write_gallery_pages(const GalleryPlan& /*plan*/, const std::vector<GalleryRender>& renders,
-                                             const GalleryOptions& o, const GalleryReport& report) {
+std::vector<std::string> write_gallery_pages(const std::vector<GalleryRender>& renders, const GalleryOptions& o,
+                                             const GalleryReport& report) {
   const fs::path dir(o.out_dir);
   std::vector<std::pair<std::string, std::string>> pages;
   pages.emplace_back("index.html", index_page(renders, o, report));

@@ -1,7 +1,7 @@
 #pragma once
 // The gallery's plan (which renders, for which page) and its HTML pages (gallery.h).
 //
-//   input:  the plan and each render's measured parameters (in the plan's order)
+//   input:  each render's job and measured parameters (in the plan's order)
 //   output: DIR/index.html, DIR/NAME.html per material, DIR/fig01.html ... fig15.html
 //
 // Pages are static HTML with one inline style sheet and no external resources, so the folder
@@ -47,7 +47,7 @@ GalleryPlan plan_gallery(const GalleryOptions& options);
 GalleryRender run_gallery_render(const GalleryJob& job, const std::string& out_dir);
 
 /// Writes every page (each atomically) and returns their paths, index first.
-std::vector<std::string> write_gallery_pages(const GalleryPlan& plan, const std::vector<GalleryRender>& renders,
-                                             const GalleryOptions& options, const GalleryReport& report);
+std::vector<std::string> write_gallery_pages(const std::vector<GalleryRender>& renders, const GalleryOptions& options,
+                                             const GalleryReport& report);
 
 }  // namespace inkmat
