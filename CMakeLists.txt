@@ -89,6 +89,9 @@ add_library(inkmat STATIC
   src/inkmat/ink/prototype_lines.cpp
   src/inkmat/ink/sketchy.cpp
   src/inkmat/ink/hatch.cpp
+  src/inkmat/ink/direction_field.cpp
+  src/inkmat/ink/flow_hatch.cpp
+  src/inkmat/ink/hatch_quality.cpp
   src/inkmat/ink/style.cpp
   src/inkmat/ink/engine.cpp
   src/inkmat/ink/evaluate.cpp
@@ -108,7 +111,7 @@ target_link_libraries(inkmat
   PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
 
-add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp)
+add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
 target_link_libraries(inkmat_cli PRIVATE inkmat::inkmat CLI11::CLI11)
 
@@ -140,6 +143,9 @@ if(INKMAT_BUILD_TESTS)
     tests/prototype_lines_test.cpp
     tests/sketchy_test.cpp
     tests/hatch_test.cpp
+    tests/flow_hatch_test.cpp
+    tests/hatch_quality_test.cpp
+    tests/tone_command_test.cpp
     tests/procedural_grain_test.cpp
     tests/procedural_weave_test.cpp
     tests/engine_test.cpp
@@ -163,6 +169,6 @@ endif()
 
 if(INKMAT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/engine_bench.cpp)
+  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/flow_hatch_bench.cpp bench/engine_bench.cpp)
   target_link_libraries(inkmat_bench PRIVATE inkmat::inkmat benchmark::benchmark)
 endif()

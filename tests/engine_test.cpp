@@ -65,6 +65,11 @@ InkStyle hatch_style(std::uint64_t seed = 1) {
   s.marks = InkStyle::Marks::hatch;
   return s;
 }
+InkStyle aligned_hatch_style(std::uint64_t seed = 1) {
+  InkStyle s = hatch_style(seed);
+  s.hatch_layout = InkStyle::HatchLayout::aligned;
+  return s;
+}
 
 bool on_mask(const Image& mask, const Vec2& p) {
   const int x = static_cast<int>(std::floor(p.x)), y = static_cast<int>(std::floor(p.y));
@@ -104,7 +109,7 @@ TEST(Engine, DrawsTheFourLayersWithEveryKindOfMark) {
 }
 
 TEST(Engine, RemovesExactlyTheUntexturedHighlightsCountOfMarks) {
-  for (const InkStyle& style : {stipple_style(), hatch_style()}) {
+  for (const InkStyle& style : {stipple_style(), hatch_style(), aligned_hatch_style()}) {
     InkStages st;
     InkStats stats;
     draw_ink(bumpy(), style, &stats, &st);
@@ -154,7 +159,7 @@ TEST(Engine, SwapSendsHighlightMarksWhereTheTexturedHighlightIsBrighter) {
 }
 
 TEST(Engine, NoToneTextureOrHighlightMarkOffTheObject) {
-  for (const InkStyle& style : {stipple_style(), hatch_style()}) {
+  for (const InkStyle& style : {stipple_style(), hatch_style(), aligned_hatch_style()}) {
     const Drawing d = draw_ink(bumpy(), style);
     const Image& mask = bumpy().mask;
     for (const std::string id : {"texture", "tone", "highlight"}) {
@@ -167,7 +172,7 @@ TEST(Engine, NoToneTextureOrHighlightMarkOffTheObject) {
 }
 
 TEST(Engine, ToneMarksKeepTheToneDependentClearanceFromTextureMarks) {
-  for (const InkStyle& style : {stipple_style(), hatch_style()}) {
+  for (const InkStyle& style : {stipple_style(), hatch_style(), aligned_hatch_style()}) {
     InkStages st;
     InkStats stats;
     const Drawing d = draw_ink(bumpy(), style, &stats, &st);
@@ -231,6 +236,7 @@ TEST(Engine, HatchSpacingFollowsOmegaDist) {
     Abstraction a = ramp(w, h);
     for (float& v : a.tone.data()) v = static_cast<float>(tone);
     InkStyle s = hatch_style();
+    s.hatch_layout = InkStyle::HatchLayout::aligned;  // the paper's law; the flow layout's is in flow_hatch_test
     s.contour = false;
     InkStats stats;
     const Drawing d = draw_ink(a, s, &stats);
@@ -259,7 +265,7 @@ TEST(Engine, WarpAlphaVanishesFacingTheViewerAndOnTheSilhouette) {
 }
 
 TEST(Engine, SameSeedGivesIdenticalSvgAnotherSeedADifferentOne) {
-  for (const InkStyle& style : {stipple_style(5), hatch_style(5)}) {
+  for (const InkStyle& style : {stipple_style(5), hatch_style(5), aligned_hatch_style(5)}) {
     const std::string a = drawing_to_svg(draw_ink(bumpy(), style), style.page);
     const std::string b = drawing_to_svg(draw_ink(bumpy(), style), style.page);
     InkStyle other = style;
@@ -303,8 +309,13 @@ TEST(Style, RoundTripsEveryField) {
   InkStyle s;
   s.marks = InkStyle::Marks::hatch;
   s.page = {123.5, 0.3};
+  s.hatch_layout = InkStyle::HatchLayout::aligned;
   s.hatch_direction = InkStyle::Direction::horizontal;
   s.hatch_spacing_fraction = 0.03;
+  s.hatch_families = 2;
+  s.hatch_cross_angle_deg = 85;
+  s.hatch_taper_mm = 0;
+  s.hatch_stagger = 0.25;
   s.texture = false;
   s.texture_marks = InkStyle::TextureMarks::dots;
   s.texture_scale = 0.75;
@@ -335,6 +346,12 @@ TEST(Style, BadValuesNameTheFileAndTheJsonPath) {
       {R"({"marks": "crosshatch"})", "style.marks"},
       {R"({"page": {"pen_width_mm": -1}})", "style.page.pen_width_mm"},
       {R"({"hatch": {"direction": "diagonal"}})", "style.hatch.direction"},
+      {R"({"hatch": {"layout": "spiral"}})", "style.hatch.layout"},
+      {R"({"hatch": {"families": 4}})", "style.hatch.families"},
+      {R"({"hatch": {"families": 1.5}})", "style.hatch.families"},
+      {R"({"hatch": {"cross_angle_deg": 10}})", "style.hatch.cross_angle_deg"},
+      {R"({"hatch": {"taper_mm": -1}})", "style.hatch.taper_mm"},
+      {R"({"hatch": {"stagger": 2}})", "style.hatch.stagger"},
       {R"({"texture": {"scale": "big"}})", "style.texture.scale"},
       {R"({"gloss": {"highlight_threshold": "high"}})", "style.gloss.highlight_threshold"},
       {R"({"gloss": {"highlight_softness": 1.5}})", "style.gloss.highlight_softness"},

@@ -11,6 +11,8 @@
 
 #include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
+#include <inkmat/ink/direction_field.h>
+#include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/hatch.h>
 #include <inkmat/ink/prototype_lines.h>
 #include <inkmat/ink/quality.h>
@@ -370,6 +372,18 @@ HatchOptions hatch_options(const InkStyle& style, double pen_px, double resoluti
   return h;
 }
 
+FlowHatchOptions flow_hatch_options(const InkStyle& style, double pen_px, double resolution, double mm_per_px) {
+  FlowHatchOptions f;
+  f.pen_width_px = pen_px;
+  f.families = style.hatch_families;
+  f.cross_angle_rad = style.hatch_cross_angle_deg * kPi / 180;
+  f.taper_px = style.hatch_taper_mm / mm_per_px;
+  f.stagger = style.hatch_stagger;
+  f.white_spacing_px = resolution;
+  f.seed = sub_seed(style.seed, SeedStream::hatch);
+  return f;
+}
+
 /// tone − untextured specular on the object, 1 off it. The tone map is clipped at white, so
 /// where a highlight saturates it the difference says nothing about the diffuse tone under the
 /// highlight (it would come out black); there the diffuse tone is filled in from around the
@@ -443,6 +457,10 @@ double texture_clearance_px(double tone, const InkStyle& style, double pen_width
     const double ink = stipple_ink_for_coverage(1 - tone);
     const double dot_area = kPi * 0.25 * pen_width_px * pen_width_px;
     spacing = ink > 0 ? std::sqrt(dot_area / ink) : std::numeric_limits<double>::infinity();
+  } else if (style.hatch_layout == InkStyle::HatchLayout::flow) {
+    // The first family's spacing: the tone marks nearest a texture mark.
+    const double c = family_coverages_model(1 - tone, style.hatch_families, FlowHatchOptions{}.min_spacing_pens)[0];
+    spacing = c > 0 ? pen_width_px / c : std::numeric_limits<double>::infinity();
   } else {
     HatchOptions h;
     h.pen_width_px = pen_width_px;
@@ -580,9 +598,33 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
       const Vec2 a0 = p.points.front(), a1 = p.points.back();
       if (std::hypot(a1.x - a0.x, a1.y - a0.y) >= 0.85 * polyline_length(p)) tone_prototypes.push_back(p);
     }
-    const std::vector<Polyline> lines = hatch_reproducing_tone(tone_draw, a.normal, a.mask, tone_prototypes,
-                                                               hatch_options(style, pen, R, stats.omega_warp_px));
+    std::vector<Polyline> lines;
+    std::vector<int> family;
+    if (style.hatch_layout == InkStyle::HatchLayout::aligned) {
+      lines = hatch_reproducing_tone(tone_draw, a.normal, a.mask, tone_prototypes,
+                                     hatch_options(style, pen, R, stats.omega_warp_px));
+      family.assign(lines.size(), 0);
+    } else {
+      DirectionFieldInputs in;
+      in.mask = &a.mask;
+      in.normals = &a.normal;
+      in.tone = &tone_draw;
+      in.uv = &a.uv;
+      in.texture_width_px = a.intensity.width() * a.inputs.uv_scale_u;
+      in.texture_height_px = a.intensity.height() * a.inputs.uv_scale_v;
+      if (!a.orientations.dominant_orientations_rad.empty()) in.orientation_rad = a.orientations.dominant_orientations_rad.front();
+      const DirectionField field = compute_direction_field(in);
+      FlowHatchResult flow = hatch_flow_reproducing_tone(coverage, a.mask, field, tone_prototypes,
+                                                         flow_hatch_options(style, pen, R, mm_px));
+      lines = std::move(flow.lines);
+      family = std::move(flow.family);
+      if (stages) stages->direction_field = field.to_image(a.mask);
+    }
     cut_into_dashes(lines, 2 * pen, dashes, marks, dash_line);
+    if (stages) {
+      stages->tone_lines = std::move(lines);
+      stages->tone_line_family = std::move(family);
+    }
   }
   stats.initial_tone_marks = static_cast<int>(marks.size());
   lap(style.marks == InkStyle::Marks::stipple ? "tone marks: stipples (§5.3)" : "tone marks: hatching (§5.3)");
@@ -681,6 +723,31 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   }
   if (stats_out) *stats_out = stats;
   return d;
+}
+
+Drawing draw_tone_image(const Image& tone, const InkStyle& style, InkStats* stats, InkStages* stages) {
+  const int W = tone.width(), H = tone.height();
+  Abstraction a;
+  a.tone = Image::gray(W, H);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const float t = tone.at(x, y);
+      a.tone.at(x, y) = std::isfinite(t) ? std::clamp(t, 0.0f, 1.0f) : 1.0f;
+    }
+  a.specular_textured = Image::gray(W, H);
+  a.specular_untextured = Image::gray(W, H);
+  a.mask = Image::gray(W, H, 1.0f);
+  a.normal = Image(W, H, {"X", "Y", "Z"});
+  std::fill(a.normal.plane(2), a.normal.plane(2) + a.normal.pixel_count(), 1.0f);
+  a.uv = Image(W, H, {"U", "V"});
+  a.inputs.view_width = W;
+  a.inputs.view_height = H;
+  InkStyle s = style;
+  s.texture = false;
+  s.gloss = InkStyle::GlossMethod::none;
+  s.demarcation = InkStyle::Demarcation::never;
+  s.contour = false;
+  return draw_ink(a, s, stats, stages);
 }
 
 nlohmann::json ink_stats_json(const InkStats& s) {

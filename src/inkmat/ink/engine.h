@@ -64,6 +64,12 @@ struct InkStages {
   /// their labels before and after the swap. `marks` are the label positions (dash midpoints).
   std::vector<Vec2> marks;
   std::vector<Polyline> mark_dashes;     // hatching only: the dash of each mark
+  /// Hatching only: the tone lines before they are cut into dashes, and the family of each
+  /// (0 for the aligned layout; 0, 1, 2 for the flow layout's crossing families).
+  std::vector<Polyline> tone_lines;
+  std::vector<int> tone_line_family;
+  /// Flow layout only: the first family's unit direction field (2 channels, x right, y down).
+  Image direction_field;
   GlossSwap gloss;
   std::uint64_t highlight_seed = 0;      // of the marks' own highlight thresholds (gloss_swap.h)
   std::vector<bool> clipped;             // §5.4: per mark, removed near texture marks
@@ -87,5 +93,12 @@ nlohmann::json ink_stats_json(const InkStats& stats);
 
 /// Draws the abstraction. Deterministic for a style (seed included). Uses both cores.
 Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats = nullptr, InkStages* stages = nullptr);
+
+/// The tone of any image drawn alone (`inkmat tone`): `tone` (one channel, 0 black .. 1 white,
+/// values clamped) is the target over the whole image — no mask, no gloss, no texture, no
+/// contour; flat normals, so the flow layout's field runs across the image's smoothed tone
+/// gradient. `style.marks` picks stipples or hatching; the rest of the style applies as given
+/// except that texture, gloss and contour are turned off.
+Drawing draw_tone_image(const Image& tone, const InkStyle& style, InkStats* stats = nullptr, InkStages* stages = nullptr);
 
 }  // namespace inkmat

@@ -18,6 +18,8 @@ struct EnumNames {
 constexpr EnumNames<InkStyle::Marks> kMarks[] = {{InkStyle::Marks::stipple, "stipple"}, {InkStyle::Marks::hatch, "hatch"}};
 constexpr EnumNames<InkStyle::Direction> kDirections[] = {{InkStyle::Direction::vertical, "vertical"},
                                                           {InkStyle::Direction::horizontal, "horizontal"}};
+constexpr EnumNames<InkStyle::HatchLayout> kLayouts[] = {{InkStyle::HatchLayout::flow, "flow"},
+                                                          {InkStyle::HatchLayout::aligned, "aligned"}};
 constexpr EnumNames<InkStyle::GlossMethod> kGloss[] = {{InkStyle::GlossMethod::swap, "swap"},
                                                        {InkStyle::GlossMethod::threshold, "threshold"},
                                                        {InkStyle::GlossMethod::plain, "plain"},
@@ -60,6 +62,7 @@ void read_number(const JsonNode& n, const char* key, double& out, const NumberRa
 
 const char* to_string(InkStyle::Marks m) { return name_of(kMarks, m); }
 const char* to_string(InkStyle::Direction d) { return name_of(kDirections, d); }
+const char* to_string(InkStyle::HatchLayout l) { return name_of(kLayouts, l); }
 
 InkStyle parse_style(const nlohmann::json& style, const std::string& file, const std::string& path, std::uint64_t seed) {
   InkStyle s;
@@ -77,8 +80,13 @@ InkStyle parse_style(const nlohmann::json& style, const std::string& file, const
   }
   if (const auto hatch = n.get("hatch")) {
     hatch->require_object();
+    read_enum(*hatch, "layout", kLayouts, s.hatch_layout);
     read_enum(*hatch, "direction", kDirections, s.hatch_direction);
     read_number(*hatch, "spacing_fraction", s.hatch_spacing_fraction, NumberRange{0, 1, true, false});
+    s.hatch_families = hatch->int_or("families", s.hatch_families, 1, 3);
+    read_number(*hatch, "cross_angle_deg", s.hatch_cross_angle_deg, NumberRange::closed(20, 90));
+    read_number(*hatch, "taper_mm", s.hatch_taper_mm, NumberRange::closed(0, 100));
+    read_number(*hatch, "stagger", s.hatch_stagger, NumberRange::unit());
     hatch->finish();
   }
   if (const auto texture = n.get("texture")) {
@@ -145,7 +153,13 @@ nlohmann::json style_to_json(const InkStyle& s) {
   j["marks"] = name_of(kMarks, s.marks);
   j["seed"] = s.seed;
   j["page"] = {{"width_mm", s.page.width_mm}, {"pen_width_mm", s.page.pen_width_mm}};
-  j["hatch"] = {{"direction", name_of(kDirections, s.hatch_direction)}, {"spacing_fraction", s.hatch_spacing_fraction}};
+  j["hatch"] = {{"layout", name_of(kLayouts, s.hatch_layout)},
+                {"direction", name_of(kDirections, s.hatch_direction)},
+                {"spacing_fraction", s.hatch_spacing_fraction},
+                {"families", s.hatch_families},
+                {"cross_angle_deg", s.hatch_cross_angle_deg},
+                {"taper_mm", s.hatch_taper_mm},
+                {"stagger", s.hatch_stagger}};
   const PrototypeOptions& o = s.prototype;
   j["texture"] = {{"enabled", s.texture},
                   {"marks", name_of(kTextureMarks, s.texture_marks)},

@@ -22,6 +22,7 @@ namespace inkmat {
 struct InkStyle {
   enum class Marks { stipple, hatch };
   enum class Direction { vertical, horizontal };
+  enum class HatchLayout { flow, aligned };
   enum class GlossMethod { swap, threshold, plain, none };
   enum class Demarcation { automatic, always, never };
   enum class TextureMarks { automatic, lines, dots };
@@ -29,9 +30,17 @@ struct InkStyle {
   Marks marks = Marks::stipple;  // tone marks (§5.3)
   PageSettings page{150, 0.5};   // a 150 mm drawing with a 0.5 mm fineliner
 
-  // Tone lines (§5.3): all vertical or all horizontal, omega_dist = spacing_fraction x R x tau.
-  Direction hatch_direction = Direction::vertical;
-  double hatch_spacing_fraction = 0.04;
+  // Tone lines (§5.3). aligned: the paper's, all vertical or all horizontal, omega_dist =
+  // spacing_fraction x R x tau (ink/hatch.h). flow: streamlines of a direction field that
+  // follows the material's orientation or the form, in up to three crossing families
+  // (ink/flow_hatch.h).
+  HatchLayout hatch_layout = HatchLayout::flow;
+  Direction hatch_direction = Direction::vertical;  // aligned only
+  double hatch_spacing_fraction = 0.04;             // aligned only
+  int hatch_families = 3;                           // flow: crossing families, 1..3
+  double hatch_cross_angle_deg = 70;                // flow: second family's angle to the first
+  double hatch_taper_mm = 1.5;                      // flow: interior line ends fade over this length
+  double hatch_stagger = 1;                         // flow: spread of each line's own end tone, 0..1
 
   // Texture (§5.1, §5.2).
   bool texture = true;
@@ -77,5 +86,6 @@ nlohmann::json style_to_json(const InkStyle& style);
 
 const char* to_string(InkStyle::Marks m);
 const char* to_string(InkStyle::Direction d);
+const char* to_string(InkStyle::HatchLayout l);
 
 }  // namespace inkmat
