@@ -628,7 +628,9 @@ FlowHatchResult hatch_flow_reproducing_tone(const Image& coverage, const Image& 
       const double want = target.data()[i], got = drawn.data()[i];
       if (!on(i) || want < 1e-3) continue;
       const double ratio = got > 1e-3 ? std::clamp(want / got, 0.8, 1.4) : 1.4;
-      fed.data()[i] = static_cast<float>(std::clamp(static_cast<double>(fed.data()[i]) * ratio, 0.0, 1.0));
+      // Never raised into near-black where the target is not: dense lines there merge into blobs.
+      const double cap = std::max(static_cast<double>(coverage.data()[i]), 0.93);
+      fed.data()[i] = static_cast<float>(std::clamp(static_cast<double>(fed.data()[i]) * ratio, 0.0, cap));
     }
     for (FamilyTracer& t : tracers) t.set_coverage(fed);
     trace();

@@ -103,9 +103,11 @@ struct FlowHatchResult {
 FlowHatchResult hatch_flow(const Image& coverage, const Image& mask, const DirectionField& field,
                            const std::vector<Polyline>& prototypes, const FlowHatchOptions& options);
 
-/// hatch_flow, then `corrections` times the coverage it is fed is corrected by what the last
-/// drawing missed: c' = c x B(target) / B(drawn) (B: a Gaussian blur at twice the lines' mean
-/// spacing; the ratio clamped to [0.75, 1.5]), and traced again.
+/// hatch_flow, then `corrections` times the coverage it is fed is corrected by what the drawing
+/// misses, c' = c x B(target) / B(drawn) (B: a Gaussian blur of 3 pens; the ratio clamped to
+/// [0.8, 1.4]; never raised past max(c, 0.93), where dense lines would merge into blobs), and
+/// the same tracers run again beside the lines they have: lines are only added, into the gaps
+/// the smaller spacing now admits (a retrace from scratch would put its gaps elsewhere).
 FlowHatchResult hatch_flow_reproducing_tone(const Image& coverage, const Image& mask, const DirectionField& field,
                                             const std::vector<Polyline>& prototypes, const FlowHatchOptions& options,
                                             int corrections = 1);

@@ -39,7 +39,7 @@ struct InkStyle {
   double hatch_spacing_fraction = 0.04;             // aligned only
   int hatch_families = 3;                           // flow: crossing families, 1..3
   double hatch_cross_angle_deg = 70;                // flow: second family's angle to the first
-  double hatch_taper_mm = 1.5;                      // flow: interior line ends fade over this length
+  double hatch_taper_mm = 0;                        // flow: interior line ends fade over this length (0: off)
   double hatch_stagger = 1;                         // flow: spread of each line's own end tone, 0..1
 
   // Texture (§5.1, §5.2).
