@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/figures/: the paper's Figs. 10, 12 and 13 made by inkmat from the scenes in
+# Regenerates docs/figures/: the paper's Figs. 10, 12 and 13 and hatching on meshes, made by inkmat from the scenes in
 # scripts/figures/. Needs only the built CLI (make build); runs in about half a minute.
 #   usage: scripts/make-figures.sh [path/to/inkmat]
 set -euo pipefail
@@ -29,21 +29,53 @@ render "$SCENES/rough-metal.json" -o "$TMP/f10_plain.svg" --png "$TMP/f10_plain.
   "$TMP/f10_plain.png" "(d) standard stippling of the tone" \
   "$TMP/f10_ours.png" "(e) gloss-preserving swap"
 
-# --- Fig. 12: texture marks stay dominant over vertical and horizontal tone lines ---------
+# --- Fig. 12: texture marks stay dominant over the tone lines; the paper's aligned layout
+# (vertical, horizontal) beside the flow layout (lines along the grain, crossing families) ---
 if [ -f "$SCENES/wood.json" ]; then
   "$INKMAT" photoreal -q "$SCENES/wood.json" -o "$TMP/f12_photo.png"
   for dir in vertical horizontal; do
-    echo "{\"style\": {\"marks\": \"hatch\", \"hatch\": {\"direction\": \"$dir\"}}}" >"$TMP/$dir.json"
+    echo "{\"style\": {\"marks\": \"hatch\", \"hatch\": {\"layout\": \"aligned\", \"direction\": \"$dir\"}}}" >"$TMP/$dir.json"
     render "$SCENES/wood.json" -o "$TMP/f12_$dir.svg" --png "$TMP/f12_$dir.png" --settings "$TMP/$dir.json" \
       --debug-dir "$TMP/f12_$dir"
   done
-  "$INKMAT" sheet -o "$OUT/fig12_texture_dominance.png" --columns 4 --cell 420 \
-    --title "Fig. 12 - texture marks stay dominant: tone lines keep their distance from them" \
+  echo '{"style": {"marks": "hatch", "hatch": {"layout": "flow"}}}' >"$TMP/flow.json"
+  render "$SCENES/wood.json" -o "$TMP/f12_flow.svg" --png "$TMP/f12_flow.png" --settings "$TMP/flow.json"
+  "$INKMAT" sheet -o "$OUT/fig12_texture_dominance.png" --columns 5 --cell 400 \
+    --title "Fig. 12 - texture marks stay dominant: tone lines keep their distance from them (aligned, as the paper; flow, the default)" \
     "$TMP/f12_photo.png" "photoreal input" \
     "$TMP/f12_vertical/3_texture_layer.png" "texture marks (5.2)" \
-    "$TMP/f12_vertical.png" "with vertical tone lines" \
-    "$TMP/f12_horizontal.png" "with horizontal tone lines"
+    "$TMP/f12_vertical.png" "aligned: vertical tone lines" \
+    "$TMP/f12_horizontal.png" "aligned: horizontal tone lines" \
+    "$TMP/f12_flow.png" "flow: along the grain, cross-hatched"
 fi
+
+# --- Hatching on shapes: flow lines follow the form on the built-in meshes (and on a real
+# OBJ model from Debian's assimp-testmodels when it is installed) -------------------------
+shape() {  # shape NAME OBJECT MATERIAL [CAMERA]
+  local camera=${4:-'{"projection": "orthographic", "extent": 2.6, "resolution": [640, 640]}'}
+  cat >"$TMP/shape_$1.json" <<JSON
+{"camera": $camera,
+ "object": $2, "material": $3,
+ "lights": [{"type": "environment", "builtin": "studio"}],
+ "style": {"marks": "hatch"}, "seed": 2}
+JSON
+  "$INKMAT" photoreal -q "$TMP/shape_$1.json" -o "$TMP/shape_$1_photo.png"
+  render "$TMP/shape_$1.json" -o "$TMP/shape_$1.svg" --png "$TMP/shape_$1.png"
+}
+shape torus '{"mesh": {"builtin": "torus"}}' '{"preset": "smooth-plastic"}'
+shape vase '{"mesh": {"builtin": "vase"}}' '{"preset": "lambert-white"}'
+shape knot '{"mesh": {"builtin": "knot"}}' '{"preset": "oak"}'
+shapes=("$TMP/shape_torus_photo.png" "torus, smooth plastic" "$TMP/shape_torus.png" "flow hatching"
+        "$TMP/shape_vase_photo.png" "vase, matte white" "$TMP/shape_vase.png" "flow hatching"
+        "$TMP/shape_knot_photo.png" "knot, oak" "$TMP/shape_knot.png" "flow hatching (along the grain)")
+OBJ=/usr/share/assimp/models/OBJ/WusonOBJ.obj
+if [ -f "$OBJ" ]; then
+  shape obj "{\"mesh\": \"$OBJ\"}" '{"preset": "lambert-white"}' \
+    '{"projection": "orthographic", "extent": 3.5, "eye": [4, 1.6, 2.5], "target": [0, 0.7, 0], "resolution": [640, 640]}'
+  shapes+=("$TMP/shape_obj_photo.png" "WusonOBJ.obj (assimp-testmodels)" "$TMP/shape_obj.png" "flow hatching")
+fi
+"$INKMAT" sheet -o "$OUT/hatching_on_meshes.png" --columns 4 --cell 360 \
+  --title "Flow hatching on meshes: lines follow the form, crossing families in the shadows" "${shapes[@]}"
 
 # --- Fig. 13: rising specular sharpness reads as rising gloss -----------------------------
 args=()

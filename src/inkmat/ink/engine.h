@@ -10,7 +10,9 @@
 // The order is the paper's:
 //   §5.1 prototype lines from the feature lines          (ink/prototype_lines.h)
 //   §5.2 texture marks: prototypes tiled at the material's on-screen scale, warped, clipped
-//   §5.3 tone marks for tone − untextured specular: stipples (ink/stipple.h) or aligned lines
+//   §5.3 tone marks for tone − untextured specular: stipples (ink/stipple.h), or hatching —
+//        flow lines along the material's orientation or the form, in crossing families
+//        (ink/direction_field.h, ink/flow_hatch.h; the default), or the paper's aligned lines
 //        (ink/hatch.h); highlight labels, the gloss-preserving swap, removal (ink/gloss_swap.h);
 //        demarcation of the highlight above p_sharp and the contour, loose and sketchy
 //        (ink/sketchy.h)
