@@ -25,8 +25,23 @@ cv::Mat shrink(const cv::Mat& m, int gw, int gh) {
   return out;
 }
 
+// A Gaussian blur; very wide ones (the crossing families' field) on a grid shrunk to keep sigma
+// at 4 cells (area averaging in, bilinear out): the same cost at any sigma, and nothing lost of
+// so smooth a result.
 void blur(cv::Mat& m, double sigma) {
-  if (sigma > 0.3) cv::GaussianBlur(m, m, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+  if (!(sigma > 0.3)) return;
+  const double shrink_by = sigma / 4;
+  if (sigma < 12 || m.cols < 16 || m.rows < 16) {
+    cv::GaussianBlur(m, m, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+    return;
+  }
+  const cv::Size full = m.size(), small(std::max(4, static_cast<int>(std::lround(full.width / shrink_by))),
+                                        std::max(4, static_cast<int>(std::lround(full.height / shrink_by))));
+  cv::Mat s;
+  cv::resize(m, s, small, 0, 0, cv::INTER_AREA);
+  const double ss = sigma * small.width / full.width;
+  cv::GaussianBlur(s, s, cv::Size(0, 0), ss, ss, cv::BORDER_REPLICATE);
+  cv::resize(s, m, full, 0, 0, cv::INTER_LINEAR);
 }
 
 // Structure tensor (E, F, G) of a set of planes' gradient on the grid, where the grid mask is
@@ -216,7 +231,7 @@ Vec2 DirectionField::at_coarse(const Vec2& p, double angle_rad, const Vec2& pref
   return read(c2_coarse_, s2_coarse_, p, angle_rad, prefer);
 }
 
-Vec2 DirectionField::read(const std::vector<float>& c2_, const std::vector<float>& s2_, const Vec2& p, double angle_rad,
+Vec2 DirectionField::read(const std::vector<float>& c2, const std::vector<float>& s2, const Vec2& p, double angle_rad,
                           const Vec2& prefer) const {
   if (grid_w_ == 0) return {1, 0};
   const double sx = static_cast<double>(grid_w_) / width_, sy = static_cast<double>(grid_h_) / height_;
@@ -228,7 +243,7 @@ Vec2 DirectionField::read(const std::vector<float>& c2_, const std::vector<float
     auto at = [&](int x, int y) { return static_cast<double>(v[static_cast<std::size_t>(y) * grid_w_ + x]); };
     return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
   };
-  const double c = lerp(c2_), s = lerp(s2_);
+  const double c = lerp(c2), s = lerp(s2);
   const double phi = 0.5 * std::atan2(s, c) - angle_rad;  // displayed counter-clockwise = y-down clockwise
   Vec2 d{std::cos(phi), std::sin(phi)};
   if (d.x * prefer.x + d.y * prefer.y < 0) d = Vec2{-d.x, -d.y};
