@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <inkmat/ink/engine.h>
+#include <inkmat/render/gbuffer.h>
 #include <inkmat/scene/scene.h>
 
 namespace inkmat_cli {
@@ -30,10 +32,43 @@ struct DrawArgs {
   double dpi = 0;
   bool quiet = false, timings = false;
 };
-void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution);
+void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution, bool with_debug_dir = true);
+
+// The output side that render, draw and tone share (draw_commands.cpp).
+/// Throws InputError, before any work, for an output that cannot be written: a wrong
+/// extension, a missing folder, a folder where a file goes (or a file where --debug-dir goes).
+void check_outputs(const DrawArgs& a);
+/// The --settings file (a JSON object whose `style`, if any, is an object), or nothing.
+std::optional<nlohmann::json> read_settings(const DrawArgs& a);
+/// The style: the defaults, then `base_style` (a scene's, from `base_file`) or, when given, the
+/// --settings file's `style`, then --style and --seed.
+inkmat::InkStyle effective_style(const nlohmann::json& base_style, const std::string& base_file,
+                                 std::uint64_t base_seed, const DrawArgs& a, const nlohmann::json* settings);
+/// Writes the SVG, the --png and --pdf, and beside the SVG NAME.settings.json: `settings` plus
+/// the effective style, the drawing's size, the page and the statistics. Every file is written
+/// atomically. Adds the ink stages' times and the writing's to `timings`; returns the paths.
+std::vector<std::string> write_drawing_files(const inkmat::Drawing& d, const inkmat::InkStyle& style,
+                                             const inkmat::InkStats& stats, const DrawArgs& a, nlohmann::json settings,
+                                             inkmat::StageTimings& timings);
+/// The drawing's numbers on stdout (tone_only: only those a tone-only drawing has) and, unless
+/// --quiet, the files written on stderr.
+void report_drawing(const inkmat::InkStats& stats, const inkmat::InkStyle& style, const DrawArgs& a,
+                    const std::vector<std::string>& written, bool tone_only = false);
+/// With --timings: each stage, the total and the peak memory on stderr.
+void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings);
 
 int run_render(const SceneArgs& scene, const DrawArgs& args);
 int run_draw(const std::string& abstraction_path, const DrawArgs& args);
+
+/// `inkmat tone IMAGE`: the displayed lightness of any image drawn in stipples or lines
+/// (tone_command.cpp).
+struct ToneArgs {
+  std::string image;
+  int width_px = 0;  // 0: the image's own width (or the --settings file's width_px)
+  DrawArgs draw;     // no --resolution, no --debug-dir
+};
+void add_tone_args(CLI::App& cmd, ToneArgs& a);
+int run_tone(const ToneArgs& args);
 
 struct EvalArgs {
   int size = 1024;

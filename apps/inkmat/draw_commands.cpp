@@ -1,5 +1,5 @@
 // `inkmat render` and `inkmat draw`: the whole pipeline to a drawing, or a saved abstraction
-// to a drawing (commands.h).
+// to a drawing; and the output side they share with `inkmat tone` (commands.h).
 #include "commands.h"
 
 #include <sys/resource.h>
@@ -24,7 +24,7 @@ namespace inkmat_cli {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution) {
+void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution, bool with_debug_dir) {
   cmd.add_option("-o,--output", a.svg, "the drawing as SVG (one Inkscape layer per mark kind)")->required();
   cmd.add_option("--png", a.png, "also a PNG (black ink on white; the view's size in pixels, or --dpi)");
   cmd.add_option("--pdf", a.pdf, "also a PDF (the page in millimetres)");
@@ -38,7 +38,7 @@ void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution) {
                  "beside an earlier drawing");
   if (with_resolution)
     cmd.add_option("--resolution", a.resolution, "view size W or WxH in pixels (W alone keeps the aspect ratio)");
-  cmd.add_option("--debug-dir", a.debug_dir, "write the engine's stages as pictures into this folder");
+  if (with_debug_dir) cmd.add_option("--debug-dir", a.debug_dir, "write the engine's stages as pictures into this folder");
   cmd.add_flag("-q,--quiet", a.quiet, "print no progress");
   cmd.add_flag("--timings", a.timings, "print where the time went and the peak memory, on stderr");
 }
@@ -92,7 +92,44 @@ double peak_memory_mb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 
-/// The style: the defaults, then the scene's (or --settings file's) `style`, then the flags.
+/// Draws, writes every requested file (each atomically) and the settings beside the SVG.
+void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkStyle& style, const DrawArgs& a,
+                    nlohmann::json settings, inkmat::StageTimings& timings) {
+  inkmat::InkStats stats;
+  inkmat::InkStages stages;
+  const inkmat::Drawing d = inkmat::draw_ink(abstraction, style, &stats, a.debug_dir.empty() ? nullptr : &stages);
+  std::vector<std::string> written = write_drawing_files(d, style, stats, a, std::move(settings), timings);
+  if (!a.debug_dir.empty()) {
+    const auto t = Clock::now();
+    for (const std::string& p : inkmat::write_ink_stages(abstraction, stages, stats.pen_width_px, a.debug_dir)) written.push_back(p);
+    timings.emplace_back("output: debug pictures", std::chrono::duration<double>(Clock::now() - t).count());
+  }
+  report_drawing(stats, style, a, written);
+}
+
+}  // namespace
+
+// --- shared by the drawing commands (commands.h) ---------------------------------------
+
+void check_outputs(const DrawArgs& a) {
+  check_output(a.svg, "-o", ".svg");
+  check_output(a.png, "--png", ".png");
+  check_output(a.pdf, "--pdf", ".pdf");
+  if (!a.debug_dir.empty() && fs::exists(a.debug_dir) && !fs::is_directory(a.debug_dir))
+    throw inkmat::InputError(a.debug_dir, "--debug-dir", "expected a folder, and this is a file");
+}
+
+void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings) {
+  if (!a.timings) return;
+  double total = 0;
+  for (const auto& [stage, seconds] : timings) {
+    std::fprintf(stderr, "%-52s %8.1f ms\n", stage.c_str(), seconds * 1e3);
+    total += seconds;
+  }
+  std::fprintf(stderr, "%-52s %8.1f ms\n", "total", total * 1e3);
+  std::fprintf(stderr, "%-52s %8.1f MB\n", "peak memory (resident)", peak_memory_mb());
+}
+
 inkmat::InkStyle effective_style(const nlohmann::json& scene_style, const std::string& scene_file,
                                  std::uint64_t scene_seed, const DrawArgs& a, const nlohmann::json* settings) {
   nlohmann::json style = scene_style;
@@ -116,34 +153,32 @@ std::optional<nlohmann::json> read_settings(const DrawArgs& a) {
   return j;
 }
 
-void print_stats(const inkmat::InkStats& s, const inkmat::InkStyle& style) {
+void report_drawing(const inkmat::InkStats& s, const inkmat::InkStyle& style, const DrawArgs& a,
+                    const std::vector<std::string>& written, bool tone_only) {
   std::printf("marks               %s\n", inkmat::to_string(style.marks));
   std::printf("pen_width_px        %.2f (%.2f mm)\n", s.pen_width_px, style.page.pen_width_mm);
-  std::printf("texture_scale       %.3f drawing px per texture px\n", s.texture_scale);
-  std::printf("prototype_lines     %d (omega_length %.1f px)\n", s.prototype_lines, s.omega_length_px);
-  std::printf("texture_marks       %d (%d shortest prototypes dropped; %.3f of the object claimed, %.3f inked)\n",
-              s.texture_marks, s.texture_dropped_prototypes, s.texture_claim, s.texture_coverage);
-  std::printf("tone_marks          %d placed, %d highlight removed (%d swaps), %d clipped near texture, %d drawn\n",
-              s.initial_tone_marks, s.highlight_marks, s.swaps, s.clipped_by_texture, s.tone_marks);
-  std::printf("demarcation         %s (%d strokes; specular sharpness %.2f, p_sharp %.2f)\n", s.demarcation ? "yes" : "no",
-              s.demarcation_strokes, s.specular_sharpness, style.p_sharp);
-  std::printf("contour_strokes     %d\n", s.contour_strokes);
+  if (tone_only) {
+    std::printf("tone_marks          %d drawn\n", s.tone_marks);
+  } else {
+    std::printf("texture_scale       %.3f drawing px per texture px\n", s.texture_scale);
+    std::printf("prototype_lines     %d (omega_length %.1f px)\n", s.prototype_lines, s.omega_length_px);
+    std::printf("texture_marks       %d (%d shortest prototypes dropped; %.3f of the object claimed, %.3f inked)\n",
+                s.texture_marks, s.texture_dropped_prototypes, s.texture_claim, s.texture_coverage);
+    std::printf("tone_marks          %d placed, %d highlight removed (%d swaps), %d clipped near texture, %d drawn\n",
+                s.initial_tone_marks, s.highlight_marks, s.swaps, s.clipped_by_texture, s.tone_marks);
+    std::printf("demarcation         %s (%d strokes; specular sharpness %.2f, p_sharp %.2f)\n", s.demarcation ? "yes" : "no",
+                s.demarcation_strokes, s.specular_sharpness, style.p_sharp);
+    std::printf("contour_strokes     %d\n", s.contour_strokes);
+  }
+  if (!a.quiet)
+    for (const std::string& p : written) std::cerr << "wrote " << p << "\n";
 }
 
-/// Draws, writes every requested file (each atomically) and the settings beside the SVG.
-void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkStyle& style, const DrawArgs& a,
-                    nlohmann::json settings, inkmat::StageTimings& timings) {
-  auto t = Clock::now();
-  const auto lap = [&](const std::string& name) {
-    const auto now = Clock::now();
-    timings.emplace_back(name, std::chrono::duration<double>(now - t).count());
-    t = now;
-  };
-  inkmat::InkStats stats;
-  inkmat::InkStages stages;
-  const inkmat::Drawing d = inkmat::draw_ink(abstraction, style, &stats, a.debug_dir.empty() ? nullptr : &stages);
+std::vector<std::string> write_drawing_files(const inkmat::Drawing& d, const inkmat::InkStyle& style,
+                                             const inkmat::InkStats& stats, const DrawArgs& a, nlohmann::json settings,
+                                             inkmat::StageTimings& timings) {
   for (const auto& [stage, seconds] : stats.timings) timings.emplace_back("ink: " + stage, seconds);
-  t = Clock::now();
+  const auto t = Clock::now();
   std::vector<std::string> written;
   inkmat::write_svg(d, style.page, a.svg);
   written.push_back(a.svg);
@@ -164,36 +199,11 @@ void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkSty
   const std::string text = settings.dump(2) + "\n";
   inkmat::write_text_atomically(sp, text);
   written.push_back(sp);
-  lap("output: write files");
-  if (!a.debug_dir.empty()) {
-    for (const std::string& p : inkmat::write_ink_stages(abstraction, stages, stats.pen_width_px, a.debug_dir)) written.push_back(p);
-    lap("output: debug pictures");
-  }
-  print_stats(stats, style);
-  if (!a.quiet)
-    for (const std::string& p : written) std::cerr << "wrote " << p << "\n";
+  timings.emplace_back("output: write files", std::chrono::duration<double>(Clock::now() - t).count());
+  return written;
 }
 
-void check_outputs(const DrawArgs& a) {
-  check_output(a.svg, "-o", ".svg");
-  check_output(a.png, "--png", ".png");
-  check_output(a.pdf, "--pdf", ".pdf");
-  if (!a.debug_dir.empty() && fs::exists(a.debug_dir) && !fs::is_directory(a.debug_dir))
-    throw inkmat::InputError(a.debug_dir, "--debug-dir", "expected a folder, and this is a file");
-}
-
-void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings) {
-  if (!a.timings) return;
-  double total = 0;
-  for (const auto& [stage, seconds] : timings) {
-    std::fprintf(stderr, "%-52s %8.1f ms\n", stage.c_str(), seconds * 1e3);
-    total += seconds;
-  }
-  std::fprintf(stderr, "%-52s %8.1f ms\n", "total", total * 1e3);
-  std::fprintf(stderr, "%-52s %8.1f MB\n", "peak memory (resident)", peak_memory_mb());
-}
-
-}  // namespace
+// --- the commands -----------------------------------------------------------------------
 
 int run_render(const SceneArgs& scene_args, const DrawArgs& a) {
   check_outputs(a);

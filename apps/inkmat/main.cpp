@@ -101,6 +101,10 @@ int main(int argc, char** argv) {
   draw->add_option("abstraction", draw_input, "abstraction.json, or the folder holding it")->required();
   inkmat_cli::add_draw_args(*draw, draw_args, false);
 
+  inkmat_cli::ToneArgs tone_args;
+  CLI::App* tone = app.add_subcommand("tone", "draw the tone of any image (PNG, JPEG, EXR) in stipples or lines to SVG, PNG, PDF");
+  inkmat_cli::add_tone_args(*tone, tone_args);
+
   inkmat_cli::EvalArgs eval_args;
   CLI::App* eval = app.add_subcommand(
       "eval", "measure the engine's tone fidelity and blue-noise quality on reference targets (docs/BENCHMARKS.md)");
@@ -163,6 +167,7 @@ int main(int argc, char** argv) {
     render_scene.quiet = render_args.quiet;
     if (*render) return inkmat_cli::run_render(render_scene, render_args);
     if (*draw) return inkmat_cli::run_draw(draw_input, draw_args);
+    if (*tone) return inkmat_cli::run_tone(tone_args);
     if (*eval) return inkmat_cli::run_eval(eval_args);
     if (*materials) return inkmat_cli::run_materials(materials_args);
     if (*gallery) return inkmat_cli::run_gallery(gallery_args);
