@@ -65,6 +65,7 @@ int run_draw(const std::string& abstraction_path, const DrawArgs& args);
 struct ToneArgs {
   std::string image;
   int width_px = 0;  // 0: the image's own width (or the --settings file's width_px)
+  bool quality = false;  // measure the drawing against the tone (ink/hatch_quality.h)
   DrawArgs draw;     // no --resolution, no --debug-dir
 };
 void add_tone_args(CLI::App& cmd, ToneArgs& a);

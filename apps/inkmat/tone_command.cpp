@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -32,6 +33,7 @@
 #include <inkmat/core/parallel.h>
 #include <inkmat/core/vec.h>
 #include <inkmat/ink/engine.h>
+#include <inkmat/ink/hatch_quality.h>
 
 namespace inkmat_cli {
 
@@ -200,6 +202,10 @@ void add_tone_args(CLI::App& cmd, ToneArgs& a) {
                  "resample the image to this width in pixels first (area average to shrink, linear to enlarge; the "
                  "height keeps the aspect ratio)")
       ->check(CLI::Range(kMinWidthPx, kMaxWidthPx));
+  cmd.add_flag("--quality", a.quality,
+               "measure the drawing against the image's tone, as docs/BENCHMARKS.md reports it: coverage blurred at "
+               "2.5 pens (MAE, 95th percentile), ink ratio, and for lines the staircase energy, the worst line-end band "
+               "and the blob share; printed and recorded in the settings file");
   cmd.get_option("--settings")
       ->description("a JSON file whose `style` (and `width_px`) are used: the .settings.json written beside an earlier "
                     "drawing, or a scene");
@@ -250,6 +256,25 @@ int run_tone(const ToneArgs& args) {
   record["width_px"] = width_px != 0 ? nlohmann::json(width_px) : nlohmann::json(nullptr);
   record["tone"] = encoded ? "sRGB values; colour: Rec. 709 luminance of the decoded RGB, re-encoded"
                                                : "linear values: Rec. 709 luminance, clamped to [0, 1], sRGB-encoded";
+  if (args.quality) {
+    // The tone layer with the real pen against 1 - tone (stipples as one-point lines: discs).
+    std::vector<inkmat::Polyline> marks;
+    for (const inkmat::DrawingLayer& l : d.layers) {
+      if (l.id != "tone") continue;
+      for (const inkmat::Stroke& st : l.strokes) marks.push_back({st.points, st.closed});
+      for (const inkmat::Vec2& p : l.dots) marks.push_back({{p}, false});
+    }
+    inkmat::Image target = tone;
+    for (float& v : target.data()) v = 1 - v;
+    const inkmat::HatchToneQuality q = inkmat::measure_hatch_tone(marks, target, inkmat::Image(), stats.pen_width_px);
+    nlohmann::json j = {{"blur_pens", 2.5}, {"mae", q.mae}, {"p95", q.p95}, {"ink_ratio", q.ink_ratio}};
+    if (style.marks == inkmat::InkStyle::Marks::hatch)
+      j.update({{"staircase_energy_ratio", q.staircase_energy_ratio}, {"worst_end_band_ratio", q.worst_end_band_ratio},
+                {"blob_fraction", q.blob_fraction}});
+    record["quality"] = j;
+    std::printf("quality: %s\n", j.dump().c_str());
+    lap("quality");
+  }
   const std::vector<std::string> written = write_drawing_files(d, style, stats, a, std::move(record), timings);
   report_drawing(stats, style, a, written, /*tone_only=*/true);
   print_timings(a, timings);
