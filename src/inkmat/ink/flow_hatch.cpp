@@ -12,6 +12,7 @@
 #include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
 #include <inkmat/core/vec.h>
+#include <inkmat/ink/point_grid.h>
 #include <inkmat/ink/quality.h>
 
 namespace inkmat {
@@ -153,68 +154,31 @@ struct Entry {
   std::uint32_t line;
 };
 
+// The traced points of one family.
 class PointGrid {
  public:
   static constexpr double kCell = 6;
-  static constexpr int kBlock = 8;
-  PointGrid(int w, int h)
-      : gw_(std::max(1, static_cast<int>(std::ceil(w / kCell)))), gh_(std::max(1, static_cast<int>(std::ceil(h / kCell)))),
-        cells_(static_cast<std::size_t>(gw_) * gh_), bw_((gw_ + kBlock - 1) / kBlock),
-        blocks_(static_cast<std::size_t>(bw_) * ((gh_ + kBlock - 1) / kBlock), 0) {}
+  PointGrid(int w, int h) : grid_(w, h, kCell) {}
 
-  std::size_t add(const Entry& e) {
-    const std::size_t c = cell_of(e.x, e.y);
-    cells_[c].push_back(e);
-    ++blocks_[block_of(c)];
-    return c;
-  }
-  void pop(std::size_t c) {
-    cells_[c].pop_back();
-    --blocks_[block_of(c)];
-  }
+  std::size_t add(const Entry& e) { return grid_.add({e.x, e.y}, e); }
+  void pop(std::size_t c) { grid_.pop(c); }
   /// Whether a point lies within r of q, other than the points of `line` within `arc_gap` of
   /// `arc` along it.
   bool any_within(const Vec2& q, double r, std::uint32_t line, double arc, double arc_gap) const {
     const double r2 = r * r;
-    const int cx0 = clampx(static_cast<int>(std::floor((q.x - r) / kCell))), cx1 = clampx(static_cast<int>(std::floor((q.x + r) / kCell)));
-    const int cy0 = clampy(static_cast<int>(std::floor((q.y - r) / kCell))), cy1 = clampy(static_cast<int>(std::floor((q.y + r) / kCell)));
-    for (int by = cy0 / kBlock; by <= cy1 / kBlock; ++by)
-      for (int bx = cx0 / kBlock; bx <= cx1 / kBlock; ++bx) {
-        if (blocks_[static_cast<std::size_t>(by) * bw_ + bx] == 0) continue;
-        for (int cy = std::max(cy0, by * kBlock); cy <= std::min(cy1, by * kBlock + kBlock - 1); ++cy) {
-          const double dy = std::max({0.0, cy * kCell - q.y, q.y - (cy + 1) * kCell});
-          for (int cx = std::max(cx0, bx * kBlock); cx <= std::min(cx1, bx * kBlock + kBlock - 1); ++cx) {
-            const std::vector<Entry>& cell = cells_[static_cast<std::size_t>(cy) * gw_ + cx];
-            if (cell.empty()) continue;
-            const double dx = std::max({0.0, cx * kCell - q.x, q.x - (cx + 1) * kCell});
-            if (dx * dx + dy * dy >= r2) continue;
-            for (const Entry& e : cell) {
-              const double ex = static_cast<double>(e.x) - q.x, ey = static_cast<double>(e.y) - q.y;
-              if (ex * ex + ey * ey >= r2) continue;
-              if (e.line == line && std::abs(static_cast<double>(e.arc) - arc) < arc_gap) continue;
-              return true;
-            }
-          }
-        }
+    return grid_.search(q, r, [&] { return r2; }, [&](const std::vector<Entry>& cell) {
+      for (const Entry& e : cell) {
+        const double ex = static_cast<double>(e.x) - q.x, ey = static_cast<double>(e.y) - q.y;
+        if (ex * ex + ey * ey >= r2) continue;
+        if (e.line == line && std::abs(static_cast<double>(e.arc) - arc) < arc_gap) continue;
+        return true;
       }
-    return false;
+      return false;
+    });
   }
 
  private:
-  std::size_t cell_of(double x, double y) const {
-    return static_cast<std::size_t>(clampy(static_cast<int>(std::floor(y / kCell)))) * gw_ +
-           clampx(static_cast<int>(std::floor(x / kCell)));
-  }
-  std::size_t block_of(std::size_t c) const {
-    const int cx = static_cast<int>(c % gw_), cy = static_cast<int>(c / gw_);
-    return static_cast<std::size_t>(cy / kBlock) * bw_ + cx / kBlock;
-  }
-  int clampx(int c) const { return std::clamp(c, 0, gw_ - 1); }
-  int clampy(int c) const { return std::clamp(c, 0, gh_ - 1); }
-  int gw_, gh_;
-  std::vector<std::vector<Entry>> cells_;
-  int bw_;
-  std::vector<std::uint32_t> blocks_;
+  BlockPointGrid<Entry> grid_;
 };
 
 struct Traced {

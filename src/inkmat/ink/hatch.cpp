@@ -11,6 +11,7 @@
 #include <inkmat/core/error.h>
 #include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
+#include <inkmat/ink/point_grid.h>
 #include <inkmat/ink/quality.h>
 #include <inkmat/ink/warp.h>
 
@@ -133,63 +134,35 @@ struct Mark {
 class PointGrid {
  public:
   static constexpr double kCell = 4;
-  PointGrid(int width, int height)
-      : gw_(std::max(1, static_cast<int>(std::ceil(width / kCell)))),
-        gh_(std::max(1, static_cast<int>(std::ceil(height / kCell)))),
-        cells_(static_cast<std::size_t>(gw_) * static_cast<std::size_t>(gh_)),
-        bw_((gw_ + kBlock - 1) / kBlock), blocks_(static_cast<std::size_t>(bw_) * ((gh_ + kBlock - 1) / kBlock), 0) {}
+  PointGrid(int width, int height) : grid_(width, height, kCell) {}
 
-  void add(const Mark& m) {
-    const int cx = clampx(static_cast<int>(std::floor(m.p.x / kCell))), cy = clampy(static_cast<int>(std::floor(m.p.y / kCell)));
-    cells_[static_cast<std::size_t>(cy) * gw_ + cx].push_back(m);
-    ++blocks_[static_cast<std::size_t>(cy / kBlock) * bw_ + cx / kBlock];
-  }
+  void add(const Mark& m) { grid_.add(m.p, m); }
 
   /// Whether a point of a line other than `line` lies closer than r to q; the first one found
   /// goes to *hit. Otherwise *clear gets the distance from q to the nearest point of any line
   /// (`line` included: its points are other lines' for the next candidates), or `reach` (>= r)
-  /// if there is none that close. Blocks of 8 x 8 cells that hold nothing are skipped whole
-  /// (light tones search wide).
+  /// if there is none that close. Empty blocks of cells are skipped whole (light tones search
+  /// wide).
   bool any_within(const Vec2& q, double r, double reach, std::uint32_t line, Mark* hit, double* clear) const {
     const double r2 = r * r;
     double best2 = reach * reach;
-    const int cx0 = clampx(static_cast<int>(std::floor((q.x - reach) / kCell)));
-    const int cx1 = clampx(static_cast<int>(std::floor((q.x + reach) / kCell)));
-    const int cy0 = clampy(static_cast<int>(std::floor((q.y - reach) / kCell)));
-    const int cy1 = clampy(static_cast<int>(std::floor((q.y + reach) / kCell)));
-    for (int by = cy0 / kBlock; by <= cy1 / kBlock; ++by)
-      for (int bx = cx0 / kBlock; bx <= cx1 / kBlock; ++bx) {
-        if (blocks_[static_cast<std::size_t>(by) * bw_ + bx] == 0) continue;
-        for (int cy = std::max(cy0, by * kBlock); cy <= std::min(cy1, by * kBlock + kBlock - 1); ++cy) {
-          const double dy = std::max({0.0, cy * kCell - q.y, q.y - (cy + 1) * kCell});
-          for (int cx = std::max(cx0, bx * kBlock); cx <= std::min(cx1, bx * kBlock + kBlock - 1); ++cx) {
-            const std::vector<Mark>& cell = cells_[static_cast<std::size_t>(cy) * gw_ + cx];
-            if (cell.empty()) continue;
-            const double dx = std::max({0.0, cx * kCell - q.x, q.x - (cx + 1) * kCell});
-            if (dx * dx + dy * dy >= std::max(best2, r2)) continue;
-            for (const Mark& m : cell) {
-              const double ex = m.p.x - q.x, ey = m.p.y - q.y, e2 = ex * ex + ey * ey;
-              if (e2 < r2 && m.line != line) {
-                *hit = m;
-                return true;
-              }
-              best2 = std::min(best2, e2);
-            }
-          }
+    const bool found = grid_.search(q, reach, [&] { return std::max(best2, r2); }, [&](const std::vector<Mark>& cell) {
+      for (const Mark& m : cell) {
+        const double ex = m.p.x - q.x, ey = m.p.y - q.y, e2 = ex * ex + ey * ey;
+        if (e2 < r2 && m.line != line) {
+          *hit = m;
+          return true;
         }
+        best2 = std::min(best2, e2);
       }
-    *clear = std::sqrt(best2);
-    return false;
+      return false;
+    });
+    if (!found) *clear = std::sqrt(best2);
+    return found;
   }
 
  private:
-  static constexpr int kBlock = 8;
-  int clampx(int c) const { return std::clamp(c, 0, gw_ - 1); }
-  int clampy(int c) const { return std::clamp(c, 0, gh_ - 1); }
-  int gw_, gh_;
-  std::vector<std::vector<Mark>> cells_;
-  int bw_;
-  std::vector<std::uint32_t> blocks_;  // points per block of kBlock x kBlock cells
+  BlockPointGrid<Mark> grid_;
 };
 
 // The sweep (see hatch.h). Per row v of the frame it keeps what the last test there found, so
