@@ -400,8 +400,8 @@ FlowHatchResult engine_like(const Image& target, const Image& mask, const Image&
 // The figures on the shaded sphere (1024², pen 3.41 px as a 0.5 mm pen on a 150 mm page;
 // 512² with a 2 px pen under the sanitizers), against the aligned layout of the paper drawn in
 // the same run (hatch_reproducing_tone, vertical lines warped by the sphere's normals).
-// Measured at 1024² (docs/BENCHMARKS.md): flow MAE 0.030, P95 0.073, staircase 0.82, worst end
-// band 4.0, blobs 0.002; aligned 0.046 / 0.116 / 2.34 / 2.1 / 0.026. The staircase (0.5)
+// Measured at 1024² (docs/BENCHMARKS.md): flow MAE 0.026, P95 0.061, staircase 0.57, worst end
+// band 4.0, blobs 0.001; aligned 0.046 / 0.116 / 2.34 / 2.1 / 0.026. The staircase (0.5)
 // and end-band (2.5) goals are not met yet: those bounds hold the gain over the aligned layout
 // and what is reached now (docs/BENCHMARKS.md, the note).
 TEST(FlowHatchQuality, ShadedSphereReproducesToneWithoutStaircasesOrBlobs) {
@@ -425,7 +425,7 @@ TEST(FlowHatchQuality, ShadedSphereReproducesToneWithoutStaircasesOrBlobs) {
   EXPECT_LE(q.p95, 0.08);
   EXPECT_LE(q.blob_fraction, 0.01);
   EXPECT_NEAR(q.ink_ratio, 1, 0.03);
-  EXPECT_LE(q.staircase_energy_ratio, 0.65 * qa.staircase_energy_ratio);
+  EXPECT_LE(q.staircase_energy_ratio, 0.35 * qa.staircase_energy_ratio);  // measured 0.24
   EXPECT_LE(q.worst_end_band_ratio, 4.5);  // measured 4.0: not the 2.5 (aligned 2.1 by this measure)
   // Cross-hatching where one family cannot reach: in patches of 8 pens wholly darker than its
   // limit, two orientation peaks at least 30 degrees apart.

@@ -392,6 +392,95 @@ void FamilyTracer::run(std::vector<Traced>& out) {
   }
 }
 
+// Evens out a family's spacing: Jobard-Lefer packs lines between separation_ratio and one
+// spacing apart, so bands of a few lines sit too close or too far, which a viewer (and a blur
+// of a few pens) sees as bands of tone. Each point moves across its line towards the middle of
+// its two neighbours (the nearest points of other lines on either side, within 1.5 spacings
+// and half a spacing along), two thirds of the way, the moves smoothed along the line (sigma
+// 4 px), a few times. Lines keep their number and length; only gaps even out. Measured on the
+// 1024² shaded sphere (one pass before each correction, three at the end): staircase energy
+// 0.82 -> 0.57, MAE 0.029 -> 0.026, P95 0.073 -> 0.061. (Two and four passes: 0.54, for about
+// twice the time.)
+void relax_spacing(std::vector<Traced>& lines, const std::function<double(const Vec2&)>& spacing, int W, int H,
+                   int iterations) {
+  struct Ref {
+    Vec2 p;
+    std::uint32_t line;
+  };
+  for (int it = 0; it < iterations; ++it) {
+    BlockPointGrid<Ref> grid(W, H, 6);
+    for (std::size_t l = 0; l < lines.size(); ++l)
+      for (const Vec2& p : lines[l].points) grid.add(p, {p, static_cast<std::uint32_t>(l)});
+    std::vector<std::vector<double>> shift(lines.size());
+    parallel_for(lines.size(), 16, [&](std::size_t b, std::size_t e, int) {
+      for (std::size_t l = b; l < e; ++l) {
+        const std::vector<Vec2>& pts = lines[l].points;
+        std::vector<double>& sh = shift[l];
+        sh.assign(pts.size(), 0.0);
+        if (pts.size() < 3) continue;
+        // Every kStride-th point is measured, the moves between them interpolated (they are
+        // smoothed over more than that anyway).
+        constexpr std::size_t kStride = 4;
+        std::vector<std::size_t> measured;
+        for (std::size_t i = 0; i < pts.size(); i += kStride) measured.push_back(i);
+        if (measured.back() != pts.size() - 1) measured.push_back(pts.size() - 1);
+        for (std::size_t i : measured) {
+          const Vec2 t = pts[std::min(i + 1, pts.size() - 1)] - pts[i > 0 ? i - 1 : 0];
+          const double tl = length(t);
+          if (!(tl > 0)) continue;
+          const Vec2 tu{t.x / tl, t.y / tl}, n{-tu.y, tu.x};
+          const double s = spacing(pts[i]);
+          if (!std::isfinite(s) || !(s > 0)) continue;
+          const double reach = 1.5 * s;
+          double plus = kInf, minus = kInf;
+          grid.search(pts[i], reach, [&] { return reach * reach; }, [&](const std::vector<Ref>& cell) {
+            for (const Ref& r : cell) {
+              if (r.line == l) continue;
+              const Vec2 d = r.p - pts[i];
+              const double across = d.x * n.x + d.y * n.y, along = d.x * tu.x + d.y * tu.y;
+              if (std::abs(along) > 0.5 * s) continue;
+              if (across > 0) plus = std::min(plus, across);
+              else minus = std::min(minus, -across);
+            }
+            return false;
+          });
+          if (plus < reach && minus < reach) sh[i] = (plus - minus) / 3;
+        }
+        for (std::size_t m = 0; m + 1 < measured.size(); ++m)
+          for (std::size_t i = measured[m] + 1; i < measured[m + 1]; ++i) {
+            const double f = static_cast<double>(i - measured[m]) / static_cast<double>(measured[m + 1] - measured[m]);
+            sh[i] = (1 - f) * sh[measured[m]] + f * sh[measured[m + 1]];
+          }
+        // Smooth the moves along the line (sigma 4 points), then apply them (below).
+        std::vector<double> sm(sh.size());
+        const int m = static_cast<int>(sh.size());
+        for (int i = 0; i < m; ++i) {
+          double acc = 0, ws = 0;
+          for (int k = -8; k <= 8; ++k) {
+            const int j = std::clamp(i + k, 0, m - 1);
+            const double w = std::exp(-k * k / 32.0);
+            acc += w * sh[static_cast<std::size_t>(j)];
+            ws += w;
+          }
+          sm[static_cast<std::size_t>(i)] = acc / ws;
+        }
+        sh = std::move(sm);
+      }
+    });
+    for (std::size_t l = 0; l < lines.size(); ++l) {
+      std::vector<Vec2>& pts = lines[l].points;
+      std::vector<Vec2> moved = pts;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Vec2 t = pts[std::min(i + 1, pts.size() - 1)] - pts[i > 0 ? i - 1 : 0];
+        const double tl = length(t);
+        if (!(tl > 0)) continue;
+        moved[i] = pts[i] + Vec2{-t.y / tl, t.x / tl} * shift[l][i];
+      }
+      pts = std::move(moved);
+    }
+  }
+}
+
 // The drawn line: the spine offset by the prototypes' wiggle (a chain of them along the line,
 // its amplitude at most wiggle_fraction x the local spacing).
 std::vector<Vec2> wiggle(const std::vector<Vec2>& spine, const std::vector<std::vector<double>>& wiggles,
@@ -548,6 +637,12 @@ FlowHatchResult finish_lines(const std::vector<std::vector<Traced>>& traced, con
 
 }  // namespace
 
+// Relaxation passes (relax_spacing) before each correction's measurement and at the end. The
+// passes before a correction move lines the tracers' grids still hold where they were traced:
+// lines added then keep their distance from those positions, a pixel or two off.
+constexpr int kRelaxBeforeCorrection = 1;
+constexpr int kRelaxFinal = 3;
+
 FlowHatchResult hatch_flow(const Image& coverage, const Image& mask, const DirectionField& field,
                            const std::vector<Polyline>& prototypes, const FlowHatchOptions& options) {
   return hatch_flow_reproducing_tone(coverage, mask, field, prototypes, options, 0);
@@ -579,7 +674,17 @@ FlowHatchResult hatch_flow_reproducing_tone(const Image& coverage, const Image& 
   // Lines are only added: a retrace from scratch would put its gaps elsewhere.
   Image fed = coverage;
   auto on = [&](std::size_t i) { return mask.empty() || mask.data()[i] >= 0.5f; };
+  auto relax = [&](int iterations) {
+    for (int k = 0; k < F; ++k) {
+      auto spacing = [&](const Vec2& p) {
+        const int x = std::clamp(static_cast<int>(p.x), 0, W - 1), y = std::clamp(static_cast<int>(p.y), 0, H - 1);
+        return std::min(table.spacings(fed.at(x, y))[static_cast<std::size_t>(k)], pen / family_fade_coverage(k));
+      };
+      relax_spacing(traced[static_cast<std::size_t>(k)], spacing, W, H, iterations);
+    }
+  };
   for (int c = 0; c < corrections; ++c) {
+    relax(kRelaxBeforeCorrection);
     const FlowHatchResult drawn_lines = finish_lines(traced, table, fed, mask, prototypes, options);
     if (drawn_lines.lines.empty()) break;
     const double sigma = 3 * pen;
@@ -599,6 +704,7 @@ FlowHatchResult hatch_flow_reproducing_tone(const Image& coverage, const Image& 
     for (FamilyTracer& t : tracers) t.set_coverage(fed);
     trace();
   }
+  relax(kRelaxFinal);
   FlowHatchResult result = finish_lines(traced, table, fed, mask, prototypes, options);
   for (const FamilyTracer& t : tracers) result.seeds_tried += t.seeds_tried;
   return result;

@@ -28,10 +28,19 @@
 // reach. Each family tests spacing only against its own lines, so families are traced in
 // parallel (deterministic for a seed, independent of the thread count).
 //
-// Line ends without staircases: every line has its own priority r in [0, 1) from the seed; its
-// separation ratio and the coverage below which it ends are spread by `stagger` around the
-// family's own, so where a family fades its lines end at tone-dithered positions, not on one
-// iso-tone. Interior ends (not at the object's edge) taper over taper_px: the stroke breaks
+// Even spacing: the packing leaves lines between separation_ratio and one spacing apart, in
+// bands a few lines wide that read as bands of tone; a relaxation moves each line's points
+// across it towards the middle of its two neighbours (smoothed along the line), a few passes,
+// keeping every line.
+//
+// Line ends without staircases (the prioritised fade): below its fade coverage (1/12 for the
+// first family, fading into paper white; 1/8 for the others, fading into the family before)
+// a family's lines stop getting sparser; they are laid at the fade spacing and each line is
+// drawn only where the family's coverage exceeds its priority x the fade coverage. Priorities
+// follow a golden-ratio sequence over the family's lines in tracing order (neighbours get
+// well-spread values), spread by `stagger` (1: over the whole fade; 0: every line at one
+// tone), so a fading family's lines end at tone-dithered positions, not on one iso-tone.
+// Optionally, interior ends (not at the object's edge) taper over taper_px: the stroke breaks
 // into dashes whose gaps grow towards the tip, as a pen lifting off.
 #include <array>
 #include <cstdint>
@@ -50,7 +59,7 @@ struct FlowHatchOptions {
   double min_spacing_pens = 2.5;               // one family's closest lines before the next starts
   double separation_ratio = 0.75;              // d_test / d_sep (Jobard-Lefer)
   double taper_px = 0;                         // interior ends fade over this length (0: none)
-  double stagger = 1;                          // spread of each line's separation and end tone, 0..1
+  double stagger = 1;                          // spread of the lines' priorities over a fade, 0..1
   double step_px = 1;                          // integration step along the field
   double white_spacing_px = 0;                 // wider spacings are paper white (0: the image's larger side)
   double wiggle_fraction = 0.15;               // prototype wiggle at most this x the local spacing
