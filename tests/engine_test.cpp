@@ -445,6 +445,8 @@ TEST_F(RenderCli, EvalReportsTheQualityMeasuresAsJson) {
   EXPECT_LT(q["stipples"]["image"]["mae"].get<double>(), 0.03);
   EXPECT_LT(q["flat"]["nn_cv"].get<double>(), 0.1);
   EXPECT_LT(q["hatching"]["image"]["mae"].get<double>(), 0.08);
+  EXPECT_LT(q["flow_hatching"]["mae"].get<double>(), q["hatching"]["image"]["mae"].get<double>() + 0.02);
+  EXPECT_GT(q["flow_hatching"]["lines"].get<int>(), 10);
   ASSERT_EQ(q["stipples"]["by_blur"].size(), 3u);
   // A wider blur forgives more: the error falls with the blur.
   EXPECT_GT(q["stipples"]["by_blur"][0]["mae"].get<double>(), q["stipples"]["by_blur"][2]["mae"].get<double>());

@@ -52,12 +52,23 @@ int run_eval(const EvalArgs& a) {
 
   const double pen = 0.5 / (150.0 / n);  // the default style's 0.5 mm pen on a 150 mm page
   const inkmat::HatchSphereEvaluation h = inkmat::evaluate_hatching_on_sphere(n, pen, a.seed);
-  std::printf("hatching  %d lines of a %.2f px pen, placed in %.0f ms; blur sigma %.2f px (2 x mean spacing)\n", h.lines,
+  std::printf("aligned hatching  %d lines of a %.2f px pen, placed in %.0f ms; blur sigma %.2f px (2 x mean spacing)\n", h.lines,
               h.pen_px, h.seconds * 1e3, h.blur_sigma_px);
   std::printf("  image   MAE %.4f  SSIM %.4f  ink %+.2f%%   [goal MAE <= 0.05: %s]\n", h.image.mae, h.image.ssim,
               100 * (h.image.ink_ratio - 1), verdict(h.image.mae <= 0.05));
   std::printf("  sphere  MAE %.4f  SSIM %.4f  ink %+.2f%%\n", h.disc.mae, h.disc.ssim, 100 * (h.disc.ink_ratio - 1));
   print_scales(h.scales, h.mean_spacing_px);
+
+  const inkmat::FlowHatchSphereEvaluation f = inkmat::evaluate_flow_hatching_on_sphere(n, pen, a.seed);
+  const inkmat::HatchToneQuality& q = f.quality;
+  std::printf("flow hatching  %d lines of a %.2f px pen (the default layout), placed in %.0f ms\n", f.lines, f.pen_px,
+              f.seconds * 1e3);
+  std::printf("  sphere  MAE %.4f  P95 %.4f (blur 2.5 pens)  ink %+.2f%%   [goal MAE <= 0.03: %s, P95 <= 0.08: %s]\n", q.mae,
+              q.p95, 100 * (q.ink_ratio - 1), verdict(q.mae <= 0.03), verdict(q.p95 <= 0.08));
+  std::printf("  staircase energy %.3f (blur 4 pens) [goal <= 0.5: %s]; worst line-end band %.2f of %d ends [goal <= 2.5: %s]; "
+              "blobs %.2f%% [goal <= 1%%: %s]\n",
+              q.staircase_energy_ratio, verdict(q.staircase_energy_ratio <= 0.5), q.worst_end_band_ratio, q.interior_ends,
+              verdict(q.worst_end_band_ratio <= 2.5), 100 * q.blob_fraction, verdict(q.blob_fraction <= 0.01));
 
   if (!a.json.empty()) {
     nlohmann::json j;
@@ -83,6 +94,16 @@ int run_eval(const EvalArgs& a) {
                      {"image", fidelity_json(h.image)},
                      {"sphere", fidelity_json(h.disc)},
                      {"by_blur", scales_json(h.scales)}};
+    j["flow_hatching"] = {{"lines", f.lines},
+                          {"pen_px", f.pen_px},
+                          {"seconds", f.seconds},
+                          {"mae", q.mae},
+                          {"p95", q.p95},
+                          {"ink_ratio", q.ink_ratio},
+                          {"staircase_energy_ratio", q.staircase_energy_ratio},
+                          {"worst_end_band_ratio", q.worst_end_band_ratio},
+                          {"interior_ends", q.interior_ends},
+                          {"blob_fraction", q.blob_fraction}};
     const std::string text = j.dump(2) + "\n";
     inkmat::write_text_atomically(a.json, text);
   }

@@ -372,10 +372,6 @@ HatchOptions hatch_options(const InkStyle& style, double pen_px, double resoluti
   return h;
 }
 
-// Tone corrections of the flow layout: two passes of gap filling bring the 1024² shaded sphere
-// from MAE 0.043 / ink 0.93 to 0.028 / 0.995 (one: 0.030 / 0.98); docs/BENCHMARKS.md.
-constexpr int kFlowCorrections = 2;
-
 FlowHatchOptions flow_hatch_options(const InkStyle& style, double pen_px, double resolution, double mm_per_px) {
   FlowHatchOptions f;
   f.pen_width_px = pen_px;
@@ -619,7 +615,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
       if (!a.orientations.dominant_orientations_rad.empty()) in.orientation_rad = a.orientations.dominant_orientations_rad.front();
       const DirectionField field = compute_direction_field(in);
       FlowHatchResult flow = hatch_flow_reproducing_tone(coverage, a.mask, field, tone_prototypes,
-                                                         flow_hatch_options(style, pen, R, mm_px), kFlowCorrections);
+                                                         flow_hatch_options(style, pen, R, mm_px), kFlowToneCorrections);
       lines = std::move(flow.lines);
       family = std::move(flow.family);
       if (stages) stages->direction_field = field.to_image(a.mask);

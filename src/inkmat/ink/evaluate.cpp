@@ -5,7 +5,10 @@
 #include <chrono>
 #include <cmath>
 
+#include <inkmat/ink/direction_field.h>
+#include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/hatch.h>
+#include <inkmat/ink/style.h>
 #include <inkmat/ink/stipple.h>
 
 namespace inkmat {
@@ -115,6 +118,37 @@ HatchSphereEvaluation evaluate_hatching_on_sphere(int size, double pen_px, std::
   e.image = tone_fidelity(drawn, target, e.blur_sigma_px);
   e.disc = tone_fidelity(drawn, target, e.blur_sigma_px, mask);
   e.scales = by_scale(drawn, target, e.mean_spacing_px);
+  return e;
+}
+
+FlowHatchSphereEvaluation evaluate_flow_hatching_on_sphere(int size, double pen_px, std::uint64_t seed) {
+  FlowHatchSphereEvaluation e;
+  e.pen_px = pen_px;
+  Image mask;
+  const double radius = sphere_radius(size);
+  const Image target = shaded_sphere_target(size, radius, &mask);
+  const Image normals = sphere_normals(size, radius);
+  Image tone = Image::gray(size, size, 1.0f);
+  for (std::size_t i = 0; i < tone.pixel_count(); ++i)
+    if (mask.data()[i] >= 0.5f) tone.data()[i] = 1 - target.data()[i];
+  const auto t0 = Clock::now();
+  DirectionFieldInputs in;
+  in.mask = &mask;
+  in.normals = &normals;
+  in.tone = &tone;
+  const InkStyle style;
+  FlowHatchOptions o;
+  o.pen_width_px = pen_px;
+  o.families = style.hatch_families;
+  o.cross_angle_rad = style.hatch_cross_angle_deg * kPi / 180;
+  o.taper_px = style.hatch_taper_mm / style.page.pen_width_mm * pen_px;
+  o.stagger = style.hatch_stagger;
+  o.seed = seed;
+  FlowHatchResult r = hatch_flow_reproducing_tone(target, mask, compute_direction_field(in), {}, o, kFlowToneCorrections);
+  e.seconds = seconds_since(t0);
+  e.lines = static_cast<int>(r.lines.size());
+  e.quality = measure_hatch_tone(r.lines, target, mask, pen_px);
+  e.strokes = std::move(r.lines);
   return e;
 }
 

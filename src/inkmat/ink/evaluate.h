@@ -3,14 +3,16 @@
 // and the tests share them):
 //
 //   input:  a size, a stipple count or pen width, a seed
-//   output: tone fidelity (MAE, SSIM, ink ratio) of stipples and of hatching on the shaded
-//           sphere of ink/quality.h, blurred at twice the marks' mean spacing; blue-noise
+//   output: tone fidelity (MAE, SSIM, ink ratio) of stipples and of aligned hatching on the
+//           shaded sphere of ink/quality.h, blurred at twice the marks' mean spacing; the
+//           issue-11 measures of flow hatching (ink/hatch_quality.h) on the same sphere; blue-noise
 //           quality of stipples on a flat tone (nearest-neighbour CV, power spectrum)
 #include <cstdint>
 #include <utility>
 #include <vector>
 
 #include <inkmat/core/image.h>
+#include <inkmat/ink/hatch_quality.h>
 #include <inkmat/ink/quality.h>
 
 namespace inkmat {
@@ -57,5 +59,16 @@ struct HatchSphereEvaluation {
 /// 0.25 size) of the shaded sphere; blur sigma = 2 x the mean line spacing (sphere area /
 /// total line length).
 HatchSphereEvaluation evaluate_hatching_on_sphere(int size, double pen_px, std::uint64_t seed);
+
+struct FlowHatchSphereEvaluation {
+  int lines = 0;
+  double pen_px = 0, seconds = 0;
+  HatchToneQuality quality;            // ink/hatch_quality.h, over the sphere
+  std::vector<Polyline> strokes;       // the lines drawn
+};
+/// Flow hatching as the engine draws it (ink/flow_hatch.h: the field of the sphere's normals and
+/// tone, three families, the engine's corrections; the default style's taper and stagger) of
+/// the shaded sphere, measured by measure_hatch_tone.
+FlowHatchSphereEvaluation evaluate_flow_hatching_on_sphere(int size, double pen_px, std::uint64_t seed);
 
 }  // namespace inkmat

@@ -112,6 +112,10 @@ struct FlowHatchResult {
 FlowHatchResult hatch_flow(const Image& coverage, const Image& mask, const DirectionField& field,
                            const std::vector<Polyline>& prototypes, const FlowHatchOptions& options);
 
+/// The engine's number of tone corrections: two bring the 1024² shaded sphere from MAE 0.043 /
+/// ink 0.93 to 0.029 / 1.00 (one: 0.030 / 0.98); docs/BENCHMARKS.md.
+inline constexpr int kFlowToneCorrections = 2;
+
 /// hatch_flow, then `corrections` times the coverage it is fed is corrected by what the drawing
 /// misses, c' = c x B(target) / B(drawn) (B: a Gaussian blur of 3 pens; the ratio clamped to
 /// [0.8, 1.4]; never raised past max(c, 0.93), where dense lines would merge into blobs), and
