@@ -14,20 +14,9 @@
 
 namespace {
 
-struct Sphere {
-  inkmat::Image coverage, tone, normals, mask;
-  Sphere() {
-    const int size = 1024;
-    const double radius = 0.45 * size;
-    coverage = inkmat::shaded_sphere_target(size, radius, &mask);
-    tone = inkmat::Image::gray(size, size, 1.0f);
-    for (std::size_t i = 0; i < tone.pixel_count(); ++i)
-      if (mask.data()[i] > 0.5f) tone.data()[i] = 1 - coverage.data()[i];
-    normals = inkmat::sphere_normals(size, radius);
-  }
-};
+using Sphere = inkmat::ShadedSphere;
 const Sphere& sphere() {
-  static const Sphere s;
+  static const Sphere s = inkmat::shaded_sphere(1024, 0.45 * 1024);
   return s;
 }
 

@@ -373,18 +373,8 @@ TEST(FlowHatch, EmptyAndDegenerateInputDrawNothingWithoutThrowing) {
 // ---------------------------------------------------------------------------------------------
 // The acceptance measures.
 
-struct SphereCase {
-  Image target, mask, normals, tone;
-};
-SphereCase shaded_sphere(int size) {
-  SphereCase s;
-  s.target = shaded_sphere_target(size, 0.45 * size, &s.mask);
-  s.normals = sphere_normals(size, 0.45 * size);
-  s.tone = Image::gray(size, size, 1.0f);
-  for (std::size_t i = 0; i < s.tone.pixel_count(); ++i)
-    if (s.mask.data()[i] >= 0.5f) s.tone.data()[i] = 1 - s.target.data()[i];
-  return s;
-}
+using SphereCase = ShadedSphere;
+SphereCase shaded_sphere(int size) { return inkmat::shaded_sphere(size, 0.45 * size); }
 
 FlowHatchResult engine_like(const Image& target, const Image& mask, const Image& normals, const Image& tone, double pen) {
   DirectionFieldInputs in;
@@ -408,15 +398,15 @@ TEST(FlowHatchQuality, ShadedSphereReproducesToneWithoutStaircasesOrBlobs) {
   const int size = testing::sanitized() ? 512 : 1024;
   const double pen = testing::sanitized() ? 2.0 : 3.41;
   const SphereCase s = shaded_sphere(size);
-  const FlowHatchResult r = engine_like(s.target, s.mask, s.normals, s.tone, pen);
-  maybe_picture(r.lines, pen, size, size, "flow_sphere", s.target);
-  const HatchToneQuality q = measure_hatch_tone(r.lines, s.target, s.mask, pen);
+  const FlowHatchResult r = engine_like(s.coverage, s.mask, s.normals, s.tone, pen);
+  maybe_picture(r.lines, pen, size, size, "flow_sphere", s.coverage);
+  const HatchToneQuality q = measure_hatch_tone(r.lines, s.coverage, s.mask, pen);
   HatchOptions aligned;
   aligned.pen_width_px = pen;
   aligned.resolution_px = size;
   aligned.warp_px = 0.25 * size;
   const std::vector<Polyline> old = hatch_reproducing_tone(s.tone, s.normals, s.mask, {}, aligned);
-  const HatchToneQuality qa = measure_hatch_tone(old, s.target, s.mask, pen);
+  const HatchToneQuality qa = measure_hatch_tone(old, s.coverage, s.mask, pen);
   for (const auto& [name, m] : {std::pair<const char*, const HatchToneQuality&>{"flow", q}, {"aligned", qa}})
     std::printf("sphere %d %s: MAE %.4f, P95 %.4f, staircase %.3f, worst end band %.2f (%d ends), blobs %.4f, ink %.3f\n",
                 size, name, m.mae, m.p95, m.staircase_energy_ratio, m.worst_end_band_ratio, m.interior_ends,
@@ -440,7 +430,7 @@ TEST(FlowHatchQuality, ShadedSphereReproducesToneWithoutStaircasesOrBlobs) {
       Image region = Image::gray(size, size);
       for (int y = y0; y < y0 + patch && dark; ++y)
         for (int x = x0; x < x0 + patch; ++x) {
-          dark = dark && s.mask.at(x, y) >= 0.5f && static_cast<double>(s.target.at(x, y)) > limit + 0.05;
+          dark = dark && s.mask.at(x, y) >= 0.5f && static_cast<double>(s.coverage.at(x, y)) > limit + 0.05;
           region.at(x, y) = 1;
         }
       if (!dark) continue;

@@ -87,6 +87,16 @@ FlatStippleEvaluation evaluate_flat_stipples(int size, double coverage, double d
   return e;
 }
 
+ShadedSphere shaded_sphere(int size, double radius_px) {
+  ShadedSphere s;
+  s.coverage = shaded_sphere_target(size, radius_px, &s.mask);
+  s.normals = sphere_normals(size, radius_px);
+  s.tone = Image::gray(size, size, 1.0f);
+  for (std::size_t i = 0; i < s.tone.pixel_count(); ++i)
+    if (s.mask.data()[i] >= 0.5f) s.tone.data()[i] = 1 - s.coverage.data()[i];
+  return s;
+}
+
 HatchSphereEvaluation evaluate_hatching_on_sphere(int size, double pen_px, std::uint64_t seed) {
   HatchSphereEvaluation e;
   e.pen_px = pen_px;
@@ -124,18 +134,12 @@ HatchSphereEvaluation evaluate_hatching_on_sphere(int size, double pen_px, std::
 FlowHatchSphereEvaluation evaluate_flow_hatching_on_sphere(int size, double pen_px, std::uint64_t seed) {
   FlowHatchSphereEvaluation e;
   e.pen_px = pen_px;
-  Image mask;
-  const double radius = sphere_radius(size);
-  const Image target = shaded_sphere_target(size, radius, &mask);
-  const Image normals = sphere_normals(size, radius);
-  Image tone = Image::gray(size, size, 1.0f);
-  for (std::size_t i = 0; i < tone.pixel_count(); ++i)
-    if (mask.data()[i] >= 0.5f) tone.data()[i] = 1 - target.data()[i];
+  const ShadedSphere s = shaded_sphere(size, sphere_radius(size));
   const auto t0 = Clock::now();
   DirectionFieldInputs in;
-  in.mask = &mask;
-  in.normals = &normals;
-  in.tone = &tone;
+  in.mask = &s.mask;
+  in.normals = &s.normals;
+  in.tone = &s.tone;
   const InkStyle style;
   FlowHatchOptions o;
   o.pen_width_px = pen_px;
@@ -144,10 +148,10 @@ FlowHatchSphereEvaluation evaluate_flow_hatching_on_sphere(int size, double pen_
   o.taper_px = style.hatch_taper_mm / style.page.pen_width_mm * pen_px;
   o.stagger = style.hatch_stagger;
   o.seed = seed;
-  FlowHatchResult r = hatch_flow_reproducing_tone(target, mask, compute_direction_field(in), {}, o, kFlowToneCorrections);
+  FlowHatchResult r = hatch_flow_reproducing_tone(s.coverage, s.mask, compute_direction_field(in), {}, o, kFlowToneCorrections);
   e.seconds = seconds_since(t0);
   e.lines = static_cast<int>(r.lines.size());
-  e.quality = measure_hatch_tone(r.lines, target, mask, pen_px);
+  e.quality = measure_hatch_tone(r.lines, s.coverage, s.mask, pen_px);
   e.strokes = std::move(r.lines);
   return e;
 }

@@ -21,6 +21,13 @@ namespace inkmat {
 /// camera; (0, 0, 1) off the sphere).
 Image sphere_normals(int size, double radius_px);
 
+/// Everything a hatcher reads of the shaded sphere: the target coverage and mask of
+/// shaded_sphere_target, the normals, and the tone (1 − coverage on the sphere, 1 off it).
+struct ShadedSphere {
+  Image coverage, mask, normals, tone;
+};
+ShadedSphere shaded_sphere(int size, double radius_px);
+
 /// Tone fidelity over the whole image at blurs of 1, 2 and 4 mark spacings (the goals are
 /// stated at 2): (multiple of the spacing, fidelity).
 using FidelityByScale = std::vector<std::pair<double, ToneFidelity>>;
