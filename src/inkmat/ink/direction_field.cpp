@@ -115,7 +115,7 @@ DirectionField compute_direction_field(const DirectionFieldInputs& in, const Dir
     const double dtx = std::cos(*in.orientation_rad), dty = -std::sin(*in.orientation_rad);
     const Image& uv = *in.uv;
     auto wrapped = [](double d) { return d - std::round(d); };
-    cv::Mat c(H, W, CV_32F, cv::Scalar(0)), s(H, W, CV_32F, cv::Scalar(0)), w(H, W, CV_32F, cv::Scalar(0));
+    cv::Mat c(H, W, CV_32F, cv::Scalar(0)), s(H, W, CV_32F, cv::Scalar(0));
     parallel_for_rows(H, 16, [&](int y0, int y1, int) {
       for (int y = y0; y < y1; ++y)
         for (int x = 0; x < W; ++x) {
@@ -136,7 +136,6 @@ DirectionField compute_direction_field(const DirectionFieldInputs& in, const Dir
           if (!(n2 > 0) || !std::isfinite(n2)) continue;
           c.at<float>(y, x) = static_cast<float>((sx * sx - sy * sy) / n2);
           s.at<float>(y, x) = static_cast<float>(2 * sx * sy / n2);
-          w.at<float>(y, x) = 1;
         }
     });
     vc = shrink(c, gw, gh);

@@ -372,18 +372,6 @@ HatchOptions hatch_options(const InkStyle& style, double pen_px, double resoluti
   return h;
 }
 
-FlowHatchOptions flow_hatch_options(const InkStyle& style, double pen_px, double resolution, double mm_per_px) {
-  FlowHatchOptions f;
-  f.pen_width_px = pen_px;
-  f.families = style.hatch_families;
-  f.cross_angle_rad = style.hatch_cross_angle_deg * kPi / 180;
-  f.taper_px = style.hatch_taper_mm / mm_per_px;
-  f.stagger = style.hatch_stagger;
-  f.white_spacing_px = resolution;
-  f.seed = sub_seed(style.seed, SeedStream::hatch);
-  return f;
-}
-
 /// tone − untextured specular on the object, 1 off it. The tone map is clipped at white, so
 /// where a highlight saturates it the difference says nothing about the diffuse tone under the
 /// highlight (it would come out black); there the diffuse tone is filled in from around the
@@ -448,6 +436,18 @@ Image diffuse_tone(const Abstraction& a) {
 }
 
 }  // namespace
+
+FlowHatchOptions flow_hatch_options(const InkStyle& style, double pen_px, double resolution_px, double mm_per_px) {
+  FlowHatchOptions f;
+  f.pen_width_px = pen_px;
+  f.families = style.hatch_families;
+  f.cross_angle_rad = style.hatch_cross_angle_deg * kPi / 180;
+  f.taper_px = style.hatch_taper_mm / mm_per_px;
+  f.stagger = style.hatch_stagger;
+  f.white_spacing_px = resolution_px;
+  f.seed = sub_seed(style.seed, SeedStream::hatch);
+  return f;
+}
 
 double texture_clearance_px(double tone, const InkStyle& style, double pen_width_px, double resolution_px) {
   double spacing = 0;

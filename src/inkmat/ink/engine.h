@@ -23,6 +23,7 @@
 
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/ink/drawing.h>
+#include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/gloss_swap.h>
 #include <inkmat/ink/style.h>
 
@@ -83,6 +84,10 @@ struct InkStages {
 /// tone is `tone`: half the texture pen + half the mark + texture_gap × the spacing the tone
 /// marks have at that tone.
 double texture_clearance_px(double tone, const InkStyle& style, double pen_width_px, double resolution_px);
+
+/// The flow layout's options for a style (ink/flow_hatch.h): the pen, the families, their angle,
+/// taper and stagger, paper white beyond `resolution_px`, the style's hatching seed stream.
+FlowHatchOptions flow_hatch_options(const InkStyle& style, double pen_px, double resolution_px, double mm_per_px);
 
 /// The material's on-screen scale: drawing px per material-texture px, measured from the view's
 /// uv where the surface faces the camera (median over pixels with nz > 0.7, else all of the

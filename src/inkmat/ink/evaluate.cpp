@@ -8,7 +8,7 @@
 #include <inkmat/ink/direction_field.h>
 #include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/hatch.h>
-#include <inkmat/ink/style.h>
+#include <inkmat/ink/engine.h>
 #include <inkmat/ink/stipple.h>
 
 namespace inkmat {
@@ -141,12 +141,7 @@ FlowHatchSphereEvaluation evaluate_flow_hatching_on_sphere(int size, double pen_
   in.normals = &s.normals;
   in.tone = &s.tone;
   const InkStyle style;
-  FlowHatchOptions o;
-  o.pen_width_px = pen_px;
-  o.families = style.hatch_families;
-  o.cross_angle_rad = style.hatch_cross_angle_deg * kPi / 180;
-  o.taper_px = style.hatch_taper_mm / style.page.pen_width_mm * pen_px;
-  o.stagger = style.hatch_stagger;
+  FlowHatchOptions o = flow_hatch_options(style, pen_px, size, style.page.pen_width_mm / pen_px);
   o.seed = seed;
   FlowHatchResult r = hatch_flow_reproducing_tone(s.coverage, s.mask, compute_direction_field(in), {}, o, kFlowToneCorrections);
   e.seconds = seconds_since(t0);

@@ -11,6 +11,7 @@
 #include <inkmat/core/error.h>
 #include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
+#include <inkmat/core/smooth.h>
 #include <inkmat/core/vec.h>
 #include <inkmat/ink/point_grid.h>
 #include <inkmat/ink/quality.h>
@@ -229,6 +230,14 @@ std::vector<std::vector<double>> prepare_wiggles(const std::vector<Polyline>& pr
   return out;
 }
 
+// The coverage under a point: the pixel containing it (clamped to the image), in [0, 1], 0
+// where not finite.
+double coverage_at(const Image& cov, const Vec2& p) {
+  const int x = std::clamp(static_cast<int>(p.x), 0, cov.width() - 1), y = std::clamp(static_cast<int>(p.y), 0, cov.height() - 1);
+  const double c = cov.at(x, y);
+  return std::isfinite(c) ? std::clamp(c, 0.0, 1.0) : 0.0;
+}
+
 class FamilyTracer {
  public:
   FamilyTracer(const Image& cov, const Image& mask, const DirectionField& field, const HatchToneTable& table,
@@ -257,13 +266,8 @@ class FamilyTracer {
     if (!(p.x >= 0 && p.y >= 0 && p.x < W_ && p.y < H_)) return false;
     return mask_.empty() || mask_.at(static_cast<int>(p.x), static_cast<int>(p.y)) >= 0.5f;
   }
-  double coverage_at(const Vec2& p) const {
-    const int x = std::clamp(static_cast<int>(p.x), 0, W_ - 1), y = std::clamp(static_cast<int>(p.y), 0, H_ - 1);
-    const double c = cov_->at(x, y);
-    return std::isfinite(c) ? std::clamp(c, 0.0, 1.0) : 0.0;
-  }
-  // This family's coverage and spacing at p.
-  double family_coverage(const Vec2& p) const { return table_.coverages(coverage_at(p))[static_cast<std::size_t>(k_)]; }
+  // This family's coverage at p.
+  double family_coverage(const Vec2& p) const { return table_.coverages(coverage_at(*cov_, p))[static_cast<std::size_t>(k_)]; }
   Vec2 dir(const Vec2& p, const Vec2& prefer) const {
     return k_ == 0 ? field_.at(p, angle_, prefer) : field_.at_coarse(p, angle_, prefer);
   }
@@ -453,19 +457,7 @@ void relax_spacing(std::vector<Traced>& lines, const std::function<double(const 
           }
         // Smooth the moves along the line (sigma 10 points: a neighbour's end or a gap between
         // two neighbours must not kink it), then apply them (below).
-        std::vector<double> sm(sh.size());
-        const int m = static_cast<int>(sh.size());
-        for (int i = 0; i < m; ++i) {
-          double acc = 0, ws = 0;
-          for (int k = -24; k <= 24; ++k) {
-            const int j = std::clamp(i + k, 0, m - 1);
-            const double w = std::exp(-k * k / 200.0);
-            acc += w * sh[static_cast<std::size_t>(j)];
-            ws += w;
-          }
-          sm[static_cast<std::size_t>(i)] = acc / ws;
-        }
-        sh = std::move(sm);
+        sh = gaussian_smooth_clamped(sh, 10.0, 24);
       }
     });
     for (std::size_t l = 0; l < lines.size(); ++l) {
@@ -501,18 +493,8 @@ std::vector<Vec2> wiggle(const std::vector<Vec2>& spine, const std::vector<std::
     for (std::size_t i = start; i < w.size() && du.size() < spine.size(); ++i) du.push_back(w[i]);
   }
   // Smooth the joins (sigma 2 px), as the aligned layout does.
-  std::vector<double> sm(du.size());
-  const int n = static_cast<int>(du.size());
-  for (int i = 0; i < n; ++i) {
-    double acc = 0, ws = 0;
-    for (int k = -6; k <= 6; ++k) {
-      const double w = std::exp(-0.125 * k * k);
-      acc += w * du[static_cast<std::size_t>(std::clamp(i + k, 0, n - 1))];
-      ws += w;
-    }
-    sm[static_cast<std::size_t>(i)] = acc / ws;
-    amp = std::max(amp, std::abs(sm[static_cast<std::size_t>(i)]));
-  }
+  const std::vector<double> sm = gaussian_smooth_clamped(du, 2.0, 6);
+  for (double v : sm) amp = std::max(amp, std::abs(v));
   if (!(amp > 0)) return spine;
   std::vector<Vec2> out(spine.size());
   for (std::size_t i = 0; i < spine.size(); ++i) {
@@ -562,12 +544,11 @@ namespace {
 
 // The drawn lines of traced spines (see hatch_flow): wiggle, priority, object, taper.
 FlowHatchResult finish_lines(const std::vector<std::vector<Traced>>& traced, const HatchToneTable& table,
-                             const Image& coverage, const Image& mask, const std::vector<Polyline>& prototypes,
+                             const Image& coverage, const Image& mask, const std::vector<std::vector<double>>& wiggles,
                              const FlowHatchOptions& options) {
   FlowHatchResult result;
   const int W = coverage.width(), H = coverage.height(), F = static_cast<int>(traced.size());
   const double pen = options.pen_width_px;
-  const std::vector<std::vector<double>> wiggles = prepare_wiggles(prototypes);
   const double taper = std::isfinite(options.taper_px) ? std::max(0.0, options.taper_px) : 0.0;
   const double period = std::max(1.5 * pen, taper / 4);
   const double stagger = std::isfinite(options.stagger) ? std::clamp(options.stagger, 0.0, 1.0) : 0.0;
@@ -578,8 +559,7 @@ FlowHatchResult finish_lines(const std::vector<std::vector<Traced>>& traced, con
     for (std::size_t li = 0; li < traced[static_cast<std::size_t>(k)].size(); ++li, ++line_id) {
       const Traced& t = traced[static_cast<std::size_t>(k)][li];
       auto spacing = [&](const Vec2& p) {
-        const int x = std::clamp(static_cast<int>(p.x), 0, W - 1), y = std::clamp(static_cast<int>(p.y), 0, H - 1);
-        return std::min(table.spacings(coverage.at(x, y))[static_cast<std::size_t>(k)], pen / family_fade_coverage(k));
+        return std::min(table.spacings(coverage_at(coverage, p))[static_cast<std::size_t>(k)], pen / family_fade_coverage(k));
       };
       const std::vector<Vec2> drawn =
           wiggle(t.points, wiggles, spacing, options.wiggle_fraction, options.seed ^ mix64(static_cast<std::uint64_t>(line_id) + 77));
@@ -589,10 +569,7 @@ FlowHatchResult finish_lines(const std::vector<std::vector<Traced>>& traced, con
       const double u = std::fmod(phase[static_cast<std::size_t>(k)] + 0.6180339887498949 * static_cast<double>(li), 1.0);
       const double priority = 0.5 + stagger * (u - 0.5);
       const double fade = family_fade_coverage(k);
-      auto family_coverage = [&](const Vec2& p) {
-        const int x = std::clamp(static_cast<int>(p.x), 0, W - 1), y = std::clamp(static_cast<int>(p.y), 0, H - 1);
-        return table.coverages(coverage.at(x, y))[static_cast<std::size_t>(k)];
-      };
+      auto family_coverage = [&](const Vec2& p) { return table.coverages(coverage_at(coverage, p))[static_cast<std::size_t>(k)]; };
       // Runs of points on the object where the line's priority lets it be; an end made by the
       // priority (or by the tracing inside the object) is interior and tapers, one made by the
       // object's edge is not.
@@ -663,6 +640,7 @@ FlowHatchResult hatch_flow_reproducing_tone(const Image& coverage, const Image& 
   std::vector<FamilyTracer> tracers;
   for (int k = 0; k < F; ++k) tracers.emplace_back(coverage, mask, field, table, options, k);
   std::vector<std::vector<Traced>> traced(static_cast<std::size_t>(F));
+  const std::vector<std::vector<double>> wiggles = prepare_wiggles(prototypes);
   auto trace = [&] {
     parallel_for(static_cast<std::size_t>(F), 1, [&](std::size_t b, std::size_t e, int) {
       for (std::size_t k = b; k < e; ++k) tracers[k].run(traced[k]);
@@ -680,8 +658,7 @@ FlowHatchResult hatch_flow_reproducing_tone(const Image& coverage, const Image& 
       // Not where the family fades (spacing at its fade cap): priorities thin the lines there,
       // and evening out what they will cut only bends the survivors.
       auto spacing = [&](const Vec2& p) {
-        const int x = std::clamp(static_cast<int>(p.x), 0, W - 1), y = std::clamp(static_cast<int>(p.y), 0, H - 1);
-        const double sk = table.spacings(fed.at(x, y))[static_cast<std::size_t>(k)];
+        const double sk = table.spacings(coverage_at(fed, p))[static_cast<std::size_t>(k)];
         return sk < pen / family_fade_coverage(k) ? sk : kInf;
       };
       relax_spacing(traced[static_cast<std::size_t>(k)], spacing, W, H, iterations);
@@ -689,7 +666,7 @@ FlowHatchResult hatch_flow_reproducing_tone(const Image& coverage, const Image& 
   };
   for (int c = 0; c < corrections; ++c) {
     relax(kRelaxBeforeCorrection);
-    const FlowHatchResult drawn_lines = finish_lines(traced, table, fed, mask, prototypes, options);
+    const FlowHatchResult drawn_lines = finish_lines(traced, table, fed, mask, wiggles, options);
     if (drawn_lines.lines.empty()) break;
     const double sigma = 3 * pen;
     Image target = Image::gray(W, H);
@@ -709,7 +686,7 @@ FlowHatchResult hatch_flow_reproducing_tone(const Image& coverage, const Image& 
     trace();
   }
   relax(kRelaxFinal);
-  FlowHatchResult result = finish_lines(traced, table, fed, mask, prototypes, options);
+  FlowHatchResult result = finish_lines(traced, table, fed, mask, wiggles, options);
   for (const FamilyTracer& t : tracers) result.seeds_tried += t.seeds_tried;
   return result;
 }

@@ -11,6 +11,7 @@
 #include <inkmat/core/error.h>
 #include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
+#include <inkmat/core/smooth.h>
 #include <inkmat/ink/point_grid.h>
 #include <inkmat/ink/quality.h>
 #include <inkmat/ink/warp.h>
@@ -110,18 +111,10 @@ std::vector<Vec2> chain_points(const std::vector<Prototype>& protos, double v_lo
     p = &pick();
   }
   // Smooth du (Gaussian, sigma 2 points ~ 2 px; ends clamped).
-  constexpr int kRadius = 6;
-  constexpr double kSigma = 2.0;
-  double w[kRadius + 1], wsum = 0;
-  for (int k = 0; k <= kRadius; ++k) wsum += (w[k] = std::exp(-0.5 * k * k / (kSigma * kSigma))) * (k ? 2 : 1);
   std::vector<double> du(out.size());
-  const int n = static_cast<int>(out.size());
-  for (int i = 0; i < n; ++i) {
-    double acc = 0;
-    for (int k = -kRadius; k <= kRadius; ++k) acc += w[std::abs(k)] * out[static_cast<std::size_t>(std::clamp(i + k, 0, n - 1))].x;
-    du[static_cast<std::size_t>(i)] = acc / wsum;
-  }
-  for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)].x = du[static_cast<std::size_t>(i)];
+  for (std::size_t i = 0; i < out.size(); ++i) du[i] = out[i].x;
+  du = gaussian_smooth_clamped(du, 2.0, 6);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].x = du[i];
   return out;
 }
 

@@ -255,20 +255,33 @@ HatchToneQuality measure_hatch_tone(const std::vector<Polyline>& lines, const Im
   return q;
 }
 
+namespace {
+
+// Each segment of finite, positive length, with its direction, length and the pixel under its
+// midpoint (-1, -1 when `image` is empty); with an image, segments whose midpoint lies off it
+// are skipped.
+template <typename F>
+void for_each_measured_segment(const Polyline& line, const Image& image, F&& f) {
+  for_each_segment(line, [&](const Vec2& a, const Vec2& b) {
+    const Vec2 d = b - a;
+    const double len = length(d);
+    if (!(len > 0) || !std::isfinite(len)) return;
+    int x = -1, y = -1;
+    if (!image.empty() && !pixel_under((a + b) * 0.5, image.width(), image.height(), &x, &y)) return;
+    f(d, len, x, y);
+  });
+}
+
+}  // namespace
+
 std::vector<double> line_orientation_peaks(const std::vector<Polyline>& lines, const Image& region, double min_share) {
   constexpr int kBins = 180;  // 1 degree, centres at whole degrees
   constexpr int kHold = 10;   // +-10 degrees
   std::array<double, kBins> hist{};
   double total = 0;
   for (const Polyline& line : lines)
-    for_each_segment(line, [&](const Vec2& a, const Vec2& b) {
-      const Vec2 d = b - a;
-      const double len = length(d);
-      if (!(len > 0) || !std::isfinite(len)) return;
-      if (!region.empty()) {
-        int x = 0, y = 0;
-        if (!pixel_under((a + b) * 0.5, region.width(), region.height(), &x, &y) || !(region.at(x, y) >= 0.5f)) return;
-      }
+    for_each_measured_segment(line, region, [&](const Vec2& d, double len, int x, int y) {
+      if (!region.empty() && !(region.at(x, y) >= 0.5f)) return;
       double deg = std::fmod(std::atan2(d.y, d.x) * (180 / kPi), 180.0);
       if (deg < 0) deg += 180;
       if (!(deg < 180)) deg = 0;
@@ -324,12 +337,7 @@ double median_angle_to_field(const std::vector<Polyline>& lines, const Image& di
   std::vector<std::pair<double, double>> angles;  // (angle, length)
   double total = 0;
   for (const Polyline& line : lines)
-    for_each_segment(line, [&](const Vec2& a, const Vec2& b) {
-      const Vec2 d = b - a;
-      const double len = length(d);
-      if (!(len > 0) || !std::isfinite(len)) return;
-      int x = 0, y = 0;
-      if (!pixel_under((a + b) * 0.5, direction_field.width(), direction_field.height(), &x, &y)) return;
+    for_each_measured_segment(line, direction_field, [&](const Vec2& d, double len, int x, int y) {
       const Vec2 v(direction_field.at(x, y, 0), direction_field.at(x, y, 1));
       if (!is_finite_point(v) || (v.x == 0 && v.y == 0)) return;
       angles.emplace_back(axial_angle(d, v), len);
