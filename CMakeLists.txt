@@ -85,6 +85,7 @@ add_library(inkmat STATIC
   src/inkmat/ink/stipple.cpp
   src/inkmat/ink/quality.cpp
   src/inkmat/ink/gloss_swap.cpp
+  src/inkmat/ink/highlight.cpp
   src/inkmat/ink/warp.cpp
   src/inkmat/ink/prototype_lines.cpp
   src/inkmat/ink/sketchy.cpp
@@ -92,6 +93,7 @@ add_library(inkmat STATIC
   src/inkmat/ink/direction_field.cpp
   src/inkmat/ink/flow_hatch.cpp
   src/inkmat/ink/hatch_quality.cpp
+  src/inkmat/ink/highlight_quality.cpp
   src/inkmat/ink/style.cpp
   src/inkmat/ink/engine.cpp
   src/inkmat/ink/evaluate.cpp
@@ -103,6 +105,7 @@ add_library(inkmat STATIC
   # 6. gallery: every material and the paper's figures as a web page
   src/inkmat/gallery/gallery.cpp
   src/inkmat/gallery/gallery_pages.cpp
+  src/inkmat/gallery/highlight_series.cpp
 )
 add_library(inkmat::inkmat ALIAS inkmat)
 target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -145,6 +148,7 @@ if(INKMAT_BUILD_TESTS)
     tests/hatch_test.cpp
     tests/flow_hatch_test.cpp
     tests/hatch_quality_test.cpp
+    tests/highlight_test.cpp
     tests/tone_command_test.cpp
     tests/procedural_grain_test.cpp
     tests/procedural_weave_test.cpp

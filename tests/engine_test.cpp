@@ -18,6 +18,7 @@
 #include <inkmat/core/image_io.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/ink/hatch.h>
+#include <inkmat/ink/highlight.h>
 #include <inkmat/ink/style.h>
 #include <inkmat/ink/warp.h>
 #include <inkmat/output/drawing_writer.h>
@@ -108,33 +109,42 @@ TEST(Engine, DrawsTheFourLayersWithEveryKindOfMark) {
   EXPECT_GT(stats.texture_scale, 0);
 }
 
-TEST(Engine, RemovesExactlyTheUntexturedHighlightsCountOfMarks) {
+TEST(Engine, RemovesExactlyTheLabelledCountOfMarksAndLabelsTheUntexturedHighlight) {
   for (const InkStyle& style : {stipple_style(), hatch_style(), aligned_hatch_style()}) {
     InkStages st;
     InkStats stats;
     draw_ink(bumpy(), style, &stats, &st);
-    // The marks over the untextured highlight, counted here from the map itself.
-    int over_highlight = 0;
+    // The untextured highlight's contrast (ink/highlight.h), from the diffuse tone the engine
+    // drew (1 − its coverage target on the object).
+    const Abstraction& a = bumpy();
+    Image diffuse = Image::gray(a.mask.width(), a.mask.height(), 1.0f);
+    for (int y = 0; y < diffuse.height(); ++y)
+      for (int x = 0; x < diffuse.width(); ++x)
+        if (a.mask.at(x, y) >= 0.5f) diffuse.at(x, y) = 1 - st.coverage_target.at(x, y);
+    const HighlightContrast c = highlight_contrast(diffuse, a.specular_untextured, a.specular_textured, a.mask,
+                                                   std::max(a.mask.width(), a.mask.height()));
+    int over_highlight = 0, labelled = 0;
     for (std::size_t i = 0; i < st.marks.size(); ++i) {
       const Vec2& m = st.marks[i];
       const double x = m.x - 0.5, y = m.y - 0.5;
       const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
       const double fx = x - x0, fy = y - y0;
-      const Image& s = bumpy().specular_untextured;
+      const Image& k = c.untextured;
       auto at = [&](int xx, int yy) {
-        return static_cast<double>(s.at(std::clamp(xx, 0, s.width() - 1), std::clamp(yy, 0, s.height() - 1)));
+        return static_cast<double>(k.at(std::clamp(xx, 0, k.width() - 1), std::clamp(yy, 0, k.height() - 1)));
       };
       const double v = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) + fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
       // Each mark's own threshold (soft highlight edges, gloss_swap.h), as the engine seeds it.
-      over_highlight += v > mark_highlight_threshold(style.highlight_threshold, style.highlight_softness,
-                                                     st.highlight_seed, i)
-                            ? 1
-                            : 0;
+      const bool over = v > mark_highlight_threshold(style.highlight_threshold, style.highlight_softness, st.highlight_seed, i);
+      over_highlight += over ? 1 : 0;
+      const bool label = st.gloss.initial[i] == MarkLabel::highlight;
+      labelled += label ? 1 : 0;
+      EXPECT_TRUE(!over || label) << "mark " << i << " over the untextured highlight is not labelled";
     }
     const int removed = static_cast<int>(std::count(st.gloss.keep.begin(), st.gloss.keep.end(), false));
     EXPECT_GT(over_highlight, 20) << to_string(style.marks);
-    EXPECT_EQ(removed, over_highlight) << to_string(style.marks);
-    EXPECT_EQ(stats.highlight_marks, over_highlight);
+    EXPECT_EQ(removed, labelled) << to_string(style.marks);
+    EXPECT_EQ(stats.highlight_marks, labelled);
     EXPECT_GT(stats.swaps, 0);
   }
 }

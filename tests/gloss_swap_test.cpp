@@ -99,11 +99,11 @@ TEST(GlossSwap, MarkThresholdsSpreadEvenlyOverTheSoftBand) {
     const double ti = mark_highlight_threshold(t, soft, 11, static_cast<std::size_t>(i));
     lo = std::min(lo, ti), hi = std::max(hi, ti), sum += ti;
   }
-  EXPECT_GE(lo, t * (1 - soft));
+  EXPECT_GE(lo, t);  // never below the threshold: it bounds the highlight
   EXPECT_LT(hi, t * (1 + soft));
-  EXPECT_LT(lo, t * (1 - soft) + 0.001);  // the whole band is used
+  EXPECT_LT(lo, t + 0.001);  // the whole band is used
   EXPECT_GT(hi, t * (1 + soft) - 0.001);
-  EXPECT_NEAR(sum / n, t, 0.002);
+  EXPECT_NEAR(sum / n, t * (1 + 0.5 * soft), 0.002);
   EXPECT_EQ(mark_highlight_threshold(t, 0, 11, 5), t);
   EXPECT_NE(mark_highlight_threshold(t, soft, 11, 5), mark_highlight_threshold(t, soft, 12, 5));
 }
@@ -145,11 +145,11 @@ TEST(GlossSwap, SoftEdgesAreWideForBroadLobesAndNarrowForSharpOnes) {
   const Edge hard_broad = highlight_edge(40, 0), hard_sharp = highlight_edge(8, 0);
   EXPECT_LE(hard_broad.outer - hard_broad.inner, 4.0);
   EXPECT_LE(hard_sharp.outer - hard_sharp.inner, 4.0);
-  // Soft: 90% of the marks go where the specular value is 0.42 (thresholds uniform in
-  // [0.15, 0.45]), 10% where it is 0.18: radii 1.32 and 1.85 sigma of the Gaussian falloff, a
-  // band of 0.54 sigma — 21 px at sigma 40, 4 px at sigma 8.
+  // Soft: 90% of the marks go where the value is 0.435 (thresholds uniform in [0.3, 0.45]),
+  // 10% where it is 0.315: radii 1.29 and 1.52 sigma of the Gaussian falloff, a band of 0.23
+  // sigma — 9 px at sigma 40, 2 px at sigma 8.
   const Edge soft_broad = highlight_edge(40, 0.5), soft_sharp = highlight_edge(8, 0.5);
-  EXPECT_GE(soft_broad.outer - soft_broad.inner, 16.0);
+  EXPECT_GE(soft_broad.outer - soft_broad.inner, 7.0);
   EXPECT_LE(soft_sharp.outer - soft_sharp.inner, 4.0);
   EXPECT_GT(soft_broad.outer - soft_broad.inner, 3 * (soft_sharp.outer - soft_sharp.inner));
 }

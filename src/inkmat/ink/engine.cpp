@@ -14,6 +14,7 @@
 #include <inkmat/ink/direction_field.h>
 #include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/hatch.h>
+#include <inkmat/ink/highlight.h>
 #include <inkmat/ink/prototype_lines.h>
 #include <inkmat/ink/quality.h>
 #include <inkmat/ink/sketchy.h>
@@ -449,28 +450,30 @@ FlowHatchOptions flow_hatch_options(const InkStyle& style, double pen_px, double
   return f;
 }
 
-double texture_clearance_px(double tone, const InkStyle& style, double pen_width_px, double resolution_px) {
-  double spacing = 0;
-  tone = std::clamp(tone, 0.0, 1.0);
+double tone_mark_spacing_px(double tone, const InkStyle& style, double pen_width_px, double resolution_px) {
+  tone = std::isfinite(tone) ? std::clamp(tone, 0.0, 1.0) : 1.0;
   if (style.marks == InkStyle::Marks::stipple) {
     // Mean dot spacing at this coverage: one dot per (dot area / nominal ink) of paper.
     const double ink = stipple_ink_for_coverage(1 - tone);
     const double dot_area = kPi * 0.25 * pen_width_px * pen_width_px;
-    spacing = ink > 0 ? std::sqrt(dot_area / ink) : std::numeric_limits<double>::infinity();
-  } else if (style.hatch_layout == InkStyle::HatchLayout::flow) {
+    return ink > 0 ? std::sqrt(dot_area / ink) : std::numeric_limits<double>::infinity();
+  }
+  if (style.hatch_layout == InkStyle::HatchLayout::flow) {
     // The first family's spacing: the tone marks nearest a texture mark.
     const double c = family_coverages_model(1 - tone, style.hatch_families, FlowHatchOptions{}.min_spacing_pens)[0];
-    spacing = c > 0 ? pen_width_px / c : std::numeric_limits<double>::infinity();
-  } else {
-    HatchOptions h;
-    h.pen_width_px = pen_width_px;
-    h.resolution_px = resolution_px;
-    h.spacing_fraction = style.hatch_spacing_fraction;
-    spacing = hatch_spacing_px(tone, h);
+    return c > 0 ? pen_width_px / c : std::numeric_limits<double>::infinity();
   }
+  HatchOptions h;
+  h.pen_width_px = pen_width_px;
+  h.resolution_px = resolution_px;
+  h.spacing_fraction = style.hatch_spacing_fraction;
+  return hatch_spacing_px(tone, h);
+}
+
+double texture_clearance_px(double tone, const InkStyle& style, double pen_width_px, double resolution_px) {
   // A light tone's marks are far apart: its clearance is capped at a few pens, or the texture
   // would stand in a white moat.
-  spacing = std::min(spacing, 8 * pen_width_px);
+  const double spacing = std::min(tone_mark_spacing_px(tone, style, pen_width_px, resolution_px), 8 * pen_width_px);
   return pen_width_px + style.texture_gap * spacing;
 }
 
@@ -629,21 +632,45 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   stats.initial_tone_marks = static_cast<int>(marks.size());
   lap(style.marks == InkStyle::Marks::stipple ? "tone marks: stipples (§5.3)" : "tone marks: hatching (§5.3)");
 
-  // Gloss: highlight labels from the untextured highlight, the swap, removal.
+  // Gloss: highlight labels from the untextured highlight's local contrast (ink/highlight.h),
+  // a clear area round each small highlight's peak, the swap, removal.
   GlossSwap gloss;
   const std::uint64_t highlight_seed = sub_seed(style.seed, SeedStream::highlight);
+  const bool highlights = style.gloss == InkStyle::GlossMethod::swap || style.gloss == InkStyle::GlossMethod::threshold;
+  HighlightContrast contrast;
+  std::vector<SmallHighlight> small;
+  std::vector<bool> forced;
+  if (highlights) {
+    contrast = highlight_contrast(tone_draw, a.specular_untextured, a.specular_textured, a.mask, R);
+    small = small_highlights(contrast.untextured, tone_draw, a.mask, style.highlight_threshold,
+                             [&](double c) { return tone_mark_spacing_px(1 - c, style, pen, R); });
+    // Marks where the textured highlight itself stands out (a sparkle of a bumpy surface away
+    // from the smooth highlight) are highlight marks too: every highlight the photoreal image
+    // shows is drawn; the swap then moves only the smooth highlight's own labels.
+    forced.assign(marks.size(), false);
+    for (std::size_t i = 0; i < marks.size(); ++i)
+      forced[i] = sample_nearest(contrast.textured, marks[i]) >= style.highlight_threshold &&
+                  sample_nearest(contrast.untextured, marks[i]) < style.highlight_threshold;
+    for (const SmallHighlight& h : small) {
+      const double r2 = h.clear_radius_px * h.clear_radius_px;
+      for (std::size_t i = 0; i < marks.size(); ++i) {
+        const Vec2 off = marks[i] - h.peak;
+        if (off.x * off.x + off.y * off.y <= r2) forced[i] = true;
+      }
+    }
+  }
   if (style.gloss == InkStyle::GlossMethod::swap) {
-    gloss = gloss_preserving_swap(marks, a.specular_textured, a.specular_untextured, style.highlight_threshold,
-                                  style.highlight_softness, highlight_seed);
+    gloss = gloss_preserving_swap(marks, contrast.textured, contrast.untextured, style.highlight_threshold,
+                                  style.highlight_softness, highlight_seed, forced);
   } else {
-    // threshold: the usual removal where the textured highlight is bright; plain and none:
+    // threshold: the usual removal where the textured highlight stands out; plain and none:
     // every mark stays.
     gloss.initial.assign(marks.size(), MarkLabel::tone);
     gloss.keep.assign(marks.size(), true);
     if (style.gloss == InkStyle::GlossMethod::threshold)
       for (std::size_t i = 0; i < marks.size(); ++i)
-        if (sample_nearest(a.specular_textured, marks[i]) >
-            mark_highlight_threshold(style.highlight_threshold, style.highlight_softness, highlight_seed, i)) {
+        if (forced[i] || sample_nearest(contrast.textured, marks[i]) >
+                             mark_highlight_threshold(style.highlight_threshold, style.highlight_softness, highlight_seed, i)) {
           gloss.initial[i] = MarkLabel::highlight;
           gloss.keep[i] = false;
           ++gloss.highlight_count;
@@ -652,6 +679,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   }
   lap("gloss: labels, swap, removal (§5.3)");
   stats.highlight_marks = gloss.highlight_count;
+  stats.small_highlights = static_cast<int>(small.size());
   stats.swaps = gloss.swaps;
 
   // §5.4: tone marks keep a tone-dependent distance from the texture marks.
@@ -689,10 +717,31 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   const SketchyOptions sketchy = sketchy_options(style, mm_px);
   const bool demarcate = style.demarcation == InkStyle::Demarcation::always ||
                          (style.demarcation == InkStyle::Demarcation::automatic && a.sharpness.sharpness > style.p_sharp);
-  if (demarcate) {
-    // The textured highlight, slightly blurred so that its edge is one curve, not speckle.
-    const Image spec = gaussian_blur(a.specular_textured, std::max(1.0, pen));
-    const std::vector<Polyline> curves = iso_lines(spec, style.highlight_threshold, 4 * pen);
+  std::vector<Polyline> curves;
+  if (demarcate && highlights) {
+    // The textured highlight's contrast, slightly blurred so that its edge is one curve, not
+    // speckle, outlined where half its marks are gone: the middle of the soft band
+    // (gloss_swap.h), the hole's visible edge.
+    const Image k = gaussian_blur(contrast.textured, std::max(1.0, pen));
+    curves = iso_lines(k, style.highlight_threshold * (1 + 0.5 * std::max(0.0, style.highlight_softness)), 4 * pen);
+  }
+  // A small highlight on a light tone, where too few marks surround it for a hole to read, is
+  // outlined whatever the sharpness (unless demarcation is off): a small ring just outside
+  // its clear area.
+  if (style.demarcation != InkStyle::Demarcation::never)
+    for (const SmallHighlight& h : small) {
+      if (!h.outline) continue;
+      const double r = h.clear_radius_px + 0.5 * pen;
+      const int n = std::max(12, static_cast<int>(std::ceil(2 * kPi * r / pen)));
+      Polyline ring;
+      ring.closed = true;
+      for (int i = 0; i < n; ++i) {
+        const double t = 2 * kPi * i / n;
+        ring.points.push_back(h.peak + Vec2{r * std::cos(t), r * std::sin(t)});
+      }
+      curves.push_back(std::move(ring));
+    }
+  if (!curves.empty()) {
     for (const Polyline& l : sketchy_strokes(curves, sketchy, sub_seed(style.seed, SeedStream::demarcation))) {
       std::vector<Polyline> pieces;
       split_runs(l.points, pen, [&](const Vec2& p) { return on_object(a.mask, p); }, pieces);
@@ -758,7 +807,7 @@ nlohmann::json ink_stats_json(const InkStats& s) {
           {"texture_marks", s.texture_marks},     {"texture_dropped_prototypes", s.texture_dropped_prototypes},
           {"texture_claim", s.texture_claim},     {"texture_coverage", s.texture_coverage},
           {"initial_tone_marks", s.initial_tone_marks},
-          {"highlight_marks", s.highlight_marks}, {"swaps", s.swaps},
+          {"highlight_marks", s.highlight_marks}, {"small_highlights", s.small_highlights}, {"swaps", s.swaps},
           {"clipped_by_texture", s.clipped_by_texture}, {"tone_marks", s.tone_marks},
           {"demarcation", s.demarcation},         {"demarcation_strokes", s.demarcation_strokes},
           {"contour_strokes", s.contour_strokes}};

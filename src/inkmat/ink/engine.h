@@ -48,6 +48,7 @@ struct InkStats {
   int texture_dropped_prototypes = 0;
   int initial_tone_marks = 0;     // before the swap and removal (dots, or dashes of lines)
   int highlight_marks = 0;        // removed by the gloss step
+  int small_highlights = 0;       // highlights smaller than their marks, kept clear round their peak (ink/highlight.h)
   int swaps = 0;
   int clipped_by_texture = 0;     // tone marks (dots, or dashes) removed by §5.4
   int tone_marks = 0;             // dots, or strokes, in the drawing
@@ -78,6 +79,10 @@ struct InkStages {
   std::vector<bool> clipped;             // §5.4: per mark, removed near texture marks
   Drawing drawing;
 };
+
+/// The tone marks' mean spacing (drawing px) where the target tone is `tone`: stipples' mean
+/// distance, or the hatching's (first family's) line spacing; infinite where there are none.
+double tone_mark_spacing_px(double tone, const InkStyle& style, double pen_width_px, double resolution_px);
 
 /// The tone-dependent clearance of §5.4: the least distance (drawing px) between a tone mark's
 /// position (dot centre, line point) and the centre line of a texture mark, where the target

@@ -31,12 +31,13 @@ double mark_highlight_threshold(double threshold, double softness, std::uint64_t
   if (softness <= 0) return threshold;
   const std::uint64_t h = mix64(seed ^ mix64(static_cast<std::uint64_t>(i) + 0x9E3779B97F4A7C15ull));
   const double xi = unit_double(h);
-  return threshold * (1 + softness * (2 * xi - 1));
+  return threshold * (1 + softness * xi);
 }
 
 GlossSwap gloss_preserving_swap(const std::vector<Vec2>& marks, const Image& specular_textured,
                                 const Image& specular_untextured, double highlight_threshold, double softness,
-                                std::uint64_t seed) {
+                                std::uint64_t seed, const std::vector<bool>& forced) {
+  INKMAT_CHECK(forced.empty() || forced.size() == marks.size(), "forced labels: " << forced.size() << " for " << marks.size() << " marks");
   INKMAT_CHECK(specular_textured.width() == specular_untextured.width() &&
                    specular_textured.height() == specular_untextured.height(),
                "specular maps differ in size");
@@ -50,7 +51,8 @@ GlossSwap gloss_preserving_swap(const std::vector<Vec2>& marks, const Image& spe
     if (!(p.x >= 0 && p.y >= 0 && p.x <= w && p.y <= h)) continue;  // off the view: a tone mark
     const double u = lookup(specular_untextured, marks[i]);
     diff[i] = lookup(specular_textured, marks[i]) - u;
-    if (u > mark_highlight_threshold(highlight_threshold, softness, seed, i)) r.initial[i] = MarkLabel::highlight;
+    if (u > mark_highlight_threshold(highlight_threshold, softness, seed, i) || (!forced.empty() && forced[i]))
+      r.initial[i] = MarkLabel::highlight;
   }
   r.swapped = r.initial;
 
@@ -58,7 +60,8 @@ GlossSwap gloss_preserving_swap(const std::vector<Vec2>& marks, const Image& spe
   // marks where texture brightens it, most positive first.
   std::vector<std::size_t> dimmed, brightened;
   for (std::size_t i = 0; i < n; ++i) {
-    if (r.initial[i] == MarkLabel::highlight && diff[i] < 0) dimmed.push_back(i);
+    const bool must = !forced.empty() && forced[i];  // stays a highlight mark
+    if (r.initial[i] == MarkLabel::highlight && diff[i] < 0 && !must) dimmed.push_back(i);
     if (r.initial[i] == MarkLabel::tone && diff[i] > 0) brightened.push_back(i);
   }
   std::stable_sort(dimmed.begin(), dimmed.end(), [&](std::size_t a, std::size_t b) { return diff[a] < diff[b]; });

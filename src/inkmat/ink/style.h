@@ -54,8 +54,8 @@ struct InkStyle {
   // highlight is bright; plain: standard stippling of the full textured tone, no highlight step
   // (the paper's Fig. 10d); none: the highlight is not drawn.
   GlossMethod gloss = GlossMethod::swap;
-  double highlight_threshold = 0.3;  // untextured specular luminance (exposed) of a highlight mark
-  double highlight_softness = 0.5;   // each mark's threshold spread over (1 -/+ this) x the threshold (gloss_swap.h)
+  double highlight_threshold = 0.1;  // local contrast of the untextured highlight at a highlight mark (ink/highlight.h)
+  double highlight_softness = 0.5;   // each mark's threshold spread over 1 .. (1 + this) x the threshold (gloss_swap.h)
   double p_sharp = 40;               // demarcation lines above this specular sharpness
   Demarcation demarcation = Demarcation::automatic;
 

@@ -1,0 +1,191 @@
+// The highlight's local contrast and its small regions (highlight.h).
+#include <inkmat/ink/highlight.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+#include <opencv2/imgproc.hpp>
+
+#include <inkmat/core/error.h>
+
+namespace inkmat {
+
+namespace {
+
+// The background window, as a fraction of R (highlight.h).
+constexpr double kBackgroundWindow = 0.12;
+// Specular (exposed luminance) below which a pixel is the surface round a highlight.
+constexpr double kSurfaceBelow = 0.05;
+
+bool on(const Image& mask, int x, int y) { return mask.empty() || mask.at(x, y) >= 0.5f; }
+
+// Values >= 0 to 8 bits through v / (1 + v): a median commutes with a monotone map, so the
+// median of the codes is the code of the median, and the step stays under 0.01 up to v = 0.6
+// (against a threshold of about 0.1), growing where a highlight's own peak lies.
+unsigned char encode(float v) {
+  const double u = std::isfinite(v) && v > 0 ? static_cast<double>(v) : 0.0;
+  return static_cast<unsigned char>(std::lround(255 * u / (1 + u)));
+}
+float decode(double code) {
+  const double q = std::min(code / 255, 254.5 / 255);
+  return static_cast<float>(q / (1 - q));
+}
+
+// L on the object, and off it the value of the nearest object pixel (breadth-first over
+// 4-neighbours), encoded.
+cv::Mat extended_8bit(const Image& L, const Image& mask) {
+  const int w = L.width(), h = L.height();
+  cv::Mat out(h, w, CV_8U, cv::Scalar(0));
+  std::vector<char> done(static_cast<std::size_t>(w) * h, 0);
+  std::deque<int> queue;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (on(mask, x, y)) {
+        out.at<unsigned char>(y, x) = encode(L.at(x, y));
+        done[static_cast<std::size_t>(y) * w + x] = 1;
+        queue.push_back(y * w + x);
+      }
+  if (queue.empty()) return out;
+  while (!queue.empty()) {
+    const int i = queue.front();
+    queue.pop_front();
+    const int x = i % w, y = i / w;
+    const unsigned char v = out.at<unsigned char>(y, x);
+    const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+    for (int k = 0; k < 4; ++k) {
+      if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h) continue;
+      const std::size_t j = static_cast<std::size_t>(ny[k]) * w + nx[k];
+      if (done[j]) continue;
+      done[j] = 1;
+      out.at<unsigned char>(ny[k], nx[k]) = v;
+      queue.push_back(ny[k] * w + nx[k]);
+    }
+  }
+  return out;
+}
+
+// The median over a square window of `window_px`, on a copy shrunk so that the window is about
+// 31 px there (a median's background needs no finer grid), brought back by bilinear
+// interpolation, decoded.
+cv::Mat median_background(const cv::Mat& l8, double window_px) {
+  const int w = l8.cols, h = l8.rows;
+  const int f = std::max(1, static_cast<int>(std::floor(window_px / 31)));
+  cv::Mat small;
+  if (f > 1) cv::resize(l8, small, cv::Size(std::max(1, w / f), std::max(1, h / f)), 0, 0, cv::INTER_AREA);
+  else small = l8;
+  const int k = std::max(3, static_cast<int>(std::lround(window_px / f)) | 1);
+  cv::Mat med;
+  cv::medianBlur(small, med, k);
+  cv::Mat full;
+  if (f > 1) cv::resize(med, full, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
+  else full = med;
+  cv::Mat out(h, w, CV_32F);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out.at<float>(y, x) = decode(full.at<unsigned char>(y, x));
+  return out;
+}
+
+}  // namespace
+
+Image object_median(const Image& values, const Image& mask, double window_px) {
+  const int w = values.width(), h = values.height();
+  Image out = Image::gray(w, h);
+  if (w == 0 || h == 0) return out;
+  const cv::Mat m = median_background(extended_8bit(values, mask), window_px);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out.at(x, y) = m.at<float>(y, x);
+  return out;
+}
+
+HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& specular_untextured,
+                                     const Image& specular_textured, const Image& mask, double resolution_px) {
+  const int w = diffuse_tone.width(), h = diffuse_tone.height();
+  INKMAT_CHECK(specular_untextured.width() == w && specular_untextured.height() == h &&
+                   specular_textured.width() == w && specular_textured.height() == h &&
+                   (mask.empty() || (mask.width() == w && mask.height() == h)),
+               "highlight maps differ in size");
+  HighlightContrast c;
+  c.background = Image::gray(w, h);
+  c.untextured = Image::gray(w, h);
+  c.textured = Image::gray(w, h);
+  if (w == 0 || h == 0) return c;
+  auto shown = [&](const Image& s, int x, int y) {
+    const double v = static_cast<double>(diffuse_tone.at(x, y)) + std::max(0.0, static_cast<double>(s.at(x, y)));
+    return std::isfinite(v) ? std::max(0.0, v) : 0.0;
+  };
+  Image L = Image::gray(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) L.at(x, y) = static_cast<float>(shown(specular_untextured, x, y));
+  const double R = std::max(1.0, resolution_px);
+  // The surface around a highlight is where the specular adds little: pixels whose specular
+  // reaches kSurfaceBelow are left out of the median and filled from the surface round them, so
+  // that a highlight wider than half the window (a window's reflection, flat inside) does not
+  // raise its own background and come out hollow.
+  Image surface = Image::gray(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      surface.at(x, y) = on(mask, x, y) && static_cast<double>(specular_untextured.at(x, y)) < kSurfaceBelow ? 1.0f : 0.0f;
+  const cv::Mat median = median_background(extended_8bit(L, surface), kBackgroundWindow * R);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!on(mask, x, y)) continue;
+      const double B = median.at<float>(y, x);
+      c.background.at(x, y) = static_cast<float>(B);
+      const double Su = std::max(0.0, static_cast<double>(specular_untextured.at(x, y)));
+      const double St = std::max(0.0, static_cast<double>(specular_textured.at(x, y)));
+      const double Lu = shown(specular_untextured, x, y), Lt = shown(specular_textured, x, y);
+      c.untextured.at(x, y) = static_cast<float>(std::min(Lu - B, Su));
+      c.textured.at(x, y) = static_cast<float>(std::min(Lt - B, St));
+    }
+  return c;
+}
+
+std::vector<ContrastRegion> contrast_regions(const Image& contrast, const Image& mask, double threshold) {
+  const int w = contrast.width(), h = contrast.height();
+  std::vector<ContrastRegion> out;
+  if (w == 0 || h == 0) return out;
+  cv::Mat above(h, w, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (on(mask, x, y) && static_cast<double>(contrast.at(x, y)) >= threshold) above.at<unsigned char>(y, x) = 255;
+  cv::Mat labels;
+  const int n = cv::connectedComponents(above, labels, 8, CV_32S);
+  out.resize(static_cast<std::size_t>(std::max(0, n - 1)));
+  for (ContrastRegion& r : out) r.peak_contrast = -1;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l <= 0) continue;
+      ContrastRegion& r = out[static_cast<std::size_t>(l - 1)];
+      ++r.area_px;
+      if (static_cast<double>(contrast.at(x, y)) > r.peak_contrast) {
+        r.peak_contrast = contrast.at(x, y);
+        r.peak = {x + 0.5, y + 0.5};
+      }
+    }
+  return out;
+}
+
+std::vector<SmallHighlight> small_highlights(const Image& contrast_untextured, const Image& diffuse_tone,
+                                             const Image& mask, double threshold,
+                                             const std::function<double(double)>& spacing_px) {
+  std::vector<SmallHighlight> out;
+  for (const ContrastRegion& r : contrast_regions(contrast_untextured, mask, threshold)) {
+    const int x = static_cast<int>(r.peak.x), y = static_cast<int>(r.peak.y);
+    const double coverage = 1 - std::clamp(static_cast<double>(diffuse_tone.at(x, y)), 0.0, 1.0);
+    const double s = spacing_px(coverage);
+    if (!(s > 0) || !std::isfinite(s)) continue;
+    if (r.area_px >= kPi * 4 * s * s || r.peak_contrast < kSmallPeakAbove * threshold) continue;
+    SmallHighlight hl;
+    hl.peak = r.peak;
+    hl.peak_contrast = r.peak_contrast;
+    hl.area_px = r.area_px;
+    hl.clear_radius_px = s;
+    hl.outline = coverage < kOutlineBelowCoverage;
+    out.push_back(hl);
+  }
+  return out;
+}
+
+}  // namespace inkmat

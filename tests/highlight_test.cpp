@@ -1,0 +1,242 @@
+// Highlights (issue 17; ink/highlight.h, ink/highlight_quality.h, gallery/highlight_series.h):
+// the local contrast on analytic maps, the small-highlight rule, and the whole pipeline on a
+// series of lobes under a sun and a dim probe — every photoreal highlight drawn, nothing
+// drawn where there is none, hole area in order with rho_s and n.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <inkmat/gallery/highlight_series.h>
+#include <inkmat/ink/engine.h>
+#include <inkmat/ink/highlight.h>
+
+#include "test_support.h"
+
+namespace inkmat {
+namespace {
+
+constexpr int kMap = 200;
+
+Image constant(float v) { return Image::gray(kMap, kMap, v); }
+
+// A Gaussian spot of `amplitude` and `sigma` px at (cx, cy), on zero.
+Image spot(double amplitude, double sigma, double cx = 100, double cy = 100) {
+  Image s = constant(0);
+  for (int y = 0; y < kMap; ++y)
+    for (int x = 0; x < kMap; ++x) {
+      const double r2 = (x + 0.5 - cx) * (x + 0.5 - cx) + (y + 0.5 - cy) * (y + 0.5 - cy);
+      s.at(x, y) = static_cast<float>(amplitude * std::exp(-r2 / (2 * sigma * sigma)));
+    }
+  return s;
+}
+
+double area_above(const Image& k, double t) {
+  double n = 0;
+  for (std::size_t i = 0; i < k.pixel_count(); ++i) n += static_cast<double>(k.data()[i]) >= t ? 1 : 0;
+  return n;
+}
+
+TEST(HighlightContrast, DiffuseSurfaceHasNone) {
+  // A diffuse gradient (the lit side of a sphere, say) and no specular: no contrast anywhere.
+  Image d = constant(0);
+  for (int y = 0; y < kMap; ++y)
+    for (int x = 0; x < kMap; ++x) d.at(x, y) = static_cast<float>(0.2 + 0.7 * std::sin(kPi * x / kMap));
+  const HighlightContrast c = highlight_contrast(d, constant(0), constant(0), constant(1), kMap);
+  for (std::size_t i = 0; i < c.untextured.pixel_count(); ++i) ASSERT_LE(c.untextured.data()[i], 0.0f);
+  EXPECT_TRUE(contrast_regions(c.untextured, constant(1), 0.01).empty());
+}
+
+TEST(HighlightContrast, SharpSpotStandsOutByItsOwnAmplitude) {
+  // A sharp spot on a flat surface: its contrast at the peak is its specular, far off it none.
+  const Image s = spot(0.12, 3);
+  const HighlightContrast c = highlight_contrast(constant(0.8), s, s, constant(1), kMap);
+  EXPECT_NEAR(c.untextured.at(100, 100), 0.12 * std::exp(-0.5 / 9), 0.01);
+  EXPECT_NEAR(c.untextured.at(20, 20), 0.0, 0.005);
+  // A faint highlight on a light surface is a highlight (the old absolute 0.3 never saw it).
+  EXPECT_EQ(contrast_regions(c.untextured, constant(1), 0.1).size(), 1u);
+}
+
+TEST(HighlightContrast, AWideFlatPlateauIsNotHollow) {
+  // A window's reflection: a flat disc of specular, its edge softened by the lobe, wider than
+  // half the background window (0.12 R = 24 px here). The median inside it is the plateau
+  // itself; the background from the surface round it (specular under 0.05) keeps it whole,
+  // less what the plateau's soft rim adds to that surface.
+  Image s = constant(0);
+  for (int y = 0; y < kMap; ++y)
+    for (int x = 0; x < kMap; ++x)
+      s.at(x, y) = static_cast<float>(0.3 / (1 + std::exp((std::hypot(x + 0.5 - 100, y + 0.5 - 100) - 22) / 1.5)));
+  const HighlightContrast c = highlight_contrast(constant(0.5), s, s, constant(1), kMap);
+  EXPECT_NEAR(c.untextured.at(100, 100), 0.3, 0.05);
+  EXPECT_NEAR(c.untextured.at(100, 85), 0.3, 0.05);
+  const double disc = kPi * 22 * 22;
+  EXPECT_GT(area_above(c.untextured, 0.15), 0.85 * disc);
+  EXPECT_LT(area_above(c.untextured, 0.15), 1.1 * disc);
+}
+
+TEST(HighlightContrast, AreaRisesWithAmplitudeAndNeverExceedsTheSpecular) {
+  double last = -1;
+  for (double a : {0.12, 0.2, 0.4, 0.8}) {
+    const Image s = spot(a, 6);
+    const double area = area_above(highlight_contrast(constant(0.5), s, s, constant(1), kMap).untextured, 0.1);
+    EXPECT_GT(area, last) << "amplitude " << a;
+    last = area;
+  }
+  // A sheen much wider than the window: its highlight is where it rises above the surface
+  // round it, inside the part of it that the absolute rule would take, never beyond.
+  const Image sheen = spot(0.3, 60);
+  const HighlightContrast c = highlight_contrast(constant(0.4), sheen, sheen, constant(1), kMap);
+  for (std::size_t i = 0; i < sheen.pixel_count(); ++i) ASSERT_LE(c.untextured.data()[i], sheen.data()[i] + 1e-6f);
+  EXPECT_LT(area_above(c.untextured, 0.1), area_above(sheen, 0.1));
+  EXPECT_GT(area_above(c.untextured, 0.1), 0);
+}
+
+TEST(HighlightContrast, TexturedContrastSharesTheUntexturedBackground) {
+  const Image su = spot(0.3, 5), st = spot(0.3, 5, 130, 100);
+  const HighlightContrast c = highlight_contrast(constant(0.5), su, st, constant(1), kMap);
+  for (int x : {100, 115, 130})
+    EXPECT_NEAR(c.textured.at(x, 100) - c.untextured.at(x, 100), st.at(x, 100) - su.at(x, 100), 0.01);
+}
+
+TEST(SmallHighlights, ASpotSmallerThanItsMarksKeepsAClearAreaAndIsOutlinedOnLightTones) {
+  const Image s = spot(0.3, 1.5);
+  const auto spacing = [](double coverage) { return 4 / std::sqrt(std::max(coverage, 1e-3)); };
+  for (float tone : {0.85f, 0.4f}) {
+    const Image d = constant(tone);
+    const HighlightContrast c = highlight_contrast(d, s, s, constant(1), kMap);
+    const std::vector<SmallHighlight> small = small_highlights(c.untextured, d, constant(1), 0.1, spacing);
+    ASSERT_EQ(small.size(), 1u) << "tone " << tone;
+    EXPECT_NEAR(small[0].peak.x, 100, 1);
+    EXPECT_NEAR(small[0].peak.y, 100, 1);
+    EXPECT_NEAR(small[0].clear_radius_px, spacing(1 - static_cast<double>(tone)), 1e-6);
+    EXPECT_EQ(small[0].outline, 1 - static_cast<double>(tone) < kOutlineBelowCoverage) << "tone " << tone;
+  }
+  // A large highlight is drawn by its own holes, and a ripple of the contrast about the
+  // threshold is no spot.
+  const Image big = spot(0.3, 15), ripple = spot(0.11, 1.5);
+  const HighlightContrast cb = highlight_contrast(constant(0.5), big, big, constant(1), kMap);
+  EXPECT_TRUE(small_highlights(cb.untextured, constant(0.5), constant(1), 0.1, spacing).empty());
+  const HighlightContrast cr = highlight_contrast(constant(0.5), ripple, ripple, constant(1), kMap);
+  EXPECT_TRUE(small_highlights(cr.untextured, constant(0.5), constant(1), 0.1, spacing).empty());
+}
+
+// The whole pipeline on the series. Sanitized builds run a smaller view and fewer cases.
+int series_size() { return testing::sanitized() ? 160 : 512; }
+
+InkStyle style_for(InkStyle::Marks marks, InkStyle::HatchLayout layout = InkStyle::HatchLayout::flow) {
+  InkStyle s;
+  s.seed = 1;
+  s.marks = marks;
+  s.hatch_layout = layout;
+  return s;
+}
+
+class HighlightSeries : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir;
+    probe_ = dir_->file("windows.exr");
+    write_window_probe(probe_);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static HighlightCaseResult run(const HighlightCase& c, const InkStyle& style) {
+    const HighlightCaseResult r = run_highlight_case(c, series_size(), probe_, style);
+    std::printf("  n %-5g rho_s %-5g: %d photoreal highlights, %d drawn; precision %.2f; holes %.4f, demarcated %.4f\n",
+                c.n, c.rho_s, r.match.photoreal_regions, r.match.found_regions, r.match.precision,
+                r.match.hole_fraction, r.match.enclosed_fraction);
+    return r;
+  }
+  static testing::TempDir* dir_;
+  static std::string probe_;
+};
+testing::TempDir* HighlightSeries::dir_ = nullptr;
+std::string HighlightSeries::probe_;
+
+std::vector<HighlightCase> cases() {
+  if (!testing::sanitized()) return highlight_series();
+  return {{300, 0.1, 0.5, false}, {3000, 0.1, 0.5, false}, {300, 0.03, 0.5, false}};
+}
+
+TEST_F(HighlightSeries, EveryPhotorealHighlightIsDrawnAndOnlyThere) {
+  std::vector<InkStyle> styles = {style_for(InkStyle::Marks::stipple), style_for(InkStyle::Marks::hatch)};
+  if (!testing::sanitized()) styles.push_back(style_for(InkStyle::Marks::hatch, InkStyle::HatchLayout::aligned));
+  for (const InkStyle& style : styles) {
+    int regions = 0, found = 0;
+    double drawn = 0, near = 0;
+    for (const HighlightCase& c : cases()) {
+      const HighlightCaseResult r = run(c, style);
+      regions += r.match.photoreal_regions;
+      found += r.match.found_regions;
+      drawn += r.match.drawn_px;
+      near += r.match.drawn_near_px;
+      EXPECT_GE(r.match.photoreal_regions, 1) << "the sun's highlight at n " << c.n << " rho_s " << c.rho_s;
+    }
+    const double recall = static_cast<double>(found) / regions, precision = near / drawn;
+    std::printf("%s: %d of %d photoreal highlights drawn (%.0f%%), %.0f%% of the drawn highlight near one\n",
+                style.marks == InkStyle::Marks::stipple ? "stipples" : "hatching", found, regions, 100 * recall,
+                100 * precision);
+    EXPECT_GE(recall, 0.9);
+    EXPECT_GE(precision, 0.8);
+  }
+}
+
+TEST_F(HighlightSeries, HolesGrowWithRhoSAndShrinkWithNForBroadLobes) {
+  for (const InkStyle& style : {style_for(InkStyle::Marks::stipple), style_for(InkStyle::Marks::hatch)}) {
+    double last = -1;
+    const std::vector<double> strengths =
+        testing::sanitized() ? std::vector<double>{0.03, 0.25} : std::vector<double>{0.03, 0.06, 0.12, 0.25};
+    for (double rs : strengths) {
+      const double holes = run({300, rs, 0.5, false}, style).match.hole_fraction;
+      EXPECT_GT(holes, last) << "rho_s " << rs;
+      last = holes;
+    }
+    last = 2;
+    const std::vector<double> sharpness =
+        testing::sanitized() ? std::vector<double>{30, 300} : std::vector<double>{30, 100, 300};
+    for (double n : sharpness) {
+      const double holes = run({n, 0.1, 0.5, false}, style).match.hole_fraction;
+      EXPECT_LT(holes, last) << "n " << n;
+      last = holes;
+    }
+  }
+}
+
+TEST_F(HighlightSeries, ALambertianSphereHasNoHighlight) {
+  for (const InkStyle& style : {style_for(InkStyle::Marks::stipple), style_for(InkStyle::Marks::hatch)}) {
+    const HighlightCaseResult r = run({0, 0, 0.5, true}, style);
+    EXPECT_EQ(r.match.photoreal_regions, 0);
+    EXPECT_EQ(r.highlight_marks, 0);
+    EXPECT_EQ(r.match.drawn_px, 0);
+  }
+}
+
+// The built-in materials the issue names, under the default sky.
+std::string preset_scene(const std::string& preset, int size) {
+  return R"({"camera": {"projection": "orthographic", "extent": 2.3, "resolution": [)" + std::to_string(size) + ", " +
+         std::to_string(size) + R"(]}, "object": {"sphere": {"radius": 1}}, "material": {"preset": ")" + preset +
+         R"("}, "lights": [{"type": "environment", "builtin": "sky"}], "render": {"supersample": 2}})";
+}
+
+TEST(HighlightPresets, SmoothPlasticAndPolishedMetalShowEveryHighlightGraniteNearlyEvery) {
+  if (testing::sanitized()) GTEST_SKIP() << "three 512² renders: the Release run covers them";
+  for (const InkStyle& style : {style_for(InkStyle::Marks::stipple), style_for(InkStyle::Marks::hatch)})
+    for (const char* preset : {"smooth-plastic", "polished-metal", "granite"}) {
+      const HighlightCaseResult r = run_highlight_scene(preset_scene(preset, 512), style);
+      std::printf("%s %s: %d of %d photoreal highlights drawn\n", preset,
+                  style.marks == InkStyle::Marks::stipple ? "stipples" : "hatching", r.match.found_regions,
+                  r.match.photoreal_regions);
+      EXPECT_GE(r.match.photoreal_regions, 1) << preset;
+      // Granite's sparkle: dozens of tiny regions, a few of them under hatching's texture
+      // clearance (docs/BENCHMARKS.md).
+      EXPECT_GE(r.match.recall, std::string(preset) == "granite" ? 0.7 : 1.0) << preset;
+    }
+}
+
+}  // namespace
+}  // namespace inkmat
