@@ -114,15 +114,9 @@ TEST(Engine, RemovesExactlyTheLabelledCountOfMarksAndLabelsTheUntexturedHighligh
     InkStages st;
     InkStats stats;
     draw_ink(bumpy(), style, &stats, &st);
-    // The untextured highlight's contrast (ink/highlight.h), from the diffuse tone the engine
-    // drew (1 − its coverage target on the object).
-    const Abstraction& a = bumpy();
-    Image diffuse = Image::gray(a.mask.width(), a.mask.height(), 1.0f);
-    for (int y = 0; y < diffuse.height(); ++y)
-      for (int x = 0; x < diffuse.width(); ++x)
-        if (a.mask.at(x, y) >= 0.5f) diffuse.at(x, y) = 1 - st.coverage_target.at(x, y);
-    const HighlightContrast c = highlight_contrast(diffuse, a.specular_untextured, a.specular_textured, a.mask,
-                                                   std::max(a.mask.width(), a.mask.height()));
+    // The untextured highlight's contrast (ink/highlight.h), as the engine computed it.
+    const HighlightContrast& c = st.highlight;
+    ASSERT_EQ(c.untextured.width(), bumpy().mask.width());
     int over_highlight = 0, labelled = 0;
     for (std::size_t i = 0; i < st.marks.size(); ++i) {
       const Vec2& m = st.marks[i];

@@ -85,13 +85,12 @@ TEST(HighlightContrast, AreaRisesWithAmplitudeAndNeverExceedsTheSpecular) {
     EXPECT_GT(area, last) << "amplitude " << a;
     last = area;
   }
-  // A sheen much wider than the window: its highlight is where it rises above the surface
-  // round it, inside the part of it that the absolute rule would take, never beyond.
+  // A sheen much wider than the window rises little above the object round it: its
+  // highlight is at most a small core, not the whole sheen the absolute rule would take.
   const Image sheen = spot(0.3, 60);
   const HighlightContrast c = highlight_contrast(constant(0.4), sheen, sheen, constant(1), kMap);
   for (std::size_t i = 0; i < sheen.pixel_count(); ++i) ASSERT_LE(c.untextured.data()[i], sheen.data()[i] + 1e-6f);
-  EXPECT_LT(area_above(c.untextured, 0.1), area_above(sheen, 0.1));
-  EXPECT_GT(area_above(c.untextured, 0.1), 0);
+  EXPECT_LT(area_above(c.untextured, 0.1), 0.25 * area_above(sheen, 0.1));
 }
 
 TEST(HighlightContrast, TexturedContrastSharesTheUntexturedBackground) {
@@ -114,13 +113,17 @@ TEST(SmallHighlights, ASpotSmallerThanItsMarksKeepsAClearAreaAndIsOutlinedOnLigh
     EXPECT_NEAR(small[0].clear_radius_px, spacing(1 - static_cast<double>(tone)), 1e-6);
     EXPECT_EQ(small[0].outline, 1 - static_cast<double>(tone) < kOutlineBelowCoverage) << "tone " << tone;
   }
-  // A large highlight is drawn by its own holes, and a ripple of the contrast about the
-  // threshold is no spot.
-  const Image big = spot(0.3, 15), ripple = spot(0.11, 1.5);
-  const HighlightContrast cb = highlight_contrast(constant(0.5), big, big, constant(1), kMap);
-  EXPECT_TRUE(small_highlights(cb.untextured, constant(0.5), constant(1), 0.1, spacing).empty());
-  const HighlightContrast cr = highlight_contrast(constant(0.5), ripple, ripple, constant(1), kMap);
-  EXPECT_TRUE(small_highlights(cr.untextured, constant(0.5), constant(1), 0.1, spacing).empty());
+  // A large highlight is drawn by its own holes; a spot fainter than kSmallPeakAbove x the
+  // threshold is not one, nor a spot on the object's edge (a rim's sheen).
+  const Image big = spot(0.3, 15), faint = spot(0.06, 1.5), rim = spot(0.3, 1.5, 2, 100);
+  for (const Image* m : {&big, &faint, &rim}) {
+    const HighlightContrast cm = highlight_contrast(constant(0.5), *m, *m, constant(1), kMap);
+    EXPECT_TRUE(small_highlights(cm.untextured, constant(0.5), constant(1), 0.1, spacing).empty());
+  }
+  // A faint sharp spot, below the threshold but clear of its surroundings, is one.
+  const Image plastic = spot(0.08, 1.5);
+  const HighlightContrast cp = highlight_contrast(constant(0.8), plastic, plastic, constant(1), kMap);
+  EXPECT_EQ(small_highlights(cp.untextured, constant(0.8), constant(1), 0.1, spacing).size(), 1u);
 }
 
 // The whole pipeline on the series. Sanitized builds run a smaller view and fewer cases.
@@ -223,18 +226,23 @@ std::string preset_scene(const std::string& preset, int size) {
          R"("}, "lights": [{"type": "environment", "builtin": "sky"}], "render": {"supersample": 2}})";
 }
 
-TEST(HighlightPresets, SmoothPlasticAndPolishedMetalShowEveryHighlightGraniteNearlyEvery) {
-  if (testing::sanitized()) GTEST_SKIP() << "three 512² renders: the Release run covers them";
+TEST(HighlightPresets, SmoothPlasticPolishedMetalAndGraniteShowTheirHighlights) {
+  if (testing::sanitized()) GTEST_SKIP() << "six 512² renders: the Release run covers them";
   for (const InkStyle& style : {style_for(InkStyle::Marks::stipple), style_for(InkStyle::Marks::hatch)})
     for (const char* preset : {"smooth-plastic", "polished-metal", "granite"}) {
       const HighlightCaseResult r = run_highlight_scene(preset_scene(preset, 512), style);
-      std::printf("%s %s: %d of %d photoreal highlights drawn\n", preset,
+      std::printf("%s %s: %d of %d photoreal highlights drawn; the brightest spot (%.3f over its median) %s\n", preset,
                   style.marks == InkStyle::Marks::stipple ? "stipples" : "hatching", r.match.found_regions,
-                  r.match.photoreal_regions);
-      EXPECT_GE(r.match.photoreal_regions, 1) << preset;
-      // Granite's sparkle: dozens of tiny regions, a few of them under hatching's texture
+                  r.match.photoreal_regions, r.photoreal_brightest_excess, r.match.brightest_drawn ? "drawn" : "not drawn");
+      // smooth-plastic's reflection of the sun stands out by less than the series' 0.1 (about
+      // 0.075): no region by that measure, and it must still be drawn, as a small highlight.
+      EXPECT_GT(r.photoreal_brightest_excess, 0.05) << preset;
+      EXPECT_TRUE(r.match.brightest_drawn) << preset;
+      // Granite's sparkle: dozens of tiny regions, a few of them under the texture marks'
       // clearance (docs/BENCHMARKS.md).
-      EXPECT_GE(r.match.recall, std::string(preset) == "granite" ? 0.7 : 1.0) << preset;
+      if (r.match.photoreal_regions > 0) {
+        EXPECT_GE(r.match.recall, std::string(preset) == "granite" ? 0.9 : 1.0) << preset;
+      }
     }
 }
 

@@ -76,6 +76,8 @@ struct EvalArgs {
   int stipples = 25000;
   std::uint64_t seed = 7;
   std::string json;  // write the figures as JSON too
+  bool highlights = false;   // the highlight series instead (issue 17, docs/BENCHMARKS.md)
+  std::string figures;       // with highlights: write each case's picture here
 };
 int run_eval(const EvalArgs& args);
 

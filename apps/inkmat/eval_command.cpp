@@ -1,13 +1,19 @@
 // `inkmat eval`: the engine's quality on its reference targets (commands.h, ink/evaluate.h).
 #include "commands.h"
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
+#include <inkmat/gallery/highlight_series.h>
 #include <inkmat/ink/evaluate.h>
 
 namespace inkmat_cli {
@@ -29,7 +35,83 @@ nlohmann::json scales_json(const inkmat::FidelityByScale& scales) {
 }
 }  // namespace
 
+// The highlight series (gallery/highlight_series.h) at 512², in every style, and three
+// built-in materials under the default sky.
+int run_eval_highlights(const EvalArgs& a) {
+  namespace fs = std::filesystem;
+  const int size = 512;
+  const fs::path work = fs::temp_directory_path() / ("inkmat-eval-" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  const std::string probe = (work / "windows.exr").string();
+  inkmat::write_window_probe(probe);
+  if (!a.figures.empty()) fs::create_directories(a.figures);
+  struct Style {
+    const char* name;
+    inkmat::InkStyle style;
+  };
+  std::vector<Style> styles(3);
+  styles[0].name = "stipples";
+  styles[1].name = "hatching (flow)";
+  styles[1].style.marks = inkmat::InkStyle::Marks::hatch;
+  styles[2].name = "hatching (aligned)";
+  styles[2].style.marks = inkmat::InkStyle::Marks::hatch;
+  styles[2].style.hatch_layout = inkmat::InkStyle::HatchLayout::aligned;
+  nlohmann::json out = nlohmann::json::array();
+  std::printf("inkmat eval --highlights: a sphere at %d², rho_d 0.5, under a sun and a dim window probe; photoreal\n"
+              "highlights: regions >= 20 px, >= 0.1 over the 61 px median; matched within 4 px\n\n", size);
+  auto figure = [&](const std::string& id) { return a.figures.empty() ? std::string() : (fs::path(a.figures) / (id + ".png")).string(); };
+  for (std::size_t si = 0; si < styles.size(); ++si) {
+    Style& st = styles[si];
+    st.style.seed = a.seed;
+    std::printf("%s\n  %-6s %-6s %8s %8s %9s %9s %10s\n", st.name, "n", "rho_s", "photoreal", "drawn", "precision", "holes %", "demarcated %");
+    int regions = 0, found = 0;
+    double drawn = 0, near = 0;
+    std::vector<inkmat::HighlightCase> cases = {{30, 0.1, 0.5, false}, {100, 0.1, 0.5, false}};
+    for (const inkmat::HighlightCase& c : inkmat::highlight_series()) cases.push_back(c);
+    cases.push_back({0, 0, 0.5, true});
+    for (const inkmat::HighlightCase& c : cases) {
+      char id[96];
+      std::snprintf(id, sizeof id, "%zu_%s_rs%g", si, c.lambertian ? "lambert" : ("n" + std::to_string(static_cast<int>(c.n))).c_str(), c.rho_s);
+      const inkmat::HighlightCaseResult r = inkmat::run_highlight_case(c, size, probe, st.style, figure(id));
+      const inkmat::HighlightMatch& m = r.match;
+      const bool in_series = !c.lambertian && c.n >= 300;
+      if (in_series) regions += m.photoreal_regions, found += m.found_regions, drawn += m.drawn_px, near += m.drawn_near_px;
+      std::printf("  %-6s %-6g %8d %8d %9.2f %9.2f %10.2f%s\n", c.lambertian ? "lambert" : std::to_string(static_cast<int>(c.n)).c_str(),
+                  c.rho_s, m.photoreal_regions, m.found_regions, m.precision, 100 * m.hole_fraction, 100 * m.enclosed_fraction,
+                  in_series ? "" : "   (order / none only)");
+      out.push_back({{"style", st.name}, {"n", c.n}, {"rho_s", c.rho_s}, {"lambertian", c.lambertian},
+                     {"photoreal", m.photoreal_regions}, {"drawn", m.found_regions}, {"precision", m.precision},
+                     {"hole_fraction", m.hole_fraction}, {"enclosed_fraction", m.enclosed_fraction}});
+    }
+    const double recall = regions > 0 ? static_cast<double>(found) / regions : 1, precision = drawn > 0 ? near / drawn : 1;
+    std::printf("  series: %d of %d photoreal highlights drawn (%.0f%%) [goal >= 90%%: %s]; %.0f%% of the drawn highlight "
+                "near one [goal >= 80%%: %s]\n\n", found, regions, 100 * recall, verdict(recall >= 0.9), 100 * precision,
+                verdict(precision >= 0.8));
+  }
+  std::printf("built-in materials under the default sky (512²)\n");
+  for (std::size_t si = 0; si < 2; ++si)
+    for (const char* preset : {"smooth-plastic", "polished-metal", "granite"}) {
+      const std::string scene = std::string(R"({"camera": {"projection": "orthographic", "extent": 2.3, "resolution": [512, 512]},
+        "object": {"sphere": {"radius": 1}}, "material": {"preset": ")") + preset +
+                                R"("}, "lights": [{"type": "environment", "builtin": "sky"}], "render": {"supersample": 2}})";
+      const inkmat::HighlightCaseResult r =
+          inkmat::run_highlight_scene(scene, styles[si].style, figure(std::string(preset) + "_" + std::to_string(si)));
+      std::printf("  %-16s %-16s %d of %d photoreal highlights drawn; brightest spot (%.3f over the median) %s; "
+                  "precision %.2f, holes %.2f%%, demarcated %.2f%%\n", preset, styles[si].name, r.match.found_regions,
+                  r.match.photoreal_regions, r.photoreal_brightest_excess, r.match.brightest_drawn ? "drawn" : "NOT drawn",
+                  r.match.precision, 100 * r.match.hole_fraction, 100 * r.match.enclosed_fraction);
+      out.push_back({{"style", styles[si].name}, {"preset", preset}, {"photoreal", r.match.photoreal_regions},
+                     {"drawn", r.match.found_regions}, {"precision", r.match.precision},
+                     {"brightest_excess", r.photoreal_brightest_excess}, {"brightest_drawn", r.match.brightest_drawn},
+                     {"hole_fraction", r.match.hole_fraction}, {"enclosed_fraction", r.match.enclosed_fraction}});
+    }
+  fs::remove_all(work);
+  if (!a.json.empty()) inkmat::write_text_atomically(a.json, out.dump(2) + "\n");
+  return 0;
+}
+
 int run_eval(const EvalArgs& a) {
+  if (a.highlights) return run_eval_highlights(a);
   const int n = a.size;
   std::printf("inkmat eval: shaded sphere of radius %.0f px in %d x %d (issue 4's reference target)\n\n",
               0.46875 * n, n, n);

@@ -112,6 +112,10 @@ int main(int argc, char** argv) {
   eval->add_option("--stipples", eval_args.stipples, "number of stipples on the shaded sphere")->check(CLI::Range(100, 1000000));
   eval->add_option("--seed", eval_args.seed, "seed");
   eval->add_option("--json", eval_args.json, "also write the figures to this JSON file");
+  eval->add_flag("--highlights", eval_args.highlights,
+                 "instead: the highlight series (lobes under a sun and a window probe, three built-in materials under "
+                 "the sky), drawn highlights against the photoreal ones");
+  eval->add_option("--figures", eval_args.figures, "with --highlights: write each case's picture (photoreal | drawing | match) here");
 
   std::string sheet_out, sheet_title;
   int sheet_columns = 3, sheet_cell = 512;

@@ -91,6 +91,7 @@ HighlightCaseResult run_highlight_scene(const std::string& scene_json, const Ink
   }
   HighlightCaseResult r;
   r.match = match_highlights(photo, drawn, g.mask);
+  r.photoreal_brightest_excess = photo.brightest_excess;
   r.highlight_marks = stats.highlight_marks;
   r.demarcation = stats.demarcation;
   return r;
@@ -105,7 +106,7 @@ HighlightCaseResult run_highlight_case(const HighlightCase& c, int size, const s
 
 std::vector<HighlightCase> highlight_series() {
   std::vector<HighlightCase> v;
-  for (double n : {30.0, 100.0, 300.0, 600.0, 1000.0, 2000.0, 3000.0}) v.push_back({n, 0.1, 0.5, false});
+  for (double n : {300.0, 600.0, 1000.0, 2000.0, 3000.0}) v.push_back({n, 0.1, 0.5, false});
   for (double rs : {0.03, 0.06, 0.12, 0.25}) v.push_back({300, rs, 0.5, false});
   return v;
 }

@@ -33,6 +33,7 @@ std::string highlight_case_scene(const HighlightCase& c, int size, const std::st
 struct HighlightCaseResult {
   HighlightCase c;
   HighlightMatch match;
+  double photoreal_brightest_excess = 0;  // the brightest spot's excess over its median
   int highlight_marks = 0;
   bool demarcation = false;
 };

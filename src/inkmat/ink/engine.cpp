@@ -532,8 +532,24 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   stats.omega_length_px = style.prototype.length_fraction * R;
   stats.omega_warp_px = style.warp_fraction * R;
 
-  // The tone the marks reproduce: tone − untextured specular (§5.3; the highlight comes later).
+  // The tone the marks reproduce (§5.3; the highlight comes later): tone − the untextured
+  // highlight's local contrast K (ink/highlight.h), the part of the specular that stands out
+  // from the surface round it and is drawn as paper. The rest of the specular is surface
+  // brightness, a mirror's reflection of the sky say, and is drawn as tone. (The paper
+  // subtracts all of the specular; where the specular is all highlight, a sharp spot on a
+  // matte surface, the two are the same.)
   Image tone_draw = diffuse_tone(a);
+  const bool highlights = style.gloss == InkStyle::GlossMethod::swap || style.gloss == InkStyle::GlossMethod::threshold;
+  HighlightContrast contrast;
+  if (highlights) {
+    contrast = highlight_contrast(tone_draw, a.specular_untextured, a.specular_textured, a.mask, R);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (a.mask.at(x, y) >= 0.5f) {
+          const float s = std::max(0.0f, a.specular_untextured.at(x, y)), k = std::clamp(contrast.untextured.at(x, y), 0.0f, s);
+          tone_draw.at(x, y) = std::clamp(tone_draw.at(x, y) + s - k, 0.0f, 1.0f);
+        }
+  }
   if (style.gloss == InkStyle::GlossMethod::plain)
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x)
@@ -633,17 +649,15 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   lap(style.marks == InkStyle::Marks::stipple ? "tone marks: stipples (§5.3)" : "tone marks: hatching (§5.3)");
 
   // Gloss: highlight labels from the untextured highlight's local contrast (ink/highlight.h),
-  // a clear area round each small highlight's peak, the swap, removal.
+  // a clear area round each small highlight's peak (one mark spacing, at most
+  // kSmallHighlightMaxSpacingPens pens: a light tone's marks are far apart), the swap, removal.
   GlossSwap gloss;
   const std::uint64_t highlight_seed = sub_seed(style.seed, SeedStream::highlight);
-  const bool highlights = style.gloss == InkStyle::GlossMethod::swap || style.gloss == InkStyle::GlossMethod::threshold;
-  HighlightContrast contrast;
   std::vector<SmallHighlight> small;
   std::vector<bool> forced;
   if (highlights) {
-    contrast = highlight_contrast(tone_draw, a.specular_untextured, a.specular_textured, a.mask, R);
     small = small_highlights(contrast.untextured, tone_draw, a.mask, style.highlight_threshold,
-                             [&](double c) { return tone_mark_spacing_px(1 - c, style, pen, R); });
+                             [&](double c) { return std::min(tone_mark_spacing_px(1 - c, style, pen, R), kSmallHighlightMaxSpacingPens * pen); });
     // Marks where the textured highlight itself stands out (a sparkle of a bumpy surface away
     // from the smooth highlight) are highlight marks too: every highlight the photoreal image
     // shows is drawn; the swap then moves only the smooth highlight's own labels.
@@ -759,6 +773,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
 
   if (stages) {
     stages->coverage_target = std::move(coverage);
+    stages->highlight = contrast;
     stages->prototypes = prototypes;
     stages->tile_width_px = tile_w;
     stages->tile_height_px = tile_h;

@@ -25,6 +25,7 @@
 #include <inkmat/ink/drawing.h>
 #include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/gloss_swap.h>
+#include <inkmat/ink/highlight.h>
 #include <inkmat/ink/style.h>
 
 namespace inkmat {
@@ -60,7 +61,8 @@ struct InkStats {
 
 /// What each stage produced (pixels of the drawing), for `--debug-dir` and the tests.
 struct InkStages {
-  Image coverage_target;                 // 1 − (tone − untextured specular) on the object, 0 off it
+  Image coverage_target;                 // 1 − (tone − the untextured highlight's contrast K) on the object, 0 off it
+  HighlightContrast highlight;           // the highlight's background and contrast maps (ink/highlight.h)
   std::vector<Polyline> prototypes;      // §5.1, relative to one texture tile's origin
   double tile_width_px = 0, tile_height_px = 0;
   std::vector<Polyline> texture_lines;   // §5.2, laid out, warped and clipped

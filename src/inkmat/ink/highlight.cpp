@@ -17,6 +17,8 @@ namespace {
 constexpr double kBackgroundWindow = 0.12;
 // Specular (exposed luminance) below which a pixel is the surface round a highlight.
 constexpr double kSurfaceBelow = 0.05;
+// How near the object's edge (a fraction of R) an island of specular reaches it.
+constexpr double kEdgeNear = 0.02;
 
 bool on(const Image& mask, int x, int y) { return mask.empty() || mask.at(x, y) >= 0.5f; }
 
@@ -118,15 +120,46 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) L.at(x, y) = static_cast<float>(shown(specular_untextured, x, y));
   const double R = std::max(1.0, resolution_px);
-  // The surface around a highlight is where the specular adds little: pixels whose specular
-  // reaches kSurfaceBelow are left out of the median and filled from the surface round them, so
-  // that a highlight wider than half the window (a window's reflection, flat inside) does not
-  // raise its own background and come out hollow.
+  // Two backgrounds: the plain median of L, and the median of the surface round a highlight,
+  // where the specular adds little (pixels whose specular reaches kSurfaceBelow are left out and
+  // filled from the surface round them). A highlight wider than half the window (a window's
+  // reflection, flat inside) raises its own plain median and comes out hollow, so inside each
+  // island of specular the surface surrounds (not touching the object's edge) the surface's
+  // median is the background. A specular that reaches the edge is not an island: a sheen along
+  // a rim, or a mirror whose reflection is all of it, keeps the plain median.
+  const double window = kBackgroundWindow * R;
   Image surface = Image::gray(w, h);
+  cv::Mat specular(h, w, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!on(mask, x, y)) continue;
+      const bool s = static_cast<double>(specular_untextured.at(x, y)) < kSurfaceBelow;
+      surface.at(x, y) = s ? 1.0f : 0.0f;
+      if (!s) specular.at<unsigned char>(y, x) = 255;
+    }
+  cv::Mat islands;
+  const int n = cv::connectedComponents(specular, islands, 8, CV_32S);
+  // Reaching the edge: coming within kEdgeNear x R of it (a grazing lobe may fade in the last
+  // pixels before the silhouette).
+  cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      surface.at(x, y) = on(mask, x, y) && static_cast<double>(specular_untextured.at(x, y)) < kSurfaceBelow ? 1.0f : 0.0f;
-  const cv::Mat median = median_background(extended_8bit(L, surface), kBackgroundWindow * R);
+      if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
+  cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<char> open(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int l = islands.at<int>(y, x);
+      if (l > 0 && static_cast<double>(to_edge.at<float>(y + 1, x + 1)) <= kEdgeNear * R) open[static_cast<std::size_t>(l)] = 1;
+    }
+  cv::Mat median = median_background(extended_8bit(L, mask), window);
+  if (std::any_of(open.begin() + 1, open.end(), [](char o) { return !o; }) ) {
+    const cv::Mat on_surface = median_background(extended_8bit(L, surface), window);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (const int l = islands.at<int>(y, x); l > 0 && !open[static_cast<std::size_t>(l)])
+          median.at<float>(y, x) = on_surface.at<float>(y, x);
+  }
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       if (!on(mask, x, y)) continue;
@@ -171,12 +204,21 @@ std::vector<SmallHighlight> small_highlights(const Image& contrast_untextured, c
                                              const Image& mask, double threshold,
                                              const std::function<double(double)>& spacing_px) {
   std::vector<SmallHighlight> out;
-  for (const ContrastRegion& r : contrast_regions(contrast_untextured, mask, threshold)) {
+  const int w = contrast_untextured.width(), h = contrast_untextured.height();
+  if (w == 0 || h == 0) return out;
+  cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
+  cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const double edge = kEdgeNear * std::max(w, h);
+  for (const ContrastRegion& r : contrast_regions(contrast_untextured, mask, kSmallFrom * threshold)) {
     const int x = static_cast<int>(r.peak.x), y = static_cast<int>(r.peak.y);
+    if (r.peak_contrast < kSmallPeakAbove * threshold || !(static_cast<double>(to_edge.at<float>(y + 1, x + 1)) > edge)) continue;
     const double coverage = 1 - std::clamp(static_cast<double>(diffuse_tone.at(x, y)), 0.0, 1.0);
     const double s = spacing_px(coverage);
     if (!(s > 0) || !std::isfinite(s)) continue;
-    if (r.area_px >= kPi * 4 * s * s || r.peak_contrast < kSmallPeakAbove * threshold) continue;
+    if (r.area_px >= kPi * 4 * s * s) continue;
     SmallHighlight hl;
     hl.peak = r.peak;
     hl.peak_contrast = r.peak_contrast;

@@ -42,9 +42,11 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
                                      const Image& specular_textured, const Image& mask, double resolution_px);
 
 /// A highlight too small for its marks: a connected region (8-neighbour) of untextured
-/// contrast >= the threshold whose area is under pi (2 x the local mark spacing)^2 and whose
-/// peak reaches kSmallPeakAbove x the threshold (a clear spot, not a ripple of the contrast
-/// about the threshold along a sheen). Marks within
+/// contrast >= kSmallFrom x the threshold whose area is under pi (2 x the local mark spacing)^2,
+/// whose peak reaches kSmallPeakAbove x the threshold, away from the object's edge (more than
+/// 0.02 R: a sheen along a rim is no spot). A spot that small is seen by its peak against the
+/// surface round it: a plastic's faint reflection of the sun stands out by less than a large
+/// highlight must, and is still the brightest point a viewer sees there. Marks within
 /// `clear_radius_px` of its peak are highlight marks whatever their own threshold, so that at
 /// least one mark spacing of paper shows round it; where the tone's marks are sparse (coverage
 /// under kOutlineBelowCoverage) a hole would not read, and it gets a small sketchy outline.
@@ -57,7 +59,10 @@ struct SmallHighlight {
 };
 
 inline constexpr double kOutlineBelowCoverage = 0.3;
-inline constexpr double kSmallPeakAbove = 1.5;
+inline constexpr double kSmallFrom = 0.5;
+inline constexpr double kSmallPeakAbove = 0.7;
+/// The engine's cap on the spacing a small highlight is measured and cleared by, in pens.
+inline constexpr double kSmallHighlightMaxSpacingPens = 4;
 
 /// Connected regions of contrast >= threshold on the object (8-neighbour): per region its
 /// pixel count and peak.

@@ -47,15 +47,29 @@ HighlightRegions photoreal_highlights(const Image& luminance, const Image& mask,
   r.height = h;
   r.label.assign(static_cast<std::size_t>(w) * h, 0);
   if (w == 0 || h == 0) return r;
-  const Image median = object_median(luminance, mask, std::max(3, window_px | 1));
+  // The object less its outermost 2 px: a supersampled photoreal pixel on the silhouette mixes
+  // in the backdrop behind it, which is not the object's brightness.
+  Image inner = Image::gray(w, h);
+  {
+    cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
+    cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) inner.at(x, y) = to_edge.at<float>(y + 1, x + 1) > 2.0f ? 1.0f : 0.0f;
+  }
+  const Image median = object_median(luminance, inner, std::max(3, window_px | 1));
   cv::Mat bright(h, w, CV_8U, cv::Scalar(0));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      if (!on(mask, x, y)) continue;
+      if (!on(inner, x, y)) continue;
       const float v = luminance.at(x, y);
       const double linear = std::isfinite(v) ? std::max(0.0, static_cast<double>(v)) : 0.0;
-      if (!specular.empty() && !(static_cast<double>(specular.at(x, y)) >= excess)) continue;
-      if (linear - static_cast<double>(median.at(x, y)) >= excess) bright.at<unsigned char>(y, x) = 255;
+      const double e = linear - static_cast<double>(median.at(x, y));
+      if (!specular.empty() && !(static_cast<double>(specular.at(x, y)) >= std::max(excess, e))) continue;
+      if (e > r.brightest_excess) r.brightest_excess = e, r.brightest_x = x, r.brightest_y = y;
+      if (e >= excess) bright.at<unsigned char>(y, x) = 255;
     }
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(bright, labels, stats, centroids, 8, CV_32S);
@@ -154,6 +168,8 @@ HighlightMatch match_highlights(const HighlightRegions& photoreal, const DrawnHi
       }
     }
   m.found_regions = static_cast<int>(std::count(found.begin(), found.end(), true));
+  if (photoreal.brightest_x >= 0)
+    m.brightest_drawn = static_cast<double>(to_drawn.at<float>(photoreal.brightest_y, photoreal.brightest_x)) <= near_px;
   m.recall = m.photoreal_regions > 0 ? static_cast<double>(m.found_regions) / m.photoreal_regions : 1;
   m.precision = m.drawn_px > 0 ? m.drawn_near_px / m.drawn_px : 1;
   return m;

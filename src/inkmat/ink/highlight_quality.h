@@ -21,14 +21,21 @@ struct HighlightRegions {
   std::vector<int> label;
   std::vector<int> area_px;  // per region, index label - 1
   int count() const { return static_cast<int>(area_px.size()); }
+  /// The pixel that stands out most (largest excess over the median, where the specular adds
+  /// at least that excess when `specular` is given): the brightest spot a viewer sees, counted
+  /// or not. Negative excess where there is none.
+  int brightest_x = -1, brightest_y = -1;
+  double brightest_excess = -1;
 };
 
 /// The highlights a viewer sees in the photoreal image: the connected regions (8-neighbour)
 /// of at least `min_area_px` object pixels whose linear luminance is brighter than the median over a `window_px` square around them by at least `excess` (the
 /// median of the object alone, ink/highlight.h object_median: the dark backdrop beyond the
-/// silhouette is not a surface the highlight stands out from).
+/// silhouette is not a surface the highlight stands out from), leaving out the object's outermost
+/// 2 px, where a supersampled photoreal pixel mixes in the backdrop.
 /// With `specular` (the photoreal's own specular luminance, the lobes alone with the shading
-/// normal; not empty), a pixel counts only where the specular itself adds at least `excess`:
+/// normal; not empty), a pixel counts only where the specular itself adds its excess over the
+/// median (and at least `excess`):
 /// a speckle of a diffuse map that stands out by its colour is texture, not a highlight.
 HighlightRegions photoreal_highlights(const Image& luminance, const Image& mask, int window_px = 61,
                                       double excess = 0.1, int min_area_px = 20, const Image& specular = {});
@@ -50,6 +57,7 @@ struct HighlightMatch {
   double drawn_px = 0;          // drawn highlight area
   double drawn_near_px = 0;     // of it, within near_px of a photoreal region
   double precision = 1;         // drawn_near / drawn (1 when nothing is drawn)
+  bool brightest_drawn = false; // a drawn highlight within near_px of the photoreal's brightest spot
   double hole_fraction = 0;     // paper holes / object area
   double enclosed_fraction = 0; // demarcated area / object area
 };
