@@ -109,8 +109,15 @@ TEST(Engine, DrawsTheFourLayersWithEveryKindOfMark) {
   EXPECT_GT(stats.texture_scale, 0);
 }
 
+// A low highlight threshold: the bumpy sphere's sun is a small spot, and its sky's reflection
+// stands out from the sphere round it by a few hundredths; at 0.02 both are highlight.
+InkStyle low_threshold(InkStyle s) {
+  s.highlight_threshold = 0.02;
+  return s;
+}
+
 TEST(Engine, RemovesExactlyTheLabelledCountOfMarksAndLabelsTheUntexturedHighlight) {
-  for (const InkStyle& style : {stipple_style(), hatch_style(), aligned_hatch_style()}) {
+  for (const InkStyle& style : {low_threshold(stipple_style()), low_threshold(hatch_style()), low_threshold(aligned_hatch_style())}) {
     InkStages st;
     InkStats stats;
     draw_ink(bumpy(), style, &stats, &st);
@@ -145,7 +152,7 @@ TEST(Engine, RemovesExactlyTheLabelledCountOfMarksAndLabelsTheUntexturedHighligh
 
 TEST(Engine, SwapSendsHighlightMarksWhereTheTexturedHighlightIsBrighter) {
   InkStages st;
-  draw_ink(bumpy(), stipple_style(), nullptr, &st);
+  draw_ink(bumpy(), low_threshold(stipple_style()), nullptr, &st);
   const Abstraction& a = bumpy();
   auto positive = [&](const std::vector<MarkLabel>& labels) {
     int n = 0;
