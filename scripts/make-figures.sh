@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates docs/figures/: the paper's Figs. 10, 12 and 13 and hatching on meshes, made by inkmat from the scenes in
-# scripts/figures/. Needs only the built CLI (make build); runs in about half a minute.
+# Regenerates docs/figures/: the paper's Figs. 10, 12 and 13, hatching on meshes and the highlights, made by inkmat
+# from the scenes in scripts/figures/. Needs only the built CLI (make build); runs in about two minutes.
 #   usage: scripts/make-figures.sh [path/to/inkmat]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -87,5 +87,18 @@ for n in 10 60 300 1500 8000; do
 done
 "$INKMAT" sheet -o "$OUT/fig13_gloss_series.png" --columns 5 --cell 360 \
   --title "Fig. 13 - rising specular sharpness (demarcation lines above p_sharp = 40)" "${args[@]}"
+
+# --- Highlights: every highlight of the photoreal image drawn (issue 17) -------------------
+# Each picture: photoreal | drawing | match (photoreal highlights red, drawn highlight green,
+# both yellow). About a minute: `inkmat eval --highlights` renders the whole series.
+"$INKMAT" eval --highlights --figures "$TMP/hl" >/dev/null
+"$INKMAT" sheet -o "$OUT/highlights.png" --columns 2 --cell 900 \
+  --title "Highlights by local contrast: sun and window reflections drawn at their size (red: photoreal only, green: drawn only, yellow: both)" \
+  "$TMP/hl/0_n3000_rs0.1.png" "n = 3000, rho_s 0.1, stipples: the sun demarcated, three windows cleared" \
+  "$TMP/hl/1_n1000_rs0.1.png" "n = 1000, rho_s 0.1, flow hatching" \
+  "$TMP/hl/0_n300_rs0.03.png" "n = 300, rho_s 0.03, stipples: a faint highlight, small and clean" \
+  "$TMP/hl/0_n300_rs0.25.png" "n = 300, rho_s 0.25, stipples: a strong one, large and bold" \
+  "$TMP/hl/smooth-plastic_0.png" "smooth-plastic under the sky: the sun's faint spot kept clear and ringed" \
+  "$TMP/hl/polished-metal_1.png" "polished-metal, hatching: the sky's reflection is tone, the sun and horizon paper"
 
 ls -1 "$OUT"/*.png

@@ -34,57 +34,62 @@ float decode(double code) {
   return static_cast<float>(q / (1 - q));
 }
 
-// L on the object, and off it the value of the nearest object pixel (breadth-first over
-// 4-neighbours), encoded.
-cv::Mat extended_8bit(const Image& L, const Image& mask) {
-  const int w = L.width(), h = L.height();
-  cv::Mat out(h, w, CV_8U, cv::Scalar(0));
-  std::vector<char> done(static_cast<std::size_t>(w) * h, 0);
+// The median of `values` on `mask` over a square window of `window_px`. It is taken on a copy
+// shrunk by f (the window there about 31 px: a background needs no finer grid), each block the
+// mean of its masked pixels, the blocks with none filled with the nearest block that has some
+// (breadth-first over 4-neighbours, so that neither the world off the object nor a left-out
+// island drags the median), encoded to 8 bits (encode), and brought back by bilinear
+// interpolation, decoded.
+cv::Mat masked_median(const Image& values, const Image& mask, double window_px) {
+  const int w = values.width(), h = values.height();
+  const int f = std::max(1, static_cast<int>(std::floor(window_px / 31)));
+  const int sw = std::max(1, w / f), sh = std::max(1, h / f);
+  std::vector<double> sum(static_cast<std::size_t>(sw) * sh, 0.0), weight(sum.size(), 0.0);
+  for (int y = 0; y < h; ++y) {
+    const int by = std::min(sh - 1, y / f);
+    for (int x = 0; x < w; ++x) {
+      if (!on(mask, x, y)) continue;
+      const float v = values.at(x, y);
+      const std::size_t j = static_cast<std::size_t>(by) * sw + std::min(sw - 1, x / f);
+      sum[j] += std::isfinite(v) ? std::max(0.0, static_cast<double>(v)) : 0.0;
+      weight[j] += 1;
+    }
+  }
+  cv::Mat small(sh, sw, CV_8U, cv::Scalar(0));
+  std::vector<char> done(sum.size(), 0);
   std::deque<int> queue;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (on(mask, x, y)) {
-        out.at<unsigned char>(y, x) = encode(L.at(x, y));
-        done[static_cast<std::size_t>(y) * w + x] = 1;
-        queue.push_back(y * w + x);
-      }
-  if (queue.empty()) return out;
+  for (int y = 0; y < sh; ++y)
+    for (int x = 0; x < sw; ++x) {
+      const std::size_t j = static_cast<std::size_t>(y) * sw + x;
+      if (!(weight[j] > 0)) continue;
+      small.at<unsigned char>(y, x) = encode(static_cast<float>(sum[j] / weight[j]));
+      done[j] = 1;
+      queue.push_back(y * sw + x);
+    }
   while (!queue.empty()) {
     const int i = queue.front();
     queue.pop_front();
-    const int x = i % w, y = i / w;
-    const unsigned char v = out.at<unsigned char>(y, x);
+    const int x = i % sw, y = i / sw;
+    const unsigned char v = small.at<unsigned char>(y, x);
     const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
     for (int k = 0; k < 4; ++k) {
-      if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h) continue;
-      const std::size_t j = static_cast<std::size_t>(ny[k]) * w + nx[k];
+      if (nx[k] < 0 || ny[k] < 0 || nx[k] >= sw || ny[k] >= sh) continue;
+      const std::size_t j = static_cast<std::size_t>(ny[k]) * sw + nx[k];
       if (done[j]) continue;
       done[j] = 1;
-      out.at<unsigned char>(ny[k], nx[k]) = v;
-      queue.push_back(ny[k] * w + nx[k]);
+      small.at<unsigned char>(ny[k], nx[k]) = v;
+      queue.push_back(ny[k] * sw + nx[k]);
     }
   }
-  return out;
-}
-
-// The median over a square window of `window_px`, on a copy shrunk so that the window is about
-// 31 px there (a median's background needs no finer grid), brought back by bilinear
-// interpolation, decoded.
-cv::Mat median_background(const cv::Mat& l8, double window_px) {
-  const int w = l8.cols, h = l8.rows;
-  const int f = std::max(1, static_cast<int>(std::floor(window_px / 31)));
-  cv::Mat small;
-  if (f > 1) cv::resize(l8, small, cv::Size(std::max(1, w / f), std::max(1, h / f)), 0, 0, cv::INTER_AREA);
-  else small = l8;
   const int k = std::max(3, static_cast<int>(std::lround(window_px / f)) | 1);
   cv::Mat med;
   cv::medianBlur(small, med, k);
-  cv::Mat full;
-  if (f > 1) cv::resize(med, full, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
-  else full = med;
-  cv::Mat out(h, w, CV_32F);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) out.at<float>(y, x) = decode(full.at<unsigned char>(y, x));
+  cv::Mat decoded(sh, sw, CV_32F);
+  for (int y = 0; y < sh; ++y)
+    for (int x = 0; x < sw; ++x) decoded.at<float>(y, x) = decode(med.at<unsigned char>(y, x));
+  cv::Mat out;
+  if (f > 1) cv::resize(decoded, out, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
+  else out = decoded;
   return out;
 }
 
@@ -94,7 +99,7 @@ Image object_median(const Image& values, const Image& mask, double window_px) {
   const int w = values.width(), h = values.height();
   Image out = Image::gray(w, h);
   if (w == 0 || h == 0) return out;
-  const cv::Mat m = median_background(extended_8bit(values, mask), window_px);
+  const cv::Mat m = masked_median(values, mask, window_px);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) out.at(x, y) = m.at<float>(y, x);
   return out;
@@ -152,9 +157,9 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
       const int l = islands.at<int>(y, x);
       if (l > 0 && static_cast<double>(to_edge.at<float>(y + 1, x + 1)) <= kEdgeNear * R) open[static_cast<std::size_t>(l)] = 1;
     }
-  cv::Mat median = median_background(extended_8bit(L, mask), window);
+  cv::Mat median = masked_median(L, mask, window);
   if (std::any_of(open.begin() + 1, open.end(), [](char o) { return !o; }) ) {
-    const cv::Mat on_surface = median_background(extended_8bit(L, surface), window);
+    const cv::Mat on_surface = masked_median(L, surface, window);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
         if (const int l = islands.at<int>(y, x); l > 0 && !open[static_cast<std::size_t>(l)])
