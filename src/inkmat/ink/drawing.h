@@ -3,6 +3,7 @@
 // coordinates of the drawing ((0,0) the top-left corner, x right, y down; width x height px).
 // Every mark is made with one pen: strokes are polylines of the pen's width, dots are round
 // marks of the pen's width (stipples). Ink is black on white paper.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,25 @@ struct Drawing {
   std::vector<DrawingLayer> layers;
   bool operator==(const Drawing&) const = default;
 };
+
+/// The drawing on paper: its width in millimetres and the pen's. The engine sizes its marks by
+/// the pen (pen_width_px); the writers (output/drawing_writer.h) size the page by both.
+struct PageSettings {
+  /// Width of the page in mm; 0 = the drawing's larger side is 200 mm. The height follows the
+  /// drawing's aspect ratio.
+  double width_mm = 0;
+  double pen_width_mm = 0.35;
+  bool operator==(const PageSettings&) const = default;
+};
+
+/// Millimetres per drawing pixel for these settings.
+inline double mm_per_pixel(const Drawing& d, const PageSettings& page) {
+  const int side = std::max(1, std::max(d.width, d.height));
+  const double width_mm = page.width_mm > 0 ? page.width_mm : 200.0 * std::max(1, d.width) / side;
+  return width_mm / std::max(1, d.width);
+}
+/// The pen's width in drawing pixels.
+inline double pen_width_px(const Drawing& d, const PageSettings& page) { return page.pen_width_mm / mm_per_pixel(d, page); }
 
 /// The four layer ids, in drawing order.
 inline const std::vector<std::string>& drawing_layer_ids() {

@@ -15,7 +15,7 @@
 
 #include <inkmat/ink/prototype_lines.h>
 #include <inkmat/ink/sketchy.h>
-#include <inkmat/output/drawing_writer.h>
+#include <inkmat/ink/drawing.h>
 
 namespace inkmat {
 

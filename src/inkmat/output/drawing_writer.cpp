@@ -86,14 +86,6 @@ void draw_marks(cairo_t* cr, const Drawing& d, double pen_px) {
 
 }  // namespace
 
-double mm_per_pixel(const Drawing& d, const PageSettings& page) {
-  const int side = std::max(1, std::max(d.width, d.height));
-  const double width_mm = page.width_mm > 0 ? page.width_mm : 200.0 * std::max(1, d.width) / side;
-  return width_mm / std::max(1, d.width);
-}
-
-double pen_width_px(const Drawing& d, const PageSettings& page) { return page.pen_width_mm / mm_per_pixel(d, page); }
-
 std::string drawing_to_svg(const Drawing& d, const PageSettings& page) {
   const double mm = mm_per_pixel(d, page);
   const double pen = pen_width_px(d, page);

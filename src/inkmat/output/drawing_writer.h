@@ -15,18 +15,7 @@
 
 namespace inkmat {
 
-struct PageSettings {
-  /// Width of the page in mm; 0 = the drawing's larger side is 200 mm. The height follows the
-  /// drawing's aspect ratio.
-  double width_mm = 0;
-  double pen_width_mm = 0.35;
-  bool operator==(const PageSettings&) const = default;
-};
-
-/// Millimetres per drawing pixel for these settings.
-double mm_per_pixel(const Drawing& d, const PageSettings& page);
-/// The pen's width in drawing pixels.
-double pen_width_px(const Drawing& d, const PageSettings& page);
+// PageSettings, mm_per_pixel and pen_width_px: ink/drawing.h (the engine sizes its marks by them).
 
 /// The SVG document as text.
 std::string drawing_to_svg(const Drawing& d, const PageSettings& page);
