@@ -95,6 +95,19 @@ cv::Mat masked_median(const Image& values, const Image& mask, double window_px) 
 
 }  // namespace
 
+Image distance_to_edge(const Image& mask, int w, int h) {
+  Image out = Image::gray(w, h);
+  if (w == 0 || h == 0) return out;
+  cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), dist;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
+  cv::distanceTransform(object, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out.at(x, y) = dist.at<float>(y + 1, x + 1);
+  return out;
+}
+
 Image object_median(const Image& values, const Image& mask, double window_px) {
   const int w = values.width(), h = values.height();
   Image out = Image::gray(w, h);
@@ -146,16 +159,12 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
   const int n = cv::connectedComponents(specular, islands, 8, CV_32S);
   // Reaching the edge: coming within kEdgeNear x R of it (a grazing lobe may fade in the last
   // pixels before the silhouette).
-  cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
-  cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const Image to_edge = distance_to_edge(mask, w, h);
   std::vector<char> open(static_cast<std::size_t>(n), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const int l = islands.at<int>(y, x);
-      if (l > 0 && static_cast<double>(to_edge.at<float>(y + 1, x + 1)) <= kEdgeNear * R) open[static_cast<std::size_t>(l)] = 1;
+      if (l > 0 && static_cast<double>(to_edge.at(x, y)) <= kEdgeNear * R) open[static_cast<std::size_t>(l)] = 1;
     }
   cv::Mat median = masked_median(L, mask, window);
   if (std::any_of(open.begin() + 1, open.end(), [](char o) { return !o; }) ) {
@@ -211,15 +220,11 @@ std::vector<SmallHighlight> small_highlights(const Image& contrast_untextured, c
   std::vector<SmallHighlight> out;
   const int w = contrast_untextured.width(), h = contrast_untextured.height();
   if (w == 0 || h == 0) return out;
-  cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
-  cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const Image to_edge = distance_to_edge(mask, w, h);
   const double edge = kEdgeNear * std::max(w, h);
   for (const ContrastRegion& r : contrast_regions(contrast_untextured, mask, kSmallFrom * threshold)) {
     const int x = static_cast<int>(r.peak.x), y = static_cast<int>(r.peak.y);
-    if (r.peak_contrast < kSmallPeakAbove * threshold || !(static_cast<double>(to_edge.at<float>(y + 1, x + 1)) > edge)) continue;
+    if (r.peak_contrast < kSmallPeakAbove * threshold || !(static_cast<double>(to_edge.at(x, y)) > edge)) continue;
     const double coverage = 1 - std::clamp(static_cast<double>(diffuse_tone.at(x, y)), 0.0, 1.0);
     const double s = spacing_px(coverage);
     if (!(s > 0) || !std::isfinite(s)) continue;

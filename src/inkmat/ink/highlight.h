@@ -73,6 +73,11 @@ struct ContrastRegion {
 };
 std::vector<ContrastRegion> contrast_regions(const Image& contrast, const Image& mask, double threshold);
 
+/// Per pixel of a width x height view, the distance (px) to the nearest pixel off the object
+/// (`mask` < 0.5; an empty mask is all object), pixels beyond the view counting as off it; 0
+/// off the object.
+Image distance_to_edge(const Image& mask, int width, int height);
+
 /// The median of `values` (clamped to [0, 1], 8-bit steps) over a square window of `window_px`
 /// on the object alone: outside it the values are extended from the nearest object pixel.
 /// Windows over 31 px are taken on a copy shrunk to a window of about 31 px and brought back

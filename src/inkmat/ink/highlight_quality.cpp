@@ -49,16 +49,8 @@ HighlightRegions photoreal_highlights(const Image& luminance, const Image& mask,
   if (w == 0 || h == 0) return r;
   // The object less its outermost 2 px: a supersampled photoreal pixel on the silhouette mixes
   // in the backdrop behind it, which is not the object's brightness.
-  Image inner = Image::gray(w, h);
-  {
-    cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
-    cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) inner.at(x, y) = to_edge.at<float>(y + 1, x + 1) > 2.0f ? 1.0f : 0.0f;
-  }
+  Image inner = distance_to_edge(mask, w, h);
+  for (std::size_t i = 0; i < inner.pixel_count(); ++i) inner.data()[i] = inner.data()[i] > 2.0f ? 1.0f : 0.0f;
   const Image median = object_median(luminance, inner, std::max(3, window_px | 1));
   cv::Mat bright(h, w, CV_8U, cv::Scalar(0));
   for (int y = 0; y < h; ++y)
