@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -244,6 +245,19 @@ TEST(HighlightPresets, SmoothPlasticPolishedMetalAndGraniteShowTheirHighlights) 
         EXPECT_GE(r.match.recall, std::string(preset) == "granite" ? 0.9 : 1.0) << preset;
       }
     }
+}
+
+TEST(HighlightEvalCli, BadOutputsAreRefusedBeforeAnyRender) {
+  testing::TempDir dir;
+  const std::string file = dir.file("not-a-folder");
+  testing::write_text(file, "x");
+  const testing::CommandResult figures = testing::run_cli("eval --highlights --figures " + file);
+  EXPECT_EQ(figures.exit_code, 2) << figures.output;
+  EXPECT_NE(figures.output.find("--figures"), std::string::npos) << figures.output;
+  const testing::CommandResult json = testing::run_cli("eval --highlights --json " + dir.file("missing/x.json"));
+  EXPECT_EQ(json.exit_code, 2) << json.output;
+  EXPECT_NE(json.output.find("--json"), std::string::npos) << json.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("missing")));
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution, bool with_d
 /// Throws InputError, before any work, for an output that cannot be written: a wrong
 /// extension, a missing folder, a folder where a file goes (or a file where --debug-dir goes).
 void check_outputs(const DrawArgs& a);
+/// An output file's checks before any work: its extension (lower case, with the dot), its
+/// folder exists, it is not a folder. InputError naming the path and the flag otherwise.
+void check_output(const std::string& path, const char* flag, const char* ext);
 /// The --settings file (a JSON object whose `style`, if any, is an object), or nothing.
 std::optional<nlohmann::json> read_settings(const DrawArgs& a);
 /// The style: the defaults, then `base_style` (a scene's, from `base_file`) or, when given, the

@@ -51,16 +51,6 @@ std::string lower_ext(const std::string& path) {
   return ext;
 }
 
-void check_output(const std::string& path, const char* flag, const char* ext) {
-  if (path.empty()) return;
-  if (lower_ext(path) != ext)
-    throw inkmat::InputError(path, flag, std::string("expected a file name ending in ") + ext);
-  const fs::path parent = fs::absolute(path).parent_path();
-  if (!fs::is_directory(parent))
-    throw inkmat::InputError(path, flag, "the folder '" + parent.string() + "' does not exist");
-  if (fs::is_directory(path)) throw inkmat::InputError(path, flag, "expected a file, and this is a folder");
-}
-
 /// "out.svg" -> "out.settings.json".
 std::string settings_path(const std::string& svg) {
   fs::path p(svg);
@@ -108,6 +98,16 @@ void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkSty
 }
 
 }  // namespace
+
+void check_output(const std::string& path, const char* flag, const char* ext) {
+  if (path.empty()) return;
+  if (lower_ext(path) != ext)
+    throw inkmat::InputError(path, flag, std::string("expected a file name ending in ") + ext);
+  const fs::path parent = fs::absolute(path).parent_path();
+  if (!fs::is_directory(parent))
+    throw inkmat::InputError(path, flag, "the folder '" + parent.string() + "' does not exist");
+  if (fs::is_directory(path)) throw inkmat::InputError(path, flag, "expected a file, and this is a folder");
+}
 
 // --- shared by the drawing commands (commands.h) ---------------------------------------
 

@@ -40,11 +40,19 @@ nlohmann::json scales_json(const inkmat::FidelityByScale& scales) {
 int run_eval_highlights(const EvalArgs& a) {
   namespace fs = std::filesystem;
   const int size = 512;
+  // Outputs checked before the minute of renders.
+  check_output(a.json, "--json", ".json");
+  if (!a.figures.empty() && fs::exists(a.figures) && !fs::is_directory(a.figures))
+    throw inkmat::InputError(a.figures, "--figures", "expected a folder for the pictures, and this is a file");
   const fs::path work = fs::temp_directory_path() / ("inkmat-eval-" + std::to_string(::getpid()));
   fs::create_directories(work);
   const std::string probe = (work / "windows.exr").string();
   inkmat::write_window_probe(probe);
-  if (!a.figures.empty()) fs::create_directories(a.figures);
+  if (!a.figures.empty()) {
+    std::error_code ec;
+    fs::create_directories(a.figures, ec);
+    if (ec) throw inkmat::InputError(a.figures, "--figures", "cannot create this folder: " + ec.message());
+  }
   struct Style {
     const char* name;
     inkmat::InkStyle style;
