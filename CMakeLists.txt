@@ -13,15 +13,17 @@ option(INKMAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(INKMAT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(INKMAT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
-# Warnings as an interface target so that every inkmat target gets the same set.
-add_library(inkmat_warnings INTERFACE)
-target_compile_options(inkmat_warnings INTERFACE -Wall -Wextra -Wpedantic -Wdouble-promotion -Wshadow)
-
-add_library(inkmat_sanitizers INTERFACE)
-if(INKMAT_SANITIZE)
-  target_compile_options(inkmat_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_link_options(inkmat_sanitizers INTERFACE -fsanitize=address,undefined)
-endif()
+# Warnings and sanitizers: PRIVATE to each of our targets (inkmat_defaults below), so that a
+# project linking inkmat does not inherit them.
+set(INKMAT_WARNINGS -Wall -Wextra -Wpedantic -Wdouble-promotion -Wshadow)
+set(INKMAT_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+function(inkmat_defaults target)
+  target_compile_options(${target} PRIVATE ${INKMAT_WARNINGS})
+  if(INKMAT_SANITIZE)
+    target_compile_options(${target} PRIVATE ${INKMAT_SANITIZER_FLAGS})
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
 
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -47,76 +49,131 @@ foreach(module core imgproc imgcodecs)
                                                      INTERFACE_INCLUDE_DIRECTORIES "${OPENCV_INCLUDE_DIR}")
 endforeach()
 
-# The library, folder by folder in pipeline order (see docs/ARCHITECTURE.md).
-add_library(inkmat STATIC
-  # core: images, maths, errors, parallel-for, progress, JSON reading
-  src/inkmat/core/error.cpp
-  src/inkmat/core/image.cpp
-  src/inkmat/core/image_io.cpp
-  src/inkmat/core/parallel.cpp
-  src/inkmat/core/progress.cpp
-  src/inkmat/core/json_reader.cpp
-  src/inkmat/core/fftw_lock.cpp
-  src/inkmat/core/quadrature.cpp
-  # 1. scene: the JSON scene and what it names
-  src/inkmat/scene/geometry.cpp
-  src/inkmat/scene/mesh.cpp
-  src/inkmat/scene/builtin_meshes.cpp
-  src/inkmat/scene/camera.cpp
-  src/inkmat/scene/environment.cpp
-  src/inkmat/scene/scene_reader.cpp
-  src/inkmat/scene/default_scene.cpp
-  # materials: BRDF, normal maps, procedural maps, presets
-  src/inkmat/material/lafortune.cpp
-  src/inkmat/material/merl_fits.cpp
-  src/inkmat/material/procedural.cpp
-  src/inkmat/material/presets.cpp
-  # 2. render: single-pass ray tracer → G-buffer and the maps of §4.1
-  src/inkmat/render/env_lighting.cpp
-  src/inkmat/render/renderer.cpp
-  src/inkmat/render/gbuffer_io.cpp
-  # 3. abstraction: the tone, gloss and texture parameters of §4 (the paper's contribution)
-  src/inkmat/abstraction/spherical_harmonics.cpp
-  src/inkmat/abstraction/gloss.cpp
-  src/inkmat/abstraction/texture.cpp
-  src/inkmat/abstraction/abstraction.cpp
-  src/inkmat/abstraction/abstraction_io.cpp
-  # 4. ink: the pen-and-ink engine of §5
-  src/inkmat/ink/stipple.cpp
-  src/inkmat/ink/quality.cpp
-  src/inkmat/ink/gloss_swap.cpp
-  src/inkmat/ink/highlight.cpp
-  src/inkmat/ink/warp.cpp
-  src/inkmat/ink/prototype_lines.cpp
-  src/inkmat/ink/sketchy.cpp
-  src/inkmat/ink/hatch.cpp
-  src/inkmat/ink/direction_field.cpp
-  src/inkmat/ink/flow_hatch.cpp
-  src/inkmat/ink/hatch_quality.cpp
-  src/inkmat/ink/highlight_quality.cpp
-  src/inkmat/ink/style.cpp
-  src/inkmat/ink/engine.cpp
-  src/inkmat/ink/evaluate.cpp
-  # output: pictures (plots, figure sheets) through cairo
-  src/inkmat/output/plot.cpp
-  src/inkmat/output/abstraction_figures.cpp
-  src/inkmat/output/drawing_writer.cpp
-  src/inkmat/output/ink_figures.cpp
-  # 6. gallery: every material and the paper's figures as a web page
-  src/inkmat/gallery/gallery.cpp
-  src/inkmat/gallery/gallery_pages.cpp
-  src/inkmat/gallery/highlight_series.cpp
-)
+# The library: one target per pipeline stage, each linking only the stage before it, so that
+# the link graph is the pipeline (docs/ARCHITECTURE.md):
+#   inkmat_core <- inkmat_scene <- inkmat_render <- inkmat_abstraction <- inkmat_ink <- inkmat_output
+# and the umbrella inkmat::inkmat on top. A back-edge is a build error: each stage's headers are
+# reachable only through an include root of its own (a link to src/inkmat/<folder>), which a
+# target sees only for itself and the stages it links, so including a later stage's header
+# fails to compile.
+function(inkmat_stage target)
+  cmake_parse_arguments(STAGE "" "" "FOLDERS;SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(${target} STATIC ${STAGE_SOURCES})
+  set(root ${CMAKE_CURRENT_BINARY_DIR}/include/${target})
+  foreach(folder ${STAGE_FOLDERS})
+    file(MAKE_DIRECTORY ${root}/inkmat)
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/src/inkmat/${folder} ${root}/inkmat/${folder} SYMBOLIC)
+  endforeach()
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>)
+  target_link_libraries(${target} PUBLIC ${STAGE_PUBLIC} PRIVATE ${STAGE_PRIVATE})
+  inkmat_defaults(${target})
+endfunction()
+
+# core: images and their IO, maths, polylines, rasterisers, blur, errors, parallel-for, progress, JSON
+inkmat_stage(inkmat_core FOLDERS core
+  SOURCES
+    src/inkmat/core/error.cpp
+    src/inkmat/core/image.cpp
+    src/inkmat/core/image_io.cpp
+    src/inkmat/core/parallel.cpp
+    src/inkmat/core/progress.cpp
+    src/inkmat/core/json_reader.cpp
+    src/inkmat/core/fftw_lock.cpp
+    src/inkmat/core/quadrature.cpp
+    src/inkmat/core/polyline.cpp
+    src/inkmat/core/raster.cpp
+    src/inkmat/core/blur.cpp
+  PUBLIC Threads::Threads nlohmann_json::nlohmann_json
+  PRIVATE OpenEXR::OpenEXR opencv::imgcodecs opencv::imgproc opencv::core)
+target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
+
+# 1. scene: the JSON scene and what it names; materials: BRDF, normal maps, procedural maps, presets
+inkmat_stage(inkmat_scene FOLDERS scene material
+  SOURCES
+    src/inkmat/scene/geometry.cpp
+    src/inkmat/scene/mesh.cpp
+    src/inkmat/scene/builtin_meshes.cpp
+    src/inkmat/scene/camera.cpp
+    src/inkmat/scene/environment.cpp
+    src/inkmat/scene/scene_reader.cpp
+    src/inkmat/scene/default_scene.cpp
+    src/inkmat/material/lafortune.cpp
+    src/inkmat/material/merl_fits.cpp
+    src/inkmat/material/procedural.cpp
+    src/inkmat/material/presets.cpp
+  PUBLIC inkmat_core
+  PRIVATE embree tinyobjloader::tinyobjloader)
+
+# 2. render: single-pass ray tracer -> G-buffer and the maps of §4.1
+inkmat_stage(inkmat_render FOLDERS render
+  SOURCES
+    src/inkmat/render/env_lighting.cpp
+    src/inkmat/render/renderer.cpp
+    src/inkmat/render/gbuffer_io.cpp
+  PUBLIC inkmat_scene
+  PRIVATE embree)
+
+# 3. abstraction: the tone, gloss and texture parameters of §4 (the paper's contribution)
+inkmat_stage(inkmat_abstraction FOLDERS abstraction
+  SOURCES
+    src/inkmat/abstraction/spherical_harmonics.cpp
+    src/inkmat/abstraction/gloss.cpp
+    src/inkmat/abstraction/texture.cpp
+    src/inkmat/abstraction/analyze.cpp
+    src/inkmat/abstraction/abstraction_io.cpp
+  PUBLIC inkmat_render
+  PRIVATE fftw3::fftw3 opencv::imgproc opencv::core)
+
+# 4. ink: the pen-and-ink engine of §5
+inkmat_stage(inkmat_ink FOLDERS ink
+  SOURCES
+    src/inkmat/ink/stipple.cpp
+    src/inkmat/ink/gloss_swap.cpp
+    src/inkmat/ink/highlight.cpp
+    src/inkmat/ink/warp.cpp
+    src/inkmat/ink/prototype_lines.cpp
+    src/inkmat/ink/sketchy.cpp
+    src/inkmat/ink/hatch.cpp
+    src/inkmat/ink/direction_field.cpp
+    src/inkmat/ink/flow_hatch.cpp
+    src/inkmat/ink/style.cpp
+    src/inkmat/ink/engine.cpp
+  PUBLIC inkmat_abstraction
+  PRIVATE opencv::imgproc opencv::core)
+
+# 5. output: the drawing as SVG, PDF and PNG through cairo
+inkmat_stage(inkmat_output FOLDERS output
+  SOURCES src/inkmat/output/drawing_writer.cpp
+  PUBLIC inkmat_ink
+  PRIVATE PkgConfig::CAIRO)
+
+# The umbrella inkmat::inkmat: every stage, and pipeline.h, which runs them in order.
+inkmat_stage(inkmat FOLDERS pipeline
+  SOURCES src/inkmat/pipeline/pipeline.cpp
+  PUBLIC inkmat_output)
 add_library(inkmat::inkmat ALIAS inkmat)
-target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(inkmat PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(inkmat
-  PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
+
+# Reports, outside the pipeline: charts and figure sheets, the gallery, the quality measures of
+# `inkmat eval`. Linked by the CLI, the tests and the benchmarks; nothing in the pipeline links it.
+inkmat_stage(inkmat_reports FOLDERS reports
+  SOURCES
+    src/inkmat/reports/plot.cpp
+    src/inkmat/reports/abstraction_figures.cpp
+    src/inkmat/reports/ink_figures.cpp
+    src/inkmat/reports/quality.cpp
+    src/inkmat/reports/hatch_quality.cpp
+    src/inkmat/reports/highlight_quality.cpp
+    src/inkmat/reports/evaluate.cpp
+    src/inkmat/reports/gallery.cpp
+    src/inkmat/reports/gallery_pages.cpp
+    src/inkmat/reports/highlight_series.cpp
+  PUBLIC inkmat::inkmat
+  PRIVATE PkgConfig::CAIRO fftw3::fftw3 opencv::imgproc opencv::core)
 
 add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
-target_link_libraries(inkmat_cli PRIVATE inkmat::inkmat CLI11::CLI11)
+target_link_libraries(inkmat_cli PRIVATE inkmat_reports CLI11::CLI11)
+inkmat_defaults(inkmat_cli)
 
 if(INKMAT_BUILD_TESTS)
   enable_testing()
@@ -157,14 +214,31 @@ if(INKMAT_BUILD_TESTS)
     tests/material_ordering_test.cpp
     tests/gallery_test.cpp
   )
-  target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
+  target_link_libraries(inkmat_tests PRIVATE inkmat_reports GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
     INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
     INKMAT_CLI="$<TARGET_FILE:inkmat_cli>")
   add_dependencies(inkmat_tests inkmat_cli)
+  inkmat_defaults(inkmat_tests)
   include(GoogleTest)
   gtest_discover_tests(inkmat_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # The stage graph is enforced by the build: a stage that includes a later stage's header does
+  # not compile. Probes, built only by these tests: two back-edges must fail, with the header
+  # not found; a forward edge with the same set-up must build.
+  foreach(probe ink_includes_output:inkmat_ink abstraction_includes_ink:inkmat_abstraction ink_includes_abstraction:inkmat_ink)
+    string(REPLACE ":" ";" probe ${probe})
+    list(GET probe 0 name)
+    list(GET probe 1 stage)
+    add_library(stage_probe_${name} OBJECT EXCLUDE_FROM_ALL tests/stage_graph/${name}.cpp)
+    target_link_libraries(stage_probe_${name} PRIVATE ${stage})
+    add_test(NAME StageGraph.${name}
+             COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target stage_probe_${name})
+  endforeach()
+  set_tests_properties(StageGraph.ink_includes_output PROPERTIES PASS_REGULAR_EXPRESSION "inkmat/output/drawing_writer.h: No such file")
+  set_tests_properties(StageGraph.abstraction_includes_ink PROPERTIES PASS_REGULAR_EXPRESSION "inkmat/ink/drawing.h: No such file")
+  set_tests_properties(StageGraph.ink_includes_output StageGraph.abstraction_includes_ink StageGraph.ink_includes_abstraction
+                       PROPERTIES RUN_SERIAL TRUE)
   # The gallery's pages in headless Chromium: every image loads.
   add_test(NAME GalleryInChromium.EveryImageLoads
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/gallery_browser_test.sh $<TARGET_FILE:inkmat_cli>)
@@ -174,5 +248,6 @@ endif()
 if(INKMAT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/flow_hatch_bench.cpp bench/engine_bench.cpp)
-  target_link_libraries(inkmat_bench PRIVATE inkmat::inkmat benchmark::benchmark)
+  target_link_libraries(inkmat_bench PRIVATE inkmat_reports benchmark::benchmark)
+  inkmat_defaults(inkmat_bench)
 endif()

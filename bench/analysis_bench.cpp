@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/scene/scene.h>

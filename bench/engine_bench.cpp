@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/output/drawing_writer.h>

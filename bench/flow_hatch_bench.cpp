@@ -7,10 +7,10 @@
 #include <benchmark/benchmark.h>
 
 #include <inkmat/ink/direction_field.h>
-#include <inkmat/ink/evaluate.h>
+#include <inkmat/reports/evaluate.h>
 #include <inkmat/ink/flow_hatch.h>
-#include <inkmat/ink/hatch_quality.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/hatch_quality.h>
+#include <inkmat/reports/quality.h>
 
 namespace {
 

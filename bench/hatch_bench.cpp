@@ -8,9 +8,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include <inkmat/ink/evaluate.h>
+#include <inkmat/reports/evaluate.h>
 #include <inkmat/ink/hatch.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/quality.h>
 
 namespace {
 

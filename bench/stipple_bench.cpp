@@ -8,7 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/quality.h>
 #include <inkmat/ink/stipple.h>
 
 namespace {

@@ -8,10 +8,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
-#include <inkmat/output/abstraction_figures.h>
+#include <inkmat/reports/abstraction_figures.h>
 
 #include "test_support.h"
 

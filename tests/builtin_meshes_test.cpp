@@ -14,7 +14,6 @@
 namespace inkmat {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// Enclosed volume by the divergence theorem (positive when the winding faces outwards).
 double enclosed_volume(const TriangleMesh& m) {

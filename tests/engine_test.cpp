@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
@@ -176,7 +177,7 @@ TEST(Engine, NoToneTextureOrHighlightMarkOffTheObject) {
     for (const std::string id : {"texture", "tone", "highlight"}) {
       const DrawingLayer& l = layer(d, id);
       for (const Vec2& p : l.dots) EXPECT_TRUE(on_mask(mask, p)) << id << " dot " << p.x << "," << p.y;
-      for (const Stroke& s : l.strokes)
+      for (const Polyline& s : l.strokes)
         for (const Vec2& p : s.points) ASSERT_TRUE(on_mask(mask, p)) << id << " point " << p.x << "," << p.y;
     }
   }
@@ -196,7 +197,7 @@ TEST(Engine, ToneMarksKeepTheToneDependentClearanceFromTextureMarks) {
     };
     const DrawingLayer& tone = layer(d, "tone");
     std::vector<Vec2> points = tone.dots;
-    for (const Stroke& s : tone.strokes) points.insert(points.end(), s.points.begin(), s.points.end());
+    for (const Polyline& s : tone.strokes) points.insert(points.end(), s.points.begin(), s.points.end());
     ASSERT_FALSE(points.empty());
     for (const Vec2& p : points) {
       const double need = texture_clearance_px(tone_at(p), style, stats.pen_width_px, stats.resolution_px);
@@ -258,7 +259,7 @@ TEST(Engine, HatchSpacingFollowsOmegaDist) {
     const double expected = hatch_spacing_px(tone, o);
     // Mean spacing of vertical lines: the area over the total length of line.
     double length = 0;
-    for (const Stroke& st : layer(d, "tone").strokes) length += polyline_length({st.points, false});
+    for (const Polyline& st : layer(d, "tone").strokes) length += polyline_length({st.points, false});
     ASSERT_GT(length, 0);
     const double spacing = w * h / length;
     EXPECT_NEAR(spacing, expected, 0.12 * expected) << "tone " << tone;

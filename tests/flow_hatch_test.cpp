@@ -12,14 +12,15 @@
 
 #include <gtest/gtest.h>
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/ink/direction_field.h>
 #include <inkmat/ink/engine.h>
-#include <inkmat/ink/evaluate.h>
+#include <inkmat/reports/evaluate.h>
 #include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/hatch.h>
-#include <inkmat/ink/hatch_quality.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/hatch_quality.h>
+#include <inkmat/reports/quality.h>
 #include <inkmat/ink/style.h>
 #include <inkmat/scene/scene.h>
 

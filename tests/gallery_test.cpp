@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <inkmat/core/error.h>
-#include <inkmat/gallery/gallery.h>
-#include <inkmat/gallery/gallery_pages.h>
+#include <inkmat/reports/gallery.h>
+#include <inkmat/reports/gallery_pages.h>
 #include <inkmat/material/presets.h>
 
 #include "test_support.h"

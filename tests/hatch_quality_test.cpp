@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include <inkmat/ink/hatch_quality.h>
+#include <inkmat/reports/hatch_quality.h>
 
 namespace inkmat {
 namespace {

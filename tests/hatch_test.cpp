@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include <inkmat/ink/evaluate.h>
+#include <inkmat/reports/evaluate.h>
 #include <inkmat/ink/hatch.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/quality.h>
 
 #include "test_support.h"
 

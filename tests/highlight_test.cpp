@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include <inkmat/gallery/highlight_series.h>
+#include <inkmat/reports/highlight_series.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/ink/highlight.h>
 

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/material/presets.h>
 #include <inkmat/scene/scene.h>

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/material/merl_fits.h>
 #include <inkmat/material/presets.h>

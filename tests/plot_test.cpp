@@ -1,7 +1,7 @@
 // Tests of output/plot: render_plot puts the axes box, data, markers and text where plot_area
 // says; degenerate plots never crash; compose_figure's size and cell placement; and
 // overlay_polylines' strokes. Set INKMAT_PLOT_PREVIEW=<dir> to also get the example pictures.
-#include <inkmat/output/plot.h>
+#include <inkmat/reports/plot.h>
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <inkmat/core/hash.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/quality.h>
 #include <inkmat/ink/stipple.h>
 
 #include "test_support.h"

@@ -4,7 +4,6 @@
 
 #include <sys/resource.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,15 +13,15 @@
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/json_reader.h>
+#include <inkmat/core/timer.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/output/drawing_writer.h>
-#include <inkmat/output/ink_figures.h>
-#include <inkmat/render/gbuffer.h>
+#include <inkmat/pipeline/pipeline.h>
+#include <inkmat/reports/ink_figures.h>
 
 namespace inkmat_cli {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution, bool with_debug_dir) {
   cmd.add_option("-o,--output", a.svg, "the drawing as SVG (one Inkscape layer per mark kind)")->required();
@@ -82,19 +81,18 @@ double peak_memory_mb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 
-/// Draws, writes every requested file (each atomically) and the settings beside the SVG.
-void draw_and_write(const inkmat::Abstraction& abstraction, const inkmat::InkStyle& style, const DrawArgs& a,
-                    nlohmann::json settings, inkmat::StageTimings& timings) {
-  inkmat::InkStats stats;
-  inkmat::InkStages stages;
-  const inkmat::Drawing d = inkmat::draw_ink(abstraction, style, &stats, a.debug_dir.empty() ? nullptr : &stages);
-  std::vector<std::string> written = write_drawing_files(d, style, stats, a, std::move(settings), timings);
+/// Writes every requested file of the pipeline's drawing (each atomically) and the settings
+/// beside the SVG.
+void write_and_report(const inkmat::Abstraction& abstraction, const inkmat::PipelineDrawing& drawn, const DrawArgs& a,
+                      nlohmann::json settings, inkmat::StageTimings& timings) {
+  std::vector<std::string> written = write_drawing_files(drawn.drawing, drawn.style, drawn.stats, a, std::move(settings), timings);
   if (!a.debug_dir.empty()) {
-    const auto t = Clock::now();
-    for (const std::string& p : inkmat::write_ink_stages(abstraction, stages, stats.pen_width_px, a.debug_dir)) written.push_back(p);
-    timings.emplace_back("output: debug pictures", std::chrono::duration<double>(Clock::now() - t).count());
+    inkmat::StageTimer timer(&timings);
+    for (const std::string& p : inkmat::write_ink_stages(abstraction, drawn.stages, drawn.stats.pen_width_px, a.debug_dir))
+      written.push_back(p);
+    timer.lap("output: debug pictures");
   }
-  report_drawing(stats, style, a, written);
+  report_drawing(drawn.stats, drawn.style, a, written);
 }
 
 }  // namespace
@@ -177,8 +175,7 @@ void report_drawing(const inkmat::InkStats& s, const inkmat::InkStyle& style, co
 std::vector<std::string> write_drawing_files(const inkmat::Drawing& d, const inkmat::InkStyle& style,
                                              const inkmat::InkStats& stats, const DrawArgs& a, nlohmann::json settings,
                                              inkmat::StageTimings& timings) {
-  for (const auto& [stage, seconds] : stats.timings) timings.emplace_back("ink: " + stage, seconds);
-  const auto t = Clock::now();
+  inkmat::StageTimer timer(&timings);
   std::vector<std::string> written;
   inkmat::write_svg(d, style.page, a.svg);
   written.push_back(a.svg);
@@ -199,7 +196,7 @@ std::vector<std::string> write_drawing_files(const inkmat::Drawing& d, const ink
   const std::string text = settings.dump(2) + "\n";
   inkmat::write_text_atomically(sp, text);
   written.push_back(sp);
-  timings.emplace_back("output: write files", std::chrono::duration<double>(Clock::now() - t).count());
+  timer.lap("output: write files");
   return written;
 }
 
@@ -207,7 +204,8 @@ std::vector<std::string> write_drawing_files(const inkmat::Drawing& d, const ink
 
 int run_render(const SceneArgs& scene_args, const DrawArgs& a) {
   check_outputs(a);
-  const auto t0 = Clock::now();
+  inkmat::StageTimings timings;
+  inkmat::StageTimer timer(&timings);
   const std::optional<nlohmann::json> settings = read_settings(a);
   inkmat::Scene scene = load_scene_args(scene_args);
   // Resolution: the flag, else the settings file's, else the scene's.
@@ -223,39 +221,38 @@ int run_render(const SceneArgs& scene_args, const DrawArgs& a) {
   }
   // The style is read before the render, so that a bad one fails at once.
   const inkmat::InkStyle style = effective_style(scene.style, scene.file, scene.seed, a, settings ? &*settings : nullptr);
-  inkmat::StageTimings timings;
-  timings.emplace_back("scene: read and validate", std::chrono::duration<double>(Clock::now() - t0).count());
+  timer.lap("scene: read and validate");
 
   inkmat::StderrProgress progress(a.quiet ? inkmat::StderrProgress::Mode::quiet : inkmat::StderrProgress::Mode::automatic);
-  inkmat::RenderOptions options;
+  inkmat::PipelineOptions options;
   options.supersample = 1;  // the ink engine reads the G-buffer's maps, not the photoreal image
+  options.styles = {style};
+  options.record_stages = !a.debug_dir.empty();
   options.progress = &progress;
-  options.timings = &timings;
-  const inkmat::GBuffer g = inkmat::render_gbuffer(scene, options);
-  inkmat::AnalysisTimings analysis_timings;
-  const inkmat::Abstraction abstraction = inkmat::compute_abstraction(scene, g, &analysis_timings);
-  for (const auto& [stage, seconds] : analysis_timings) timings.emplace_back("analysis: " + stage, seconds);
+  inkmat::PipelineResult run = inkmat::run_pipeline(scene, options);
+  inkmat::append_timings(timings, "", run.timings);
 
   nlohmann::json record;
   record["command"] = "render";
   record["scene"] = scene.file.empty() ? std::string("<built-in default scene>") : fs::absolute(scene.file).string();
-  draw_and_write(abstraction, style, a, record, timings);
+  write_and_report(run.abstraction, run.drawings.front(), a, record, timings);
   print_timings(a, timings);
   return 0;
 }
 
 int run_draw(const std::string& abstraction_path, const DrawArgs& a) {
   check_outputs(a);
-  const auto t0 = Clock::now();
+  inkmat::StageTimings timings;
+  inkmat::StageTimer timer(&timings);
   const std::optional<nlohmann::json> settings = read_settings(a);
   const inkmat::Abstraction abstraction = inkmat::load_abstraction(abstraction_path);
   const inkmat::InkStyle style = effective_style(nlohmann::json::object(), "", 1, a, settings ? &*settings : nullptr);
-  inkmat::StageTimings timings;
-  timings.emplace_back("abstraction: load", std::chrono::duration<double>(Clock::now() - t0).count());
+  timer.lap("abstraction: load");
+  const std::vector<inkmat::PipelineDrawing> drawn = inkmat::draw_styles(abstraction, {style}, &timings, !a.debug_dir.empty());
   nlohmann::json record;
   record["command"] = "draw";
   record["abstraction"] = fs::absolute(abstraction_path).string();
-  draw_and_write(abstraction, style, a, record, timings);
+  write_and_report(abstraction, drawn.front(), a, record, timings);
   print_timings(a, timings);
   return 0;
 }

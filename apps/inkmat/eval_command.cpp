@@ -13,8 +13,8 @@
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
-#include <inkmat/gallery/highlight_series.h>
-#include <inkmat/ink/evaluate.h>
+#include <inkmat/reports/highlight_series.h>
+#include <inkmat/reports/evaluate.h>
 
 namespace inkmat_cli {
 

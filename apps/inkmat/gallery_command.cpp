@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include <inkmat/gallery/gallery.h>
+#include <inkmat/reports/gallery.h>
 
 namespace inkmat_cli {
 

@@ -13,12 +13,13 @@
 
 #include "commands.h"
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/render/gbuffer.h>
-#include <inkmat/output/abstraction_figures.h>
-#include <inkmat/output/plot.h>
+#include <inkmat/reports/abstraction_figures.h>
+#include <inkmat/reports/plot.h>
 #include <inkmat/scene/scene.h>
 
 namespace inkmat_cli {
@@ -206,7 +207,7 @@ int main(int argc, char** argv) {
       inkmat::write_gbuffer(g, gb_out);
       if (!args.quiet) std::cerr << "wrote " << g.named().size() << " buffers to " << gb_out << " (exposure " << g.exposure << ")\n";
     } else {
-      inkmat::AnalysisTimings analysis_timings;
+      inkmat::StageTimings analysis_timings;
       const inkmat::Abstraction a = inkmat::compute_abstraction(scene, g, &analysis_timings);
       for (const auto& [stage, seconds] : analysis_timings) timings.emplace_back("analysis: " + stage, seconds);
       const auto t_save = std::chrono::steady_clock::now();

@@ -33,7 +33,7 @@
 #include <inkmat/core/parallel.h>
 #include <inkmat/core/vec.h>
 #include <inkmat/ink/engine.h>
-#include <inkmat/ink/hatch_quality.h>
+#include <inkmat/reports/hatch_quality.h>
 
 namespace inkmat_cli {
 
@@ -261,7 +261,7 @@ int run_tone(const ToneArgs& args) {
     std::vector<inkmat::Polyline> marks;
     for (const inkmat::DrawingLayer& l : d.layers) {
       if (l.id != "tone") continue;
-      for (const inkmat::Stroke& st : l.strokes) marks.push_back({st.points, st.closed});
+      for (const inkmat::Polyline& st : l.strokes) marks.push_back({st.points, st.closed});
       for (const inkmat::Vec2& p : l.dots) marks.push_back({{p}, false});
     }
     inkmat::Image target = tone;

@@ -1,9 +1,10 @@
 #pragma once
 // Stage 3 of the pipeline — the material abstraction (paper §3.2 and §4; the middle column of
-// its Fig. 4): the tone, gloss and texture parameters that drive any pen-and-ink engine.
+// its Fig. 4): the tone, gloss and texture parameters that drive any pen-and-ink engine. This
+// header is the stage's output type, all that the ink engine reads; abstraction/analyze.h
+// computes it from a Scene and its GBuffer.
 //
-//   input:  Scene (scene/scene.h) and its GBuffer (render/gbuffer.h)
-//   output: Abstraction —
+//   Abstraction —
 //     tone     (§4.1) tone map and textured / untextured specular maps, one shared exposure
 //     gloss    (§4.2) specular contrast; specular sharpness by SH convolution (abstraction/gloss.h)
 //     texture  (§4.3) roughness, dominant orientations, feature lines (abstraction/texture.h),
@@ -23,8 +24,6 @@
 #include <inkmat/abstraction/gloss.h>
 #include <inkmat/abstraction/texture.h>
 #include <inkmat/core/image.h>
-#include <inkmat/render/gbuffer.h>
-#include <inkmat/scene/scene.h>
 
 namespace inkmat {
 
@@ -36,8 +35,6 @@ struct AnalysisParameters {
   FeatureLineOptions feature_lines;
   bool operator==(const AnalysisParameters&) const = default;
 };
-/// The defaults with the scene's overrides applied.
-AnalysisParameters analysis_parameters(const AnalysisSettings& settings);
 
 /// Where the abstraction came from.
 struct AbstractionInputs {
@@ -80,13 +77,6 @@ struct Abstraction {
 
   bool operator==(const Abstraction&) const = default;
 };
-
-/// Wall-clock seconds of each measure, in order (for `--timings` and the benchmark).
-using AnalysisTimings = std::vector<std::pair<std::string, double>>;
-
-/// Computes every parameter from the scene's material and the G-buffer of its view. Uses both
-/// cores. Deterministic.
-Abstraction compute_abstraction(const Scene& scene, const GBuffer& gbuffer, AnalysisTimings* timings = nullptr);
 
 /// Writes DIR/abstraction.json and the images as 32-bit float EXR (tone, specular_textured,
 /// specular_untextured, intensity, mask, normal, uv). Creates DIR; every file is atomic.

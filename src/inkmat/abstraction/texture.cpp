@@ -314,13 +314,6 @@ std::vector<Vec2> smooth_gaussian(const std::vector<Vec2>& p, bool closed, doubl
   return out;
 }
 
-double raw_length(const std::vector<Vec2>& p, bool closed) {
-  double len = 0;
-  for (std::size_t i = 1; i < p.size(); ++i) len += length(p[i] - p[i - 1]);
-  if (closed && p.size() > 1) len += length(p.front() - p.back());
-  return len;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -660,7 +653,7 @@ Orientations measure_orientations(const Image& intensity, const OrientationOptio
   for (const Peak& p : peaks) result.gradient_peaks_rad.push_back(p.angle);
   std::sort(result.gradient_peaks_rad.begin(), result.gradient_peaks_rad.end());
 
-  // Stroke directions (perpendicular to the gradient, modulo pi). Gradient peaks theta and
+  // Polyline directions (perpendicular to the gradient, modulo pi). Gradient peaks theta and
   // theta + pi (the two sides of the same lines) fall together: peaks whose strokes lie within a
   // quarter of the element width (so within pi +- width/4 of each other as gradients) merge into
   // their height-weighted mean (doubled-angle average); unpaired peaks stay on their own.
@@ -686,7 +679,6 @@ Orientations measure_orientations(const Image& intensity, const OrientationOptio
 // ---------------------------------------------------------------------------------------------
 // Feature lines
 
-double polyline_length(const Polyline& line) { return raw_length(line.points, line.closed); }
 
 std::vector<Polyline> extract_feature_lines(const Image& intensity, const FeatureLineOptions& options) {
   INKMAT_CHECK(intensity.channels() >= 1, "intensity image has no channel");
@@ -739,7 +731,7 @@ std::vector<Polyline> extract_feature_lines(const Image& intensity, const Featur
     // Pixel centres. Canny keeps the lower-index pixel of a binary step, so a line lies on
     // the dark or the bright side of the boundary by up to half a pixel.
     for (const auto& p : chain.pixels) line.points.push_back({p[0] + 0.5, p[1] + 0.5});
-    if (line.points.size() < 2 || raw_length(line.points, line.closed) < options.min_length_px) continue;
+    if (line.points.size() < 2 || polyline_length(line.points, line.closed) < options.min_length_px) continue;
     line.points = smooth_gaussian(resample_unit(line.points, line.closed), line.closed, options.smoothing_px);
     if (options.simplify_px > 0 && line.points.size() > 2) {
       std::vector<cv::Point2f> in;  // approxPolyDP takes int or float points

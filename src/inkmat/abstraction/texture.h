@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <inkmat/core/image.h>
+#include <inkmat/core/polyline.h>
 #include <inkmat/core/vec.h>
 
 namespace inkmat {
@@ -116,15 +117,6 @@ Orientations measure_orientations(const Image& intensity, const OrientationOptio
 
 // ---------------------------------------------------------------------------------------------
 // Feature lines (§4.3, Fig. 8).
-
-struct Polyline {
-  /// Pixel coordinates of the texture, (0,0) top-left corner, y down; pixel (x, y) has its
-  /// centre at (x + 0.5, y + 0.5). A closed line does not repeat its first point.
-  std::vector<Vec2> points;
-  bool closed = false;
-  bool operator==(const Polyline&) const = default;
-};
-double polyline_length(const Polyline& line);
 
 struct FeatureLineOptions {
   /// Gaussian smoothing of the traced edges: sigma along the line, the line being first

@@ -7,19 +7,14 @@
 #include <string>
 #include <vector>
 
+#include <inkmat/core/polyline.h>
 #include <inkmat/core/vec.h>
 
 namespace inkmat {
 
-struct Stroke {
-  std::vector<Vec2> points;
-  bool closed = false;
-  bool operator==(const Stroke&) const = default;
-};
-
 struct DrawingLayer {
   std::string id;  // "contour", "texture", "tone", "highlight"
-  std::vector<Stroke> strokes;
+  std::vector<Polyline> strokes;
   std::vector<Vec2> dots;
   bool operator==(const DrawingLayer&) const = default;
 };

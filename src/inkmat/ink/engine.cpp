@@ -16,7 +16,8 @@
 #include <inkmat/ink/hatch.h>
 #include <inkmat/ink/highlight.h>
 #include <inkmat/ink/prototype_lines.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/core/blur.h>
+#include <inkmat/core/raster.h>
 #include <inkmat/ink/sketchy.h>
 #include <inkmat/ink/stipple.h>
 #include <inkmat/ink/warp.h>
@@ -57,19 +58,13 @@ std::vector<Vec2> resample(const std::vector<Vec2>& pts, double step) {
   return out;
 }
 
-double run_length(const std::vector<Vec2>& pts) {
-  double len = 0;
-  for (std::size_t i = 1; i < pts.size(); ++i) len += std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
-  return len;
-}
-
 /// Splits `pts` into runs of consecutive points for which keep(point) holds; runs shorter than
 /// `min_length` are dropped.
 template <typename Keep>
 void split_runs(const std::vector<Vec2>& pts, double min_length, Keep keep, std::vector<Polyline>& out) {
   std::vector<Vec2> run;
   auto flush = [&] {
-    if (run.size() >= 2 && run_length(run) >= min_length) out.push_back({run, false});
+    if (run.size() >= 2 && polyline_length(run) >= min_length) out.push_back({run, false});
     run.clear();
   };
   for (const Vec2& p : pts) {
@@ -321,9 +316,9 @@ void cut_into_dashes(const std::vector<Polyline>& lines, double length, std::vec
 }
 
 /// Consecutive kept dashes of one line joined again into strokes (each stroke simplified).
-std::vector<Stroke> join_dashes(const std::vector<Polyline>& dashes, const std::vector<int>& line_of,
+std::vector<Polyline> join_dashes(const std::vector<Polyline>& dashes, const std::vector<int>& line_of,
                                 const std::vector<bool>& kept) {
-  std::vector<Stroke> strokes;
+  std::vector<Polyline> strokes;
   std::vector<Vec2> cur;
   int cur_line = -1;
   auto flush = [&] {
@@ -344,8 +339,8 @@ std::vector<Stroke> join_dashes(const std::vector<Polyline>& dashes, const std::
   return strokes;
 }
 
-std::vector<Stroke> to_strokes(const std::vector<Polyline>& lines) {
-  std::vector<Stroke> s;
+std::vector<Polyline> to_strokes(const std::vector<Polyline>& lines) {
+  std::vector<Polyline> s;
   s.reserve(lines.size());
   for (const Polyline& l : lines) s.push_back({l.points, l.closed});
   return s;
@@ -516,12 +511,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   DrawingLayer& highlight_layer = d.layers[3];
 
   InkStats stats;
-  auto lap_start = std::chrono::steady_clock::now();
-  auto lap = [&](const char* name) {
-    const auto now = std::chrono::steady_clock::now();
-    stats.timings.emplace_back(name, std::chrono::duration<double>(now - lap_start).count());
-    lap_start = now;
-  };
+  StageTimer timer(&stats.timings);
   const double R = std::max(W, H);
   const double pen = pen_width_px(d, style.page);
   const double mm_px = mm_per_pixel(d, style.page);
@@ -559,7 +549,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
       if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
-  lap("target tone");
+  timer.lap("target tone");
 
   // §5.1 and §5.2: prototype lines and the texture marks.
   std::vector<Polyline> prototypes, texture_lines;
@@ -590,7 +580,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     stats.texture_coverage = thin.coverage;
     stats.texture_dropped_prototypes = thin.dropped_prototypes;
   }
-  lap("prototype lines + texture layout (§5.1, §5.2)");
+  timer.lap("prototype lines + texture layout (§5.1, §5.2)");
   stats.texture_scale = scale;
   stats.prototype_lines = static_cast<int>(prototypes.size());
   const bool texture_as_dots = style.texture_marks == InkStyle::TextureMarks::dots;
@@ -646,7 +636,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     }
   }
   stats.initial_tone_marks = static_cast<int>(marks.size());
-  lap(style.marks == InkStyle::Marks::stipple ? "tone marks: stipples (§5.3)" : "tone marks: hatching (§5.3)");
+  timer.lap(style.marks == InkStyle::Marks::stipple ? "tone marks: stipples (§5.3)" : "tone marks: hatching (§5.3)");
 
   // Gloss: highlight labels from the untextured highlight's local contrast (ink/highlight.h),
   // a clear area round each small highlight's peak (one mark spacing, at most
@@ -691,7 +681,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
         }
     gloss.swapped = gloss.initial;
   }
-  lap("gloss: labels, swap, removal (§5.3)");
+  timer.lap("gloss: labels, swap, removal (§5.3)");
   stats.highlight_marks = gloss.highlight_count;
   stats.small_highlights = static_cast<int>(small.size());
   stats.swaps = gloss.swaps;
@@ -725,7 +715,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     stats.tone_marks = static_cast<int>(tone_layer.strokes.size());
   }
 
-  lap("clearance from texture (§5.4)");
+  timer.lap("clearance from texture (§5.4)");
 
   // Demarcation of the highlight (above p_sharp) and the contour, loose and sketchy.
   const SketchyOptions sketchy = sketchy_options(style, mm_px);
@@ -769,7 +759,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     contour_layer.strokes = to_strokes(sketchy_strokes(outline, sketchy, sub_seed(style.seed, SeedStream::contour)));
   }
   stats.contour_strokes = static_cast<int>(contour_layer.strokes.size());
-  lap("demarcation + contour (§5.3)");
+  timer.lap("demarcation + contour (§5.3)");
 
   if (stages) {
     stages->coverage_target = std::move(coverage);

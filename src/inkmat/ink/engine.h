@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/timer.h>
 #include <inkmat/ink/drawing.h>
 #include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/gloss_swap.h>
@@ -56,7 +57,7 @@ struct InkStats {
   bool demarcation = false;
   int demarcation_strokes = 0;
   int contour_strokes = 0;
-  std::vector<std::pair<std::string, double>> timings;  // seconds per stage, in order
+  StageTimings timings;  // seconds per stage, in order
 };
 
 /// What each stage produced (pixels of the drawing), for `--debug-dir` and the tests.

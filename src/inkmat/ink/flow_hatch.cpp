@@ -14,7 +14,8 @@
 #include <inkmat/core/smooth.h>
 #include <inkmat/core/vec.h>
 #include <inkmat/ink/point_grid.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/core/blur.h>
+#include <inkmat/core/raster.h>
 
 namespace inkmat {
 

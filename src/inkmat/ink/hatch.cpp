@@ -13,7 +13,8 @@
 #include <inkmat/core/parallel.h>
 #include <inkmat/core/smooth.h>
 #include <inkmat/ink/point_grid.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/core/blur.h>
+#include <inkmat/core/raster.h>
 #include <inkmat/ink/warp.h>
 
 namespace inkmat {

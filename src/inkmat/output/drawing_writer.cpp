@@ -56,7 +56,7 @@ void draw_marks(cairo_t* cr, const Drawing& d, double pen_px) {
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (const DrawingLayer& layer : d.layers) {
-    for (const Stroke& s : layer.strokes) {
+    for (const Polyline& s : layer.strokes) {
       bool started = false;
       for (const Vec2& p : s.points) {
         if (!finite(p)) continue;
@@ -101,7 +101,7 @@ std::string drawing_to_svg(const Drawing& d, const PageSettings& page) {
     out += "<g id=\"" + layer.id + "\" inkscape:groupmode=\"layer\" inkscape:label=\"" + layer.id +
            "\" fill=\"none\" stroke=\"#000\" stroke-width=\"" + number(pen) +
            "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
-    for (const Stroke& s : layer.strokes) {
+    for (const Polyline& s : layer.strokes) {
       std::string path;
       for (const Vec2& p : s.points) {
         if (!finite(p)) continue;

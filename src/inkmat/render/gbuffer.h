@@ -21,6 +21,7 @@
 
 #include <inkmat/core/image.h>
 #include <inkmat/core/progress.h>
+#include <inkmat/core/timer.h>
 #include <inkmat/scene/scene.h>
 
 namespace inkmat {
@@ -35,9 +36,6 @@ struct GBuffer {
   /// The buffers by their file names, in a fixed order.
   std::vector<std::pair<std::string, const Image*>> named() const;
 };
-
-/// Wall-clock seconds per stage, in order (for `--timings`).
-using StageTimings = std::vector<std::pair<std::string, double>>;
 
 struct RenderOptions {
   int supersample = 0;            // k x k samples per pixel for photoreal; 0 = the scene's setting

@@ -138,18 +138,12 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   const int W = cam.width, H = cam.height;
   const int k = options.supersample > 0 ? options.supersample : scene.render.supersample;
 
-  using Clock = std::chrono::steady_clock;
-  auto stage_start = Clock::now();
-  auto lap = [&](const char* name) {
-    const auto now = Clock::now();
-    if (options.timings) options.timings->emplace_back(name, std::chrono::duration<double>(now - stage_start).count());
-    stage_start = now;
-  };
+  StageTimer timer(options.timings);
   progress.report("preparing lighting", 0.0);
   const Tracer tracer(scene);
   const Shader shader(scene);
   progress.report("preparing lighting", 1.0);
-  lap("render: lighting precomputation");
+  timer.lap("render: lighting precomputation");
 
   GBuffer g;
   g.mask = Image::gray(W, H);
@@ -220,7 +214,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
     }
   });
   counter.done();
-  lap("render: ray tracing and shading");
+  timer.lap("render: ray tracing and shading");
 
   // One exposure for every map (docs/ARCHITECTURE.md, "Exposure"): the 99.5th percentile of
   // the diffusely reflected luminance maps to 0.8, or the 95th percentile of the photoreal
@@ -254,7 +248,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
       if (g.mask.data()[i] > 0) g.tone.data()[i] = std::clamp(tone_raw.data()[i] * e, 0.0f, 1.0f);
     }
   });
-  lap("render: exposure");
+  timer.lap("render: exposure");
   return g;
 }
 

@@ -9,7 +9,6 @@ namespace inkmat {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 using Surface = std::function<Vec3(double s, double t)>;  // s, t in [0, 1]
 

@@ -1,6 +1,6 @@
 // Highlight measures (highlight_quality.h): photoreal highlight regions, the drawn highlight,
 // and how they match.
-#include <inkmat/ink/highlight_quality.h>
+#include <inkmat/reports/highlight_quality.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <inkmat/core/error.h>
 #include <inkmat/ink/highlight.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/quality.h>
 
 namespace inkmat {
 
@@ -104,7 +104,7 @@ DrawnHighlight drawn_highlight(const InkStages& stages, const Drawing& drawing, 
   std::vector<Polyline> strokes;
   for (const DrawingLayer& l : drawing.layers)
     if (l.id == "highlight")
-      for (const Stroke& s : l.strokes) strokes.push_back({s.points, s.closed});
+      for (const Polyline& s : l.strokes) strokes.push_back({s.points, s.closed});
   if (!strokes.empty()) {
     const Image ink = rasterize_strokes(strokes, pen_px + 2 * close_px, w, h);
     cv::Mat free_space(h, w, CV_8U, cv::Scalar(0));

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <inkmat/ink/highlight_quality.h>
+#include <inkmat/reports/highlight_quality.h>
 #include <inkmat/ink/style.h>
 
 namespace inkmat {

@@ -4,7 +4,7 @@
 // premultiplied alpha) and converted to inkmat's planar float Image at the end. Text uses
 // cairo's "toy" API with DejaVu Sans; every string goes through sanitize_text first because an
 // invalid UTF-8 string would put the cairo context into a sticky error state (blank output).
-#include <inkmat/output/plot.h>
+#include <inkmat/reports/plot.h>
 
 #include <cairo.h>
 

@@ -3,7 +3,7 @@
 // histogram of the lines, their angle to a direction field and to their neighbours (a uniform
 // grid of segments for the nearest-point search). Per-pixel sums are kept per row and added in
 // row order, so that no result depends on the thread count.
-#include <inkmat/ink/hatch_quality.h>
+#include <inkmat/reports/hatch_quality.h>
 
 #include <algorithm>
 #include <array>
@@ -18,7 +18,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <inkmat/core/parallel.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/quality.h>
 
 namespace inkmat {
 

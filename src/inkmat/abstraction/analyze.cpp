@@ -1,5 +1,5 @@
 // Stage 3: computes the Abstraction from a Scene and its G-buffer (abstraction.h).
-#include <inkmat/abstraction/abstraction.h>
+#include <inkmat/abstraction/analyze.h>
 
 #include <chrono>
 #include <future>
@@ -29,20 +29,6 @@ double mean_luminance(const Image& rgb) {
   return rgb.empty() ? 1.0 : sum / static_cast<double>(rgb.pixel_count());
 }
 
-class Stopwatch {
- public:
-  explicit Stopwatch(AnalysisTimings* t) : timings_(t) {}
-  void lap(const std::string& name) {
-    const auto now = std::chrono::steady_clock::now();
-    if (timings_) timings_->emplace_back(name, std::chrono::duration<double>(now - start_).count());
-    start_ = now;
-  }
-
- private:
-  AnalysisTimings* timings_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
-
 }  // namespace
 
 AnalysisParameters analysis_parameters(const AnalysisSettings& s) {
@@ -62,10 +48,10 @@ AnalysisParameters analysis_parameters(const AnalysisSettings& s) {
   return p;
 }
 
-Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, AnalysisTimings* timings) {
+Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimings* timings) {
   INKMAT_CHECK(g.width() == scene.camera.width && g.height() == scene.camera.height,
                "G-buffer " << g.width() << "x" << g.height() << " is not of the scene's view");
-  Stopwatch watch(timings);
+  StageTimer watch(timings);
   const Material& m = scene.material;
   const Image* normal_map = m.normal_map ? &*m.normal_map : nullptr;
 

@@ -17,13 +17,13 @@
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/ink/drawing.h>
 #include <inkmat/ink/engine.h>
-#include <inkmat/output/plot.h>
+#include <inkmat/reports/plot.h>
 
 namespace inkmat {
 
 /// Marks of one colour.
 struct MarkGroup {
-  std::vector<Stroke> strokes;
+  std::vector<Polyline> strokes;
   std::vector<Vec2> dots;
   PlotColour colour;
 };

@@ -1,5 +1,5 @@
 // The highlight series (highlight_series.h).
-#include <inkmat/gallery/highlight_series.h>
+#include <inkmat/reports/highlight_series.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,9 @@
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/ink/engine.h>
-#include <inkmat/output/ink_figures.h>
+#include <inkmat/pipeline/pipeline.h>
 #include <inkmat/render/gbuffer.h>
+#include <inkmat/reports/ink_figures.h>
 #include <inkmat/scene/scene.h>
 
 namespace inkmat {
@@ -52,11 +53,15 @@ std::string highlight_case_scene(const HighlightCase& c, int size, const std::st
 HighlightCaseResult run_highlight_scene(const std::string& scene_json, const InkStyle& style,
                                         const std::string& figure_png) {
   const Scene scene = load_scene_json(scene_json, "highlight series", "");
-  const GBuffer g = render_gbuffer(scene);
-  const Abstraction a = compute_abstraction(scene, g);
-  InkStats stats;
-  InkStages stages;
-  const Drawing d = draw_ink(a, style, &stats, &stages);
+  PipelineOptions options;
+  options.supersample = 0;  // the scene's: the photoreal image is measured
+  options.styles = {style};
+  options.record_stages = true;
+  const PipelineResult run = run_pipeline(scene, options);
+  const GBuffer& g = run.gbuffer;
+  const InkStats& stats = run.drawings[0].stats;
+  const InkStages& stages = run.drawings[0].stages;
+  const Drawing& d = run.drawings[0].drawing;
   Image lum = Image::gray(g.width(), g.height());
   for (int y = 0; y < g.height(); ++y)
     for (int x = 0; x < g.width(); ++x) lum.at(x, y) = static_cast<float>(luminance(g.photoreal.rgb_at(x, y)));

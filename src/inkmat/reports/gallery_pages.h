@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <inkmat/gallery/gallery.h>
+#include <inkmat/reports/gallery.h>
 
 namespace inkmat {
 

@@ -1,5 +1,5 @@
 // Reference evaluations of the ink engine (evaluate.h).
-#include <inkmat/ink/evaluate.h>
+#include <inkmat/reports/evaluate.h>
 
 #include <algorithm>
 #include <chrono>

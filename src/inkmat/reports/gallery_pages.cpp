@@ -1,5 +1,5 @@
 // The gallery's HTML pages (gallery_pages.h).
-#include <inkmat/gallery/gallery_pages.h>
+#include <inkmat/reports/gallery_pages.h>
 
 #include <algorithm>
 #include <cstdio>

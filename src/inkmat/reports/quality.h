@@ -7,8 +7,9 @@
 //           radially averaged power spectrum of a point set
 #include <vector>
 
-#include <inkmat/abstraction/texture.h>
+#include <inkmat/core/blur.h>
 #include <inkmat/core/image.h>
+#include <inkmat/core/raster.h>
 #include <inkmat/core/vec.h>
 
 namespace inkmat {
@@ -18,19 +19,6 @@ namespace inkmat {
 /// and front (l = (-1, 1, 1)/sqrt 3, camera space); 0 off the sphere. `mask` (optional) gets 1
 /// on the sphere.
 Image shaded_sphere_target(int size, double radius_px, Image* mask = nullptr);
-
-/// Exact-area coverage in [0, 1] of discs of `diameter_px` at `centres` on a width x height
-/// grid (each pixel: the fraction of its area under the union of the discs, supersampled),
-/// overlaps counted once.
-Image rasterize_dots(const std::vector<Vec2>& centres, double diameter_px, int width, int height);
-
-/// Exact-area coverage in [0, 1] of round-capped strokes of `width_px` along `lines` (each
-/// segment a capsule, a one-point line a disc; closed lines include their closing segment) on a
-/// width x height grid, supersampled like rasterize_dots, overlaps counted once.
-Image rasterize_strokes(const std::vector<Polyline>& lines, double width_px, int width, int height);
-
-/// Gaussian blur with standard deviation sigma_px (border: reflect).
-Image gaussian_blur(const Image& image, double sigma_px);
 
 struct ToneFidelity {
   double mae = 0;        // mean |blur(drawn) - blur(target)| over the mask (or all pixels)

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include <inkmat/core/image.h>
-#include <inkmat/ink/hatch_quality.h>
-#include <inkmat/ink/quality.h>
+#include <inkmat/reports/hatch_quality.h>
+#include <inkmat/reports/quality.h>
 
 namespace inkmat {
 

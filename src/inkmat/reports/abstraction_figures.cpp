@@ -1,5 +1,5 @@
 // The analysis pictures (abstraction_figures.h): the paper's Figs. 4, 6, 7 and 8 for one material.
-#include <inkmat/output/abstraction_figures.h>
+#include <inkmat/reports/abstraction_figures.h>
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include <inkmat/core/image_io.h>
-#include <inkmat/output/plot.h>
+#include <inkmat/reports/plot.h>
 
 namespace inkmat {
 

@@ -1,5 +1,5 @@
 // Pictures of the ink engine's stages (ink_figures.h), drawn with cairo.
-#include <inkmat/output/ink_figures.h>
+#include <inkmat/reports/ink_figures.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,8 +26,8 @@ constexpr PlotColour kInk{0, 0, 0};
 
 float channel(const Image& img, int x, int y, int c) { return img.at(x, y, img.channels() >= 3 ? c : 0); }
 
-std::vector<Stroke> strokes_of(const std::vector<Polyline>& lines) {
-  std::vector<Stroke> s;
+std::vector<Polyline> strokes_of(const std::vector<Polyline>& lines) {
+  std::vector<Polyline> s;
   for (const Polyline& l : lines) s.push_back({l.points, l.closed});
   return s;
 }
@@ -75,7 +75,7 @@ Image render_marks(int width, int height, const std::vector<MarkGroup>& groups, 
     cairo_set_line_join(cr.get(), CAIRO_LINE_JOIN_ROUND);
     for (const MarkGroup& g : groups) {
       cairo_set_source_rgb(cr.get(), g.colour.r, g.colour.g, g.colour.b);
-      for (const Stroke& s : g.strokes) {
+      for (const Polyline& s : g.strokes) {
         if (s.points.empty()) continue;
         cairo_move_to(cr.get(), s.points[0].x, s.points[0].y);
         for (std::size_t i = 1; i < s.points.size(); ++i) cairo_line_to(cr.get(), s.points[i].x, s.points[i].y);

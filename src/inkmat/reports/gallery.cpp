@@ -1,6 +1,6 @@
 // The gallery (gallery.h): which renders the pages need, running them two at a time, and
 // collecting what each measured. The pages themselves are written by gallery_pages.cpp.
-#include <inkmat/gallery/gallery.h>
+#include <inkmat/reports/gallery.h>
 
 #include <atomic>
 #include <chrono>
@@ -14,12 +14,13 @@
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/json_reader.h>
-#include <inkmat/gallery/gallery_pages.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/material/presets.h>
-#include <inkmat/output/abstraction_figures.h>
 #include <inkmat/output/drawing_writer.h>
+#include <inkmat/pipeline/pipeline.h>
 #include <inkmat/render/gbuffer.h>
+#include <inkmat/reports/abstraction_figures.h>
+#include <inkmat/reports/gallery_pages.h>
 #include <inkmat/scene/scene.h>
 
 namespace inkmat {
@@ -30,7 +31,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
-constexpr double kPi = 3.14159265358979323846;
 
 json sky() { return {{"type", "environment"}, {"builtin", "sky"}}; }
 
@@ -70,26 +70,28 @@ GalleryRender run_gallery_render(const GalleryJob& job, const std::string& out_d
   write_text_atomically((dir / "scene.json").string(), scene_text);
   const Scene scene = load_scene_json(scene_text, "<gallery " + job.id + ">", "");
 
-  RenderOptions options;  // the scene's supersampling: the photoreal image is shown
-  const GBuffer g = render_gbuffer(scene, options);
-  write_photoreal_png(g, (dir / "photoreal.png").string());
-  const Abstraction a = compute_abstraction(scene, g);
+  PipelineOptions options;
+  options.supersample = 0;  // the scene's supersampling: the photoreal image is shown
+  for (const bool hatch : {false, true}) {
+    if (hatch ? !job.hatch : !job.stipple) continue;
+    InkStyle style = scene_style(scene);
+    style.marks = hatch ? InkStyle::Marks::hatch : InkStyle::Marks::stipple;
+    options.styles.push_back(style);
+  }
+  if (options.styles.empty()) options.until = PipelineStop::abstraction;
+  const PipelineResult run = run_pipeline(scene, options);
+  write_photoreal_png(run.gbuffer, (dir / "photoreal.png").string());
+  const Abstraction& a = run.abstraction;
   r.parameters = abstraction_json(a);
   r.parameters["brdf"] = scene.material.brdf.summary();
   if (job.figures)
     for (const std::string& p : write_abstraction_figures(a, dir.string()))
       r.figures.push_back(fs::path(p).filename().string());
-
-  for (const bool hatch : {false, true}) {
-    if (hatch ? !job.hatch : !job.stipple) continue;
-    InkStyle style = parse_style(scene.style, scene.file, "style", scene.seed);
-    style.marks = hatch ? InkStyle::Marks::hatch : InkStyle::Marks::stipple;
-    InkStats stats;
-    const Drawing d = draw_ink(a, style, &stats);
-    const std::string name = hatch ? "hatch" : "stipple";
-    write_svg(d, style.page, (dir / (name + ".svg")).string());
-    write_drawing_png(d, style.page, (dir / (name + ".png")).string());
-    r.parameters[name] = ink_stats_json(stats);
+  for (const PipelineDrawing& drawn : run.drawings) {
+    const std::string name = drawn.style.marks == InkStyle::Marks::hatch ? "hatch" : "stipple";
+    write_svg(drawn.drawing, drawn.style.page, (dir / (name + ".svg")).string());
+    write_drawing_png(drawn.drawing, drawn.style.page, (dir / (name + ".png")).string());
+    r.parameters[name] = ink_stats_json(drawn.stats);
   }
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.parameters["seconds"] = std::round(r.seconds * 100) / 100;

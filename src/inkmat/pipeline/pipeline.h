@@ -1,0 +1,64 @@
+#pragma once
+// The whole pipeline in one call (docs/ARCHITECTURE.md): scene (scene/) -> G-buffer (render/)
+// -> abstraction (abstraction/) -> drawings (ink/), with the seconds of every stage and
+// progress. The CLI, the gallery and the benchmarks run it; nothing else chains the stages.
+//
+//   input:  a Scene; how far to go; the styles to draw with (the scene's own by default)
+//   output: PipelineResult — the G-buffer, the abstraction, one drawing per style, timings
+//
+// Writing files is the caller's (output/drawing_writer.h, render/gbuffer.h, save_abstraction).
+#include <vector>
+
+#include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/progress.h>
+#include <inkmat/core/timer.h>
+#include <inkmat/ink/drawing.h>
+#include <inkmat/ink/engine.h>
+#include <inkmat/ink/style.h>
+#include <inkmat/render/gbuffer.h>
+#include <inkmat/scene/scene.h>
+
+namespace inkmat {
+
+/// The last stage to run.
+enum class PipelineStop { gbuffer, abstraction, drawing };
+
+struct PipelineOptions {
+  PipelineStop until = PipelineStop::drawing;
+  /// k x k photoreal samples per pixel; 0 = the scene's setting. The ink engine reads only the
+  /// G-buffer's maps, so 1 is enough unless the photoreal image is shown.
+  int supersample = 1;
+  /// The drawings to make, in order; empty = one, in the scene's own style.
+  std::vector<InkStyle> styles;
+  /// Keep each drawing's intermediate stages (InkStages: `--debug-dir`, the highlight measure).
+  bool record_stages = false;
+  Progress* progress = nullptr;  // optional
+};
+
+struct PipelineDrawing {
+  InkStyle style;
+  Drawing drawing;
+  InkStats stats;
+  InkStages stages;  // empty unless record_stages
+};
+
+struct PipelineResult {
+  GBuffer gbuffer;
+  Abstraction abstraction;                // computed when until >= abstraction
+  std::vector<PipelineDrawing> drawings;  // when until == drawing: one per style
+  /// "render: …", "analysis: …", "ink: …" stages, in order.
+  StageTimings timings;
+};
+
+/// The scene's own style (its `style` section over the defaults, its seed).
+InkStyle scene_style(const Scene& scene);
+
+/// Runs the stages up to options.until. Deterministic for the same scene and styles.
+PipelineResult run_pipeline(const Scene& scene, const PipelineOptions& options = {});
+
+/// The pipeline's last stage alone, for an abstraction loaded from disk (`inkmat draw`):
+/// one drawing per style, its stages appended to `timings` (optional) as "ink: …".
+std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const std::vector<InkStyle>& styles,
+                                         StageTimings* timings = nullptr, bool record_stages = false);
+
+}  // namespace inkmat
