@@ -7,11 +7,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/output/drawing_writer.h>
-#include <inkmat/render/gbuffer.h>
+#include <inkmat/pipeline/pipeline.h>
 #include <inkmat/scene/scene.h>
 
 namespace {
@@ -29,22 +28,23 @@ inkmat::InkStyle style_of(int marks) {
 }
 
 // What `inkmat render --default --resolution 1024 -o d.svg --png d.png` does, minus parsing
-// the command line: scene, G-buffer (one sample per pixel), abstraction, drawing, SVG + PNG.
+// the command line: run_pipeline (scene, G-buffer at one sample per pixel, abstraction,
+// drawing), then SVG + PNG.
 void BM_Render_DefaultScene_EndToEnd(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0));
   const inkmat::InkStyle style = style_of(static_cast<int>(state.range(1)));
   const std::string dir = (std::filesystem::temp_directory_path() / "inkmat_bench_render").string();
   std::filesystem::create_directories(dir);
+  inkmat::PipelineOptions options;
+  options.styles = {style};
   inkmat::InkStats stats;
   for (auto _ : state) {
     const inkmat::Scene scene = default_scene_at(size);
-    inkmat::RenderOptions options;
-    options.supersample = 1;
-    const inkmat::GBuffer g = inkmat::render_gbuffer(scene, options);
-    const inkmat::Abstraction a = inkmat::compute_abstraction(scene, g);
-    const inkmat::Drawing d = inkmat::draw_ink(a, style, &stats);
+    const inkmat::PipelineResult run = inkmat::run_pipeline(scene, options);
+    const inkmat::Drawing& d = run.drawings.front().drawing;
     inkmat::write_svg(d, style.page, dir + "/d.svg");
     inkmat::write_drawing_png(d, style.page, dir + "/d.png");
+    stats = run.drawings.front().stats;
   }
   std::filesystem::remove_all(dir);
   state.counters["tone_marks"] = stats.tone_marks;
@@ -56,9 +56,9 @@ void BM_DrawInk_DefaultScene(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0));
   const inkmat::InkStyle style = style_of(static_cast<int>(state.range(1)));
   const inkmat::Scene scene = default_scene_at(size);
-  inkmat::RenderOptions options;
-  options.supersample = 1;
-  const inkmat::Abstraction a = inkmat::compute_abstraction(scene, inkmat::render_gbuffer(scene, options));
+  inkmat::PipelineOptions options;
+  options.until = inkmat::PipelineStop::abstraction;
+  const inkmat::Abstraction a = inkmat::run_pipeline(scene, options).abstraction;
   inkmat::InkStats stats;
   for (auto _ : state) {
     inkmat::Drawing d = inkmat::draw_ink(a, style, &stats);

@@ -1,5 +1,4 @@
 // The inkmat command line: a thin layer that parses flags into options and calls the library.
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -13,10 +12,11 @@
 
 #include "commands.h"
 
-#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
+#include <inkmat/core/timer.h>
+#include <inkmat/pipeline/pipeline.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/reports/abstraction_figures.h>
 #include <inkmat/reports/plot.h>
@@ -188,17 +188,19 @@ int main(int argc, char** argv) {
       if (!std::filesystem::is_directory(parent))
         throw inkmat::InputError(photo_out, "-o", "the folder '" + parent.string() + "' does not exist");
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    const inkmat::Scene scene = load(args);
     inkmat::StageTimings timings;
-    timings.emplace_back("scene: read and validate", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    inkmat::StageTimer timer(&timings);
+    const inkmat::Scene scene = load(args);
+    timer.lap("scene: read and validate");
     inkmat::StderrProgress progress(args.quiet ? inkmat::StderrProgress::Mode::quiet : inkmat::StderrProgress::Mode::automatic);
-    inkmat::RenderOptions options;
+    inkmat::PipelineOptions options;
+    options.until = *analyze ? inkmat::PipelineStop::abstraction : inkmat::PipelineStop::gbuffer;
     options.supersample = args.supersample;
     options.progress = &progress;
-    options.timings = &timings;
-    const inkmat::GBuffer g = inkmat::render_gbuffer(scene, options);
-    const auto t_write = std::chrono::steady_clock::now();
+    const inkmat::PipelineResult run = inkmat::run_pipeline(scene, options);
+    inkmat::append_timings(timings, "", run.timings);
+    inkmat::StageTimer write_timer(&timings);
+    const inkmat::GBuffer& g = run.gbuffer;
     if (*photoreal) {
       if (lower_extension(photo_out) == ".exr") inkmat::write_exr(g.photoreal, photo_out);
       else inkmat::write_photoreal_png(g, photo_out);
@@ -207,10 +209,7 @@ int main(int argc, char** argv) {
       inkmat::write_gbuffer(g, gb_out);
       if (!args.quiet) std::cerr << "wrote " << g.named().size() << " buffers to " << gb_out << " (exposure " << g.exposure << ")\n";
     } else {
-      inkmat::StageTimings analysis_timings;
-      const inkmat::Abstraction a = inkmat::compute_abstraction(scene, g, &analysis_timings);
-      for (const auto& [stage, seconds] : analysis_timings) timings.emplace_back("analysis: " + stage, seconds);
-      const auto t_save = std::chrono::steady_clock::now();
+      const inkmat::Abstraction& a = run.abstraction;
       const bool existed = std::filesystem::exists(an_out);
       std::size_t figures = 0;
       try {
@@ -221,7 +220,6 @@ int main(int argc, char** argv) {
         if (!existed) std::filesystem::remove_all(an_out, ec);
         throw;
       }
-      timings.emplace_back("analysis: save + figures", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_save).count());
       std::printf("specular_contrast   %.4f\n", a.contrast.contrast);
       std::printf("specular_sharpness  %.3f (lobe alone %.3f, band limit %d)\n", a.sharpness.sharpness,
                   a.sharpness.lobe_cutoff, a.sharpness.band_limit);
@@ -234,7 +232,7 @@ int main(int argc, char** argv) {
       if (!args.quiet)
         std::cerr << "wrote " << an_out << "/abstraction.json, its maps and " << figures << " pictures\n";
     }
-    timings.emplace_back("output: write files", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count());
+    write_timer.lap(*analyze ? "output: abstraction and figures" : "output: write files");
     if (args.timings)
       for (const auto& [stage, seconds] : timings) std::fprintf(stderr, "%-36s %8.1f ms\n", stage.c_str(), seconds * 1e3);
     return 0;

@@ -262,58 +262,6 @@ std::vector<PixelChain> trace_chains(const EdgeMask& mask) {
   return chains;
 }
 
-/// Resamples a polyline at (nearly) unit arc-length spacing, so that smoothing sigma is in pixels.
-std::vector<Vec2> resample_unit(const std::vector<Vec2>& pts, bool closed) {
-  std::vector<Vec2> p = pts;
-  if (closed) p.push_back(pts.front());
-  std::vector<double> s(p.size(), 0.0);
-  for (std::size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + length(p[i] - p[i - 1]);
-  const double total = s.back();
-  const int segments = std::max(1, static_cast<int>(std::lround(total)));
-  const int count = closed ? segments : segments + 1;
-  std::vector<Vec2> out;
-  out.reserve(static_cast<std::size_t>(count));
-  std::size_t j = 0;
-  for (int i = 0; i < count; ++i) {
-    const double target = total * i / segments;
-    while (j + 2 < p.size() && s[j + 1] < target) ++j;
-    const double seg = s[j + 1] - s[j];
-    const double t = seg > 0 ? std::clamp((target - s[j]) / seg, 0.0, 1.0) : 0.0;
-    out.push_back(p[j] + (p[j + 1] - p[j]) * t);
-  }
-  return out;
-}
-
-/// Gaussian smoothing of vertex positions along the line. Closed lines wrap; open lines are
-/// extended by point reflection through their endpoints, which keeps the endpoints in place
-/// and straight lines straight.
-std::vector<Vec2> smooth_gaussian(const std::vector<Vec2>& p, bool closed, double sigma) {
-  const int n = static_cast<int>(p.size());
-  if (sigma <= 0 || n < 3) return p;
-  int radius = static_cast<int>(std::ceil(3 * sigma));
-  if (!closed) radius = std::min(radius, n - 1);
-  std::vector<double> kernel(static_cast<std::size_t>(2 * radius + 1));
-  double ksum = 0;
-  for (int d = -radius; d <= radius; ++d) {
-    const double v = std::exp(-0.5 * d * d / (sigma * sigma));
-    kernel[static_cast<std::size_t>(d + radius)] = v;
-    ksum += v;
-  }
-  auto at = [&](int i) -> Vec2 {
-    if (closed) return p[static_cast<std::size_t>(((i % n) + n) % n)];
-    if (i < 0) return p[0] * 2.0 - p[static_cast<std::size_t>(-i)];
-    if (i >= n) return p[static_cast<std::size_t>(n - 1)] * 2.0 - p[static_cast<std::size_t>(2 * (n - 1) - i)];
-    return p[static_cast<std::size_t>(i)];
-  };
-  std::vector<Vec2> out(p.size());
-  for (int i = 0; i < n; ++i) {
-    Vec2 acc{0, 0};
-    for (int d = -radius; d <= radius; ++d) acc += at(i + d) * kernel[static_cast<std::size_t>(d + radius)];
-    out[static_cast<std::size_t>(i)] = acc * (1.0 / ksum);
-  }
-  return out;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -732,15 +680,9 @@ std::vector<Polyline> extract_feature_lines(const Image& intensity, const Featur
     // the dark or the bright side of the boundary by up to half a pixel.
     for (const auto& p : chain.pixels) line.points.push_back({p[0] + 0.5, p[1] + 0.5});
     if (line.points.size() < 2 || polyline_length(line.points, line.closed) < options.min_length_px) continue;
-    line.points = smooth_gaussian(resample_unit(line.points, line.closed), line.closed, options.smoothing_px);
-    if (options.simplify_px > 0 && line.points.size() > 2) {
-      std::vector<cv::Point2f> in;  // approxPolyDP takes int or float points
-      for (const Vec2& p : line.points) in.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
-      std::vector<cv::Point2f> simplified;
-      cv::approxPolyDP(in, simplified, options.simplify_px, line.closed);
-      line.points.clear();
-      for (const auto& p : simplified) line.points.push_back({static_cast<double>(p.x), static_cast<double>(p.y)});
-    }
+    // Resampled at about 1 px first, so that the smoothing's sigma is in pixels.
+    line.points = smooth_polyline(resample_polyline(line.points, line.closed, 1.0), line.closed, options.smoothing_px);
+    line.points = simplify_polyline(line.points, line.closed, options.simplify_px);
     lines.push_back(std::move(line));
   }
   return lines;

@@ -41,23 +41,6 @@ double sample_nearest(const Image& img, const Vec2& p) {
   return img.at(x, y);
 }
 
-/// The line resampled at (at most) `step` px between points, ends kept.
-std::vector<Vec2> resample(const std::vector<Vec2>& pts, double step) {
-  std::vector<Vec2> out;
-  if (pts.empty()) return out;
-  out.push_back(pts.front());
-  for (std::size_t i = 1; i < pts.size(); ++i) {
-    const Vec2 a = pts[i - 1], b = pts[i];
-    const double len = std::hypot(b.x - a.x, b.y - a.y);
-    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
-    for (int k = 1; k <= n; ++k) {
-      const double t = static_cast<double>(k) / n;
-      out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
-    }
-  }
-  return out;
-}
-
 /// Splits `pts` into runs of consecutive points for which keep(point) holds; runs shorter than
 /// `min_length` are dropped.
 template <typename Keep>
@@ -99,7 +82,7 @@ cv::Mat texture_distance(const std::vector<Polyline>& lines, int width, int heig
   cv::Mat ink(height * kGridScale, width * kGridScale, CV_8U, cv::Scalar(255));
   for (const Polyline& l : lines) {
     std::vector<cv::Point> pts;
-    for (const Vec2& p : resample(l.points, 0.25)) {
+    for (const Vec2& p : subdivide_polyline(l.points, 0.25)) {
       pts.emplace_back(static_cast<int>(std::floor(p.x * kGridScale)), static_cast<int>(std::floor(p.y * kGridScale)));
     }
     for (const cv::Point& q : pts)
@@ -171,7 +154,7 @@ std::vector<Polyline> lay_out_texture(const Abstraction& a, const std::vector<Po
         }
         if (!near) continue;
         if (proto.closed && !pts.empty()) pts.push_back(pts.front());
-        std::vector<Vec2> dense = resample(pts, 1.0);
+        std::vector<Vec2> dense = subdivide_polyline(pts, 1.0);
         for (Vec2& q : dense) q = warp_point(q, a.normal, mask, omega_warp);
         std::vector<Polyline> pieces;
         split_runs(dense, min_length, [&](const Vec2& q) { return on_object(mask, q); }, pieces);
@@ -292,7 +275,7 @@ std::vector<Vec2> dots_along(const std::vector<Polyline>& lines, double spacing)
 void cut_into_dashes(const std::vector<Polyline>& lines, double length, std::vector<Polyline>& dashes,
                      std::vector<Vec2>& midpoints, std::vector<int>& line_of) {
   for (std::size_t li = 0; li < lines.size(); ++li) {
-    const std::vector<Vec2> dense = resample(lines[li].points, 0.5);
+    const std::vector<Vec2> dense = subdivide_polyline(lines[li].points, 0.5);
     std::vector<Vec2> dash;
     double len = 0;
     auto flush = [&] {

@@ -52,22 +52,9 @@ std::vector<Prototype> prepare_prototypes(const std::vector<Polyline>& lines, bo
     };
     Prototype proto;
     proto.length = L;
-    const int n = std::max(1, static_cast<int>(std::ceil(arc)));
-    const double step = arc / n;
+    const std::vector<Vec2> even = resample_polyline(line.points, false, 1.0, Spacing::at_most);
     proto.points.push_back({0, 0});
-    std::size_t seg = 0;
-    double seg_start = 0;  // arc length at line.points[seg]
-    for (int k = 1; k < n; ++k) {
-      const double s = k * step;
-      double seg_len = length(line.points[seg + 1] - line.points[seg]);
-      while (seg + 2 < line.points.size() && seg_start + seg_len < s) {
-        seg_start += seg_len;
-        ++seg;
-        seg_len = length(line.points[seg + 1] - line.points[seg]);
-      }
-      const double f = seg_len > 0 ? std::clamp((s - seg_start) / seg_len, 0.0, 1.0) : 0.0;
-      proto.points.push_back(rotate(line.points[seg] + (line.points[seg + 1] - line.points[seg]) * f));
-    }
+    for (std::size_t k = 1; k + 1 < even.size(); ++k) proto.points.push_back(rotate(even[k]));
     proto.points.push_back({0, L});  // exactly on the chord's end, so chained copies join
     // Horizontal hatching: the rotation taking the chord to +x, read in the frame (u = y).
     if (!vertical)

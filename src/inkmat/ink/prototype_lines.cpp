@@ -8,58 +8,6 @@ namespace inkmat {
 
 namespace {
 
-// Resampled at `spacing` along the arc (closed lines come back to their start).
-std::vector<Vec2> resample(const Polyline& line, double scale, double spacing) {
-  std::vector<Vec2> pts;
-  for (const Vec2& p : line.points) pts.push_back(p * scale);
-  if (line.closed && !pts.empty()) pts.push_back(pts.front());
-  std::vector<Vec2> out;
-  if (pts.empty()) return out;
-  out.push_back(pts[0]);
-  double carry = 0;
-  for (std::size_t i = 1; i < pts.size(); ++i) {
-    const Vec2 a = pts[i - 1], b = pts[i];
-    const double len = length(b - a);
-    if (len <= 0) continue;
-    double t = spacing - carry;
-    while (t <= len) {
-      out.push_back(a + (b - a) * (t / len));
-      t += spacing;
-    }
-    carry = len - (t - spacing);
-  }
-  if (length(out.back() - pts.back()) > 1e-9 && !line.closed) out.push_back(pts.back());
-  return out;
-}
-
-// Gaussian smoothing of positions along the line, sigma in samples; ends are kept.
-std::vector<Vec2> smooth(const std::vector<Vec2>& pts, double sigma, bool closed) {
-  if (sigma < 0.3 || pts.size() < 3) return pts;
-  const int r = static_cast<int>(std::ceil(3 * sigma));
-  std::vector<double> k(static_cast<std::size_t>(2 * r + 1));
-  for (int i = -r; i <= r; ++i) k[static_cast<std::size_t>(i + r)] = std::exp(-0.5 * i * i / (sigma * sigma));
-  const int n = static_cast<int>(pts.size());
-  std::vector<Vec2> out(pts.size());
-  for (int i = 0; i < n; ++i) {
-    Vec2 sum{0, 0};
-    double wsum = 0;
-    for (int j = -r; j <= r; ++j) {
-      int q = i + j;
-      if (closed) q = ((q % n) + n) % n;
-      else if (q < 0 || q >= n) continue;
-      const double w = k[static_cast<std::size_t>(j + r)];
-      sum += pts[static_cast<std::size_t>(q)] * w;
-      wsum += w;
-    }
-    out[static_cast<std::size_t>(i)] = sum * (1.0 / wsum);
-  }
-  if (!closed) {
-    out.front() = pts.front();
-    out.back() = pts.back();
-  }
-  return out;
-}
-
 double arc_length(const std::vector<Vec2>& p, std::size_t a, std::size_t b) {
   double s = 0;
   for (std::size_t i = a + 1; i <= b; ++i) s += length(p[i] - p[i - 1]);
@@ -133,7 +81,12 @@ std::vector<Polyline> prototype_lines(const std::vector<Polyline>& feature_lines
   const int half = std::max(1, static_cast<int>(std::lround(0.5 * o.turn_window_px)));
   std::vector<Polyline> segments;
   for (const Polyline& f : feature_lines) {
-    std::vector<Vec2> p = smooth(resample(f, scale, step), sigma_px / step, f.closed);
+    std::vector<Vec2> scaled;
+    scaled.reserve(f.points.size());
+    for (const Vec2& q : f.points) scaled.push_back(q * scale);
+    std::vector<Vec2> p = resample_polyline(scaled, f.closed, step);
+    if (sigma_px / step >= 0.3) p = smooth_polyline(p, f.closed, sigma_px / step);
+    if (f.closed && !p.empty()) p.push_back(p.front());  // the turning and the cuts run once round
     if (p.size() < 3 || arc_length(p, 0, p.size() - 1) < min_length) continue;
     const std::vector<double> turning = window_turning(p, half);
     if (!dominant.empty()) {

@@ -45,19 +45,6 @@ json scene_with(const json& material, const json& lights, int resolution, const 
           {"seed", 1}};
 }
 
-json abstraction_json(const Abstraction& a) {
-  json orientations = json::array();
-  for (double r : a.orientations.dominant_orientations_rad) orientations.push_back(std::round(r * 180 / kPi * 10) / 10);
-  return {{"specular_contrast", a.contrast.contrast},
-          {"specular_sharpness", a.sharpness.sharpness},
-          {"lobe_sharpness", a.sharpness.lobe_cutoff},
-          {"roughness_px", a.roughness.roughness_px ? json(*a.roughness.roughness_px) : json(nullptr)},
-          {"dominant_orientations_deg", orientations},
-          {"feature_lines", a.feature_lines.size()},
-          {"intensity_source", a.intensity_source},
-          {"exposure", a.exposure}};
-}
-
 }  // namespace
 
 GalleryRender run_gallery_render(const GalleryJob& job, const std::string& out_dir) {
@@ -82,7 +69,9 @@ GalleryRender run_gallery_render(const GalleryJob& job, const std::string& out_d
   const PipelineResult run = run_pipeline(scene, options);
   write_photoreal_png(run.gbuffer, (dir / "photoreal.png").string());
   const Abstraction& a = run.abstraction;
-  r.parameters = abstraction_json(a);
+  // The abstraction's one JSON form (abstraction.h); its images are not saved here.
+  r.parameters = abstraction_to_json(a);
+  r.parameters.erase("images");
   r.parameters["brdf"] = scene.material.brdf.summary();
   if (job.figures)
     for (const std::string& p : write_abstraction_figures(a, dir.string()))

@@ -9,6 +9,7 @@
 
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/parallel.h>
+#include <inkmat/core/vec.h>
 #include <inkmat/material/presets.h>
 
 namespace inkmat {
@@ -119,9 +120,10 @@ std::string parameter_list(const json& p) {
   row("specular sharpness", number(p.at("specular_sharpness").get<double>(), "%.1f"));
   row("roughness", p.at("roughness_px").is_null() ? std::string("none (flat)") : number(p.at("roughness_px").get<double>(), "%.2f") + " px");
   std::string orientations;
-  for (const json& o : p.at("dominant_orientations_deg")) orientations += (orientations.empty() ? "" : ", ") + number(o.get<double>(), "%.0f") + "°";
+  for (const json& o : p.at("dominant_orientations_rad"))
+    orientations += (orientations.empty() ? "" : ", ") + number(o.get<double>() * 180 / kPi, "%.0f") + "°";
   row("orientations", orientations.empty() ? "none" : orientations);
-  row("feature lines", std::to_string(p.at("feature_lines").get<int>()));
+  row("feature lines", std::to_string(p.at("feature_lines").size()));
   for (const char* style : {"stipple", "hatch"}) {
     if (!p.contains(style)) continue;
     const json& st = p.at(style);

@@ -33,7 +33,7 @@ struct GalleryPlan {
 
 struct GalleryRender {
   GalleryJob job;
-  nlohmann::json parameters;          // abstraction_json + "stipple"/"hatch" ink stats + "seconds"
+  nlohmann::json parameters;          // abstraction_to_json (no images) + "stipple"/"hatch" ink stats + "seconds"
   std::vector<std::string> figures;   // file names in the render's folder
   double seconds = 0;
 };
