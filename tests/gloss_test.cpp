@@ -363,15 +363,52 @@ TEST(GlossSharpness, SharpMerlLobeOnABumpyMap) {
   EXPECT_EQ(specular_sharpness(ngan(7700), &map), s);  // deterministic
 }
 
-TEST(GlossSharpness, PhongTenOnAModeratelyBumpyMap) {
-  // The paper's Fig. 6 gets 4.94 for a Phong-10 lobe on its (unpublished) normal map; we can
-  // only print what ours give, for the report.
+/// Legendre polynomial P_l(t) by Bonnet's recurrence.
+double legendre(int l, double t) {
+  double previous = 1, current = t;
+  if (l == 0) return previous;
+  for (int k = 1; k < l; ++k) {
+    const double next = ((2.0 * k + 1) * t * current - k * previous) / (k + 1);
+    previous = current;
+    current = next;
+  }
+  return current;
+}
+
+TEST(GlossSharpness, PhongTenOnABumpyMapMatchesTheAdditionTheorem) {
+  // An expectation that does not go through the code's SH projection: by the addition theorem,
+  // sum_m Y_lm(a) Y_lm(b) = (2l+1)/(4 pi) P_l(a.b), so the band energy of N equal-weight normals
+  // is E_l = (2l+1)/(4 pi) mean_ij P_l(n_i.n_j), and after the convolution
+  // (sqrt(4 pi/(2l+1)) rho_l per band) rho_l^2 mean_ij P_l(n_i.n_j). The 99% cutoff of that is
+  // the sharpness. The code's fast projection keeps band energies within ~1e-3 relative
+  // (spherical_harmonics.h); at the crossing band that moves the interpolated cutoff by well
+  // under 0.01 band here (measured: < 1e-4), so 0.01 is the tolerance. The paper's Fig. 6 gets
+  // 4.94 for Phong-10 on its (unpublished) map; ours are printed for the report.
+  const int size = sanitized() ? 24 : 48;
   for (double a : {2.0, 4.0, 8.0}) {
-    const Image map = bumpy(a);
+    const Image map = bumpy(a, size);
     const SpecularSharpness s = specular_sharpness(ngan(10), &map);
-    std::cout << "[ report ] Phong-10 on fbm bumps of amplitude " << a << ": sharpness " << s.sharpness << " (flat "
-              << s.lobe_cutoff << ")\n";
-    EXPECT_LT(s.sharpness, s.lobe_cutoff);
+    std::vector<Vec3> normals;
+    for (std::size_t i = 0; i < map.pixel_count(); ++i) {
+      const Vec3 n{static_cast<double>(map.plane(0)[i]), static_cast<double>(map.plane(1)[i]),
+                   static_cast<double>(map.plane(2)[i])};
+      normals.push_back(n / length(n));
+    }
+    const std::vector<double> rho = zonal_coefficients_cosine_power(10, s.band_limit);
+    std::vector<double> energy(rho.size(), 0.0);
+    for (const Vec3& u : normals)
+      for (const Vec3& v : normals) {
+        const double t = std::clamp(dot(u, v), -1.0, 1.0);
+        for (std::size_t l = 0; l < energy.size(); ++l) energy[l] += legendre(static_cast<int>(l), t);
+      }
+    const double pairs = static_cast<double>(normals.size()) * static_cast<double>(normals.size());
+    for (std::size_t l = 0; l < energy.size(); ++l) energy[l] *= rho[l] * rho[l] / pairs;
+    const double expected = sh_energy_cutoff(energy, 0.99);
+    EXPECT_NEAR(s.sharpness, expected, 0.01) << "amplitude " << a;
+    // The bumps must matter: a flat map's cutoff differs by far more than the tolerance.
+    EXPECT_LT(expected, s.lobe_cutoff - 0.1) << "amplitude " << a;
+    std::cout << "[ report ] Phong-10 on fbm bumps of amplitude " << a << ": sharpness " << s.sharpness
+              << " (addition theorem " << expected << ", flat " << s.lobe_cutoff << ")\n";
   }
 }
 
