@@ -1,6 +1,7 @@
 // The abstraction stage as a whole (abstraction.h): computed from a scene and its G-buffer,
 // saved and loaded back exactly, bad saved files rejected with the file and the field, the
 // scene's `analysis` overrides, the figures, and `inkmat analyze` end to end.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -215,26 +216,42 @@ TEST_F(AbstractionIoErrors, MalformedJson) {
   EXPECT_THROW(load_abstraction(dir.file("abs")), InputError);
 }
 
+/// A figure PNG at a readable size that is not blank: it has both ink and paper.
+void expect_readable_figure(const std::string& f) {
+  const Image img = read_image(f);
+  EXPECT_GE(img.width(), 64) << f;
+  EXPECT_GE(img.height(), 32) << f;
+  float lo = 1, hi = 0;
+  for (float v : img.data()) { lo = std::min(lo, v); hi = std::max(hi, v); }
+  EXPECT_LT(lo, 0.2f) << f;
+  EXPECT_GT(hi, 0.8f) << f;
+}
+
 TEST(AbstractionFigures, WritesEveryPictureAtAReadableSize) {
   const Abstraction a = compute(scene_text(kBumpy)).abstraction;
   TempDir dir;
   const std::vector<std::string> files = write_abstraction_figures(a, dir.file("fig"));
   ASSERT_EQ(files.size(), 8u);
-  for (const std::string& f : files) {
-    const Image img = read_image(f);
-    EXPECT_GE(img.width(), 64) << f;
-    // Not blank: a figure has both ink and paper.
-    float lo = 1, hi = 0;
-    for (float v : img.data()) { lo = std::min(lo, v); hi = std::max(hi, v); }
-    EXPECT_LT(lo, 0.2f) << f;
-    EXPECT_GT(hi, 0.8f) << f;
-  }
+  for (const std::string& f : files) expect_readable_figure(f);
 }
 
 TEST(AbstractionFigures, FlatLambertianMaterialStillGivesEveryPicture) {
+  // No lobe: the specular maps are black everywhere; every other picture still has ink and paper.
   const Abstraction a = compute(scene_text(R"({"preset": "lambert-white"})")).abstraction;
   TempDir dir;
-  EXPECT_EQ(write_abstraction_figures(a, dir.file("fig")).size(), 8u);
+  const std::vector<std::string> files = write_abstraction_figures(a, dir.file("fig"));
+  EXPECT_EQ(files.size(), 8u);
+  int specular = 0;
+  for (const std::string& f : files) {
+    if (fs::path(f).filename().string().starts_with("specular_")) {
+      ++specular;
+      const Image img = read_image(f);
+      EXPECT_LT(*std::max_element(img.data().begin(), img.data().end()), 0.02f) << f;
+    } else {
+      expect_readable_figure(f);
+    }
+  }
+  EXPECT_EQ(specular, 2);  // specular_textured and specular_untextured
 }
 
 TEST(AnalyzeCli, WritesTheAbstractionAndItsFiguresAndPrintsTheParameters) {
@@ -243,9 +260,14 @@ TEST(AnalyzeCli, WritesTheAbstractionAndItsFiguresAndPrintsTheParameters) {
   const auto r = testing::run_cli("analyze -q '" + dir.file("scene.json") + "' --out '" + dir.file("out") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("specular_sharpness"), std::string::npos) << r.output;
-  for (const char* f : {"abstraction.json", "tone.exr", "normal.exr", "mask.exr", "fig4_tone_specular.png",
-                        "fig6_sh_band_energy.png", "fig7_orientations.png", "fig7_roughness.png", "fig8_feature_lines.png"})
-    EXPECT_TRUE(fs::exists(dir.file(std::string("out/") + f))) << f;
+  for (const char* f : {"tone.exr", "normal.exr", "mask.exr"}) {
+    const Image map = read_image(dir.file(std::string("out/") + f));  // the scene's 96 x 80 view
+    EXPECT_EQ(map.width(), 96) << f;
+    EXPECT_EQ(map.height(), 80) << f;
+  }
+  for (const char* f : {"fig4_tone_specular.png", "fig6_sh_band_energy.png", "fig7_orientations.png", "fig7_roughness.png",
+                        "fig8_feature_lines.png"})
+    expect_readable_figure(dir.file(std::string("out/") + f));
   const Abstraction a = load_abstraction(dir.file("out"));
   EXPECT_EQ(a.inputs.scene_file, dir.file("scene.json"));
 }

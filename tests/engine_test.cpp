@@ -398,10 +398,18 @@ TEST_F(RenderCli, WritesSvgPngPdfAndTheSettingsThatMakeItAgain) {
   const auto r = run_cli("render -q " + scene + " -o " + out + " --png " + dir.file("d.png") + " --pdf " +
                          dir.file("d.pdf") + " --style hatch --seed 4 --debug-dir " + dir.file("debug"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* f : {"d.svg", "d.png", "d.pdf", "d.settings.json"}) EXPECT_TRUE(fs::exists(dir.file(f))) << f;
+  EXPECT_TRUE(testing::read_text(dir.file("d.pdf")).starts_with("%PDF-"));
+  std::string why;
+  EXPECT_TRUE(testing::well_formed_xml(testing::read_text(dir.file("d.svg")), why)) << why;
+  // Each stage's picture shows something: not one flat value (the texture layer's lightest
+  // ink is grey, so the bound is below its 0.46 range).
   for (const char* f : {"1_coverage_target.png", "2_prototype_lines.png", "3_texture_layer.png", "4_marks_initial.png",
-                        "5_marks_swapped.png", "6_final.png"})
-    EXPECT_TRUE(fs::exists(dir.file(std::string("debug/") + f))) << f;
+                        "5_marks_swapped.png", "6_final.png"}) {
+    const Image stage = read_image(dir.file(std::string("debug/") + f));
+    EXPECT_GT(stage.width(), 0) << f;
+    const auto [lo, hi] = std::minmax_element(stage.data().begin(), stage.data().end());
+    EXPECT_GT(*hi - *lo, 0.25f) << f;
+  }
   const Image png = read_image(dir.file("d.png"));
   EXPECT_EQ(png.width(), 96);
   const nlohmann::json settings = nlohmann::json::parse(testing::read_text(dir.file("d.settings.json")));

@@ -9,8 +9,10 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/image_io.h>
 #include <inkmat/material/presets.h>
 #include <inkmat/scene/scene.h>
 
@@ -97,8 +99,18 @@ TEST(MaterialLibrary, CliListsEveryMaterialNameFirstAndShowsItsMaps) {
   testing::TempDir dir;
   const auto show = testing::run_cli("materials show oak --out " + dir.file("oak"));
   ASSERT_EQ(show.exit_code, 0) << show.output;
-  for (const char* f : {"material.json", "normal_map.png", "normal_map.exr", "diffuse_map.png"})
-    EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("oak/") + f))) << f;
+  const nlohmann::json material = nlohmann::json::parse(testing::read_text(dir.file("oak/material.json")));
+  EXPECT_TRUE(material.is_object()) << material.dump();
+  // The maps are one size and show the grain: not one flat value.
+  const Image normal_png = read_image(dir.file("oak/normal_map.png")), normal_exr = read_image(dir.file("oak/normal_map.exr")),
+              diffuse = read_image(dir.file("oak/diffuse_map.png"));
+  EXPECT_EQ(normal_png.width(), normal_exr.width());
+  EXPECT_EQ(normal_png.height(), normal_exr.height());
+  EXPECT_GE(normal_exr.channels(), 3);
+  for (const Image* map : {&normal_png, &normal_exr, &diffuse}) {
+    const auto [lo, hi] = std::minmax_element(map->data().begin(), map->data().end());
+    EXPECT_GT(*hi - *lo, 0.05f);
+  }
   const auto bad = testing::run_cli("materials show oek --out " + dir.file("x"));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("did you mean \"oak\""), std::string::npos) << bad.output;

@@ -1,4 +1,5 @@
 // The G-buffer renderer (paper §4.1) on analytic cases.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -165,9 +166,14 @@ TEST(Renderer, GBufferFilesHaveTheIssueNames) {
   write_gbuffer(g, dir.file("out"));
   for (const char* name : {"mask", "depth", "uv", "normal_geometric", "normal_shading", "tone", "specular_textured",
                            "specular_untextured", "photoreal"}) {
-    EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("out/") + name + ".png"))) << name;
     const Image raw = read_image(dir.file(std::string("out/") + name + ".exr"));
     EXPECT_EQ(raw.width(), 32) << name;
+    // The PNG is the same view, and not blank: the sphere's buffers vary over the picture.
+    const Image png = read_image(dir.file(std::string("out/") + name + ".png"));
+    EXPECT_EQ(png.width(), raw.width()) << name;
+    EXPECT_EQ(png.height(), raw.height()) << name;
+    const auto [lo, hi] = std::minmax_element(png.data().begin(), png.data().end());
+    EXPECT_GT(*hi - *lo, 0.1f) << name;
   }
   // The raw EXR round-trips the float buffer exactly.
   EXPECT_EQ(read_image(dir.file("out/tone.exr")).data(), g.tone.data());

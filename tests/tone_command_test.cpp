@@ -80,7 +80,7 @@ class ToneCommand : public ::testing::Test {
 TEST_F(ToneCommand, StipplesARampDarkToLightAndTheSettingsMakeItAgain) {
   ASSERT_NO_FATAL_FAILURE(draw(ramp_png, "s", "--style stipple --seed 5 --pdf " + dir.file("s.pdf")));
   expect_well_formed_svg(dir.file("s.svg"));
-  EXPECT_TRUE(fs::exists(dir.file("s.pdf")));
+  EXPECT_TRUE(read_text(dir.file("s.pdf")).starts_with("%PDF-"));
   const Image png = read_image(dir.file("s.png"));
   EXPECT_EQ(png.width(), kRampWidth);  // one pixel per image pixel
   EXPECT_EQ(png.height(), kRampHeight);
