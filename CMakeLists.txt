@@ -156,11 +156,13 @@ if(INKMAT_BUILD_TESTS)
     tests/material_library_test.cpp
     tests/material_ordering_test.cpp
     tests/gallery_test.cpp
+    tests/regression_test.cpp
   )
   target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
     INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
+    INKMAT_REGRESSION_CASES="${CMAKE_CURRENT_SOURCE_DIR}/tests/regression"
     INKMAT_CLI="$<TARGET_FILE:inkmat_cli>")
   add_dependencies(inkmat_tests inkmat_cli)
   include(GoogleTest)
