@@ -31,6 +31,7 @@ find_package(embree 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)  # charts; needs plplot-driver-cairo at run time
 find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
 find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 add_library(fftw3::fftw3 UNKNOWN IMPORTED)
@@ -97,7 +98,7 @@ add_library(inkmat STATIC
   src/inkmat/ink/style.cpp
   src/inkmat/ink/engine.cpp
   src/inkmat/ink/evaluate.cpp
-  # output: pictures (plots, figure sheets) through cairo
+  # output: pictures (charts through PLplot, figure sheets through cairo)
   src/inkmat/output/plot.cpp
   src/inkmat/output/abstraction_figures.cpp
   src/inkmat/output/drawing_writer.cpp
@@ -112,7 +113,7 @@ target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(inkmat PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(inkmat
   PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
+  PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO PkgConfig::PLPLOT embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
 
 add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)

@@ -11,6 +11,7 @@ packages=(
   libopenexr-dev
   libembree-dev libtinyobjloader-dev
   libfftw3-dev libeigen3-dev libcairo2-dev fonts-dejavu-core
+  libplplot-dev plplot-driver-cairo
   libgtest-dev libbenchmark-dev
   chromium time
 )

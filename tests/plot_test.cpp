@@ -88,7 +88,7 @@ Plot example_plot() {
   b.colour = kPlotRed;
   b.dashed = true;
   c.colour = kPlotGrey;
-  c.style = PlotSeries::Style::bars;
+  c.style = PlotSeries::Style::steps;
   for (int i = 0; i <= 200; ++i) {
     const double x = 2 * std::numbers::pi * i / 200.0;
     a.x.push_back(x);
@@ -383,7 +383,7 @@ TEST(PlotRender, LegendAppearsOnlyWithLabels) {
 }
 
 TEST(PlotRender, AllSeriesStylesDraw) {
-  for (auto style : {PlotSeries::Style::line, PlotSeries::Style::steps, PlotSeries::Style::bars, PlotSeries::Style::points}) {
+  for (auto style : {PlotSeries::Style::line, PlotSeries::Style::steps, PlotSeries::Style::points}) {
     Plot p = unit_plot();
     PlotSeries s;
     s.style = style;
@@ -428,7 +428,7 @@ TEST(PlotDegenerate, NeverCrashesAndKeepsTheSize) {
     s.y = {2};
     p.series = {s};
     plots.push_back(p);  // one point
-    p.series[0].style = PlotSeries::Style::bars;
+    p.series[0].style = PlotSeries::Style::points;
     plots.push_back(p);
     p.series[0].style = PlotSeries::Style::steps;
     plots.push_back(p);
@@ -440,7 +440,7 @@ TEST(PlotDegenerate, NeverCrashesAndKeepsTheSize) {
     s.y = {1, nan, 3, 4, -inf, 6, 1e300};
     s.label = "nan and inf";
     p.series = {s, s};
-    p.series[1].style = PlotSeries::Style::bars;
+    p.series[1].style = PlotSeries::Style::steps;
     p.points = {{nan, 1, "p"}, {1, inf, "q"}};
     p.vertical_markers = {{nan, "v"}};
     p.horizontal_markers = {{inf, "h"}};

@@ -1,24 +1,28 @@
-// Charts, figure sheets and polyline overlays drawn with cairo (see plot.h).
+// Charts drawn by PLplot, figure sheets and polyline overlays drawn with cairo (see plot.h).
 //
 // Everything is drawn into cairo ARGB32 image surfaces (native-endian 0xAARRGGBB words,
-// premultiplied alpha) and converted to inkmat's planar float Image at the end. Text uses
-// cairo's "toy" API with DejaVu Sans; every string goes through sanitize_text first because an
-// invalid UTF-8 string would put the cairo context into a sticky error state (blank output).
+// premultiplied alpha) and converted to inkmat's planar float Image at the end: PLplot's
+// "extcairo" device draws a chart onto a cairo context of ours. Sheet captions use cairo's
+// "toy" text API with DejaVu Sans. Every string goes through sanitize_text first: invalid UTF-8
+// would put a cairo context into a sticky error state (blank output) and make PLplot complain.
 #include <inkmat/output/plot.h>
 
 #include <cairo.h>
+#include <plplot.h>
 
 #include <inkmat/output/cairo_ptr.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
-#include <numbers>
+#include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -265,47 +269,9 @@ double fitting_size(cairo_t* cr, const std::string& s, double size, double max_w
   return std::max(min_size, size * max_width / w);
 }
 
-// ---- geometry helpers ------------------------------------------------------------------------
-
-struct Box {
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
-  bool contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
-  bool inside(const Box& o) const { return x0 >= o.x0 && x1 <= o.x1 && y0 >= o.y0 && y1 <= o.y1; }
-};
-
-double clamp_coord(double v) { return std::clamp(v, -kMaxCoord, kMaxCoord); }
-
-void set_colour(cairo_t* cr, const PlotColour& c, double alpha = 1.0) {
-  cairo_set_source_rgba(cr, clamp01(c.r), clamp01(c.g), clamp01(c.b), alpha);
-}
-
-void set_dash(cairo_t* cr, bool dashed, double line_width) {
-  if (dashed) {
-    const double dashes[2] = {3.7 * line_width, 1.6 * line_width};  // matplotlib's "--"
-    cairo_set_dash(cr, dashes, 2, 0);
-  } else {
-    cairo_set_dash(cr, nullptr, 0, 0);
-  }
-}
-
-void rounded_rectangle(cairo_t* cr, const Box& b, double r) {
-  r = std::min({r, 0.5 * (b.x1 - b.x0), 0.5 * (b.y1 - b.y0)});
-  if (r <= 0) {
-    cairo_rectangle(cr, b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
-    return;
-  }
-  const double pi = std::numbers::pi;
-  cairo_new_sub_path(cr);
-  cairo_arc(cr, b.x1 - r, b.y0 + r, r, -0.5 * pi, 0);
-  cairo_arc(cr, b.x1 - r, b.y1 - r, r, 0, 0.5 * pi);
-  cairo_arc(cr, b.x0 + r, b.y1 - r, r, 0.5 * pi, pi);
-  cairo_arc(cr, b.x0 + r, b.y0 + r, r, pi, 1.5 * pi);
-  cairo_close_path(cr);
-}
-
 // ---- data and axis ranges --------------------------------------------------------------------
 
+double clamp_coord(double v) { return std::clamp(v, -kMaxCoord, kMaxCoord); }
 bool usable(double v) { return std::isfinite(v) && std::abs(v) < kHuge; }
 bool usable_y(double v, bool log) { return usable(v) && (!log || v > 0); }
 
@@ -319,804 +285,439 @@ struct Extent {
   bool valid() const { return lo <= hi; }
 };
 
-/// Runs of consecutive usable data-space vertices of a line, steps or points series (a run ends
-/// at a point that cannot be drawn). Steps become their staircase.
+/// The points of a series PLplot draws, in axis space (log10 y on a log axis), as runs broken
+/// where a value cannot be drawn; a steps series becomes its staircase over the bin edges.
 std::vector<std::vector<Vec2>> series_runs(const PlotSeries& s, bool log_y) {
   std::vector<std::vector<Vec2>> runs(1);
   const std::size_t n = std::min(s.x.size(), s.y.size());
   for (std::size_t i = 0; i < n; ++i) {
-    if (usable(s.x[i]) && usable_y(s.y[i], log_y)) {
-      runs.back().push_back({s.x[i], s.y[i]});
-    } else if (!runs.back().empty()) {
-      runs.emplace_back();
-    }
+    if (usable(s.x[i]) && usable_y(s.y[i], log_y)) runs.back().push_back({s.x[i], log_y ? std::log10(s.y[i]) : s.y[i]});
+    else if (!runs.back().empty()) runs.emplace_back();
   }
   if (runs.back().empty()) runs.pop_back();
   if (s.style != PlotSeries::Style::steps) return runs;
-  std::vector<std::vector<Vec2>> steps;
-  for (const auto& run : runs) {
+  for (auto& run : runs) {
     if (run.size() < 2) continue;
     std::vector<Vec2> st;
-    const std::size_t m = run.size();
-    for (std::size_t i = 0; i < m; ++i) {
-      const double left = i == 0 ? run[0].x - 0.5 * (run[1].x - run[0].x) : 0.5 * (run[i - 1].x + run[i].x);
-      const double right = i + 1 == m ? run[i].x + 0.5 * (run[i].x - run[i - 1].x) : 0.5 * (run[i].x + run[i + 1].x);
+    for (std::size_t i = 0, m = run.size(); i < m; ++i) {
+      const double left = i == 0 ? 1.5 * run[0].x - 0.5 * run[1].x : 0.5 * (run[i - 1].x + run[i].x);
+      const double right = i + 1 == m ? 1.5 * run[i].x - 0.5 * run[i - 1].x : 0.5 * (run[i].x + run[i + 1].x);
       st.push_back({left, run[i].y});
       st.push_back({right, run[i].y});
     }
-    steps.push_back(std::move(st));
+    run = std::move(st);
   }
-  return steps;
+  return runs;
 }
 
-/// Width of the bars of a bars series: 80% of the closest spacing of its x values.
-double bar_width(const PlotSeries& s, bool log_y) {
-  std::vector<double> xs;
-  const std::size_t n = std::min(s.x.size(), s.y.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (usable(s.x[i]) && usable_y(s.y[i], log_y)) xs.push_back(s.x[i]);
-  }
-  std::sort(xs.begin(), xs.end());
-  double gap = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 1; i < xs.size(); ++i) {
-    const double d = xs[i] - xs[i - 1];
-    if (d > 0) gap = std::min(gap, d);
-  }
-  if (std::isfinite(gap)) return 0.8 * gap;
-  if (xs.empty() || xs[0] == 0) return 0.8;
-  return 0.08 * std::abs(xs[0]);
-}
-
-struct Range {
-  double lo = 0, hi = 1;  // in axis space (log10 of the value on a log axis)
-};
-
-/// Resolves an axis range in axis space from the data extent (already in axis space) and the
-/// explicit limits (values, converted here).
-Range resolve_range(Extent e, std::optional<double> lo_set, std::optional<double> hi_set, bool log, bool include_zero,
-                    bool sticky_zero) {
-  auto to_axis = [log](double v) { return log ? std::log10(v) : v; };
-  auto ok = [log](const std::optional<double>& v) { return v && usable(*v) && (!log || *v > 0); };
-  if (!ok(lo_set)) lo_set.reset();
-  if (!ok(hi_set)) hi_set.reset();
-
-  Range r;
-  if (!e.valid()) {
-    e.lo = 0;
-    e.hi = 1;
-    if (include_zero && !log) sticky_zero = true;
-  }
-  bool zero_lo = false, zero_hi = false;
-  if (include_zero && !log) {
-    if (e.lo >= 0) { zero_lo = e.lo > 0 || sticky_zero; e.lo = 0; }
-    if (e.hi <= 0) { zero_hi = e.hi < 0 || sticky_zero; e.hi = 0; }
-  }
-  r.lo = e.lo;
-  r.hi = e.hi;
-  const double span = r.hi - r.lo;
-  const double scale = std::max(std::abs(r.lo), std::abs(r.hi));
-  if (!(span > 1e-12 * scale) || span <= 0) {
-    const double c = 0.5 * (r.lo + r.hi);
-    const double d = log ? 0.5 : (c == 0 ? 1.0 : 0.1 * std::abs(c));
-    r.lo = c - d;
-    r.hi = c + d;
+/// An axis range in axis space: the data extent with a 5% margin (widened when it is a single
+/// value), then the explicit limits that are usable on this axis put in as given.
+std::pair<double, double> axis_range(Extent e, std::optional<double> lo, std::optional<double> hi, bool log) {
+  const auto ok = [log](const std::optional<double>& v) { return v && usable(*v) && (!log || *v > 0); };
+  const auto to_axis = [log](double v) { return log ? std::log10(v) : v; };
+  if (!e.valid()) e = {log ? -1.0 : 0.0, log ? 0.0 : 1.0};
+  double a = e.lo, b = e.hi;
+  const double span = b - a;
+  if (span > 1e-12 * std::max(std::abs(a), std::abs(b))) {
+    a -= 0.05 * span;
+    b += 0.05 * span;
   } else {
-    if (!(zero_lo && sticky_zero)) r.lo -= 0.05 * span;
-    if (!(zero_hi && sticky_zero)) r.hi += 0.05 * span;
+    const double d = log ? 0.5 : (a == 0 ? 1.0 : 0.1 * std::abs(a));
+    a -= d;
+    b += d;
   }
-  const double span2 = r.hi - r.lo;
-  if (lo_set) r.lo = to_axis(*lo_set);
-  if (hi_set) r.hi = to_axis(*hi_set);
-  if (r.lo > r.hi) {
-    if (lo_set && hi_set) std::swap(r.lo, r.hi);
-    else if (lo_set) r.hi = r.lo + span2;
-    else r.lo = r.hi - span2;
+  const double width = b - a;
+  if (ok(lo)) a = to_axis(*lo);
+  if (ok(hi)) b = to_axis(*hi);
+  if (ok(lo) && ok(hi) && a > b) std::swap(a, b);
+  if (!(b - a > 1e-12 * std::max(std::abs(a), std::abs(b)))) {
+    if (ok(lo) && !ok(hi)) b = a + width;
+    else a = b - width;
   }
-  if (!(r.hi - r.lo > 1e-12 * std::max(std::abs(r.lo), std::abs(r.hi))) || !std::isfinite(r.hi - r.lo)) {
-    const double c = std::isfinite(0.5 * (r.lo + r.hi)) ? 0.5 * (r.lo + r.hi) : 0.0;
-    const double d = log ? 0.5 : (c == 0 ? 1.0 : 0.1 * std::abs(c));
-    r.lo = c - d;
-    r.hi = c + d;
-  }
-  if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || !(r.hi > r.lo)) r = Range{};
-  return r;
+  if (!(b - a > 1e-12 * std::max(std::abs(a), std::abs(b))) || !std::isfinite(b - a)) return {0.0, 1.0};
+  return {a, b};
 }
 
-struct Ranges {
-  Range x, y;  // y in log10 space when log
-};
-
-Ranges resolve_ranges(const Plot& plot) {
-  const bool log = plot.log_y;
-  Extent ex;
-  for (const PlotSeries& s : plot.series) {
-    if (s.style == PlotSeries::Style::bars) {
-      const double half = 0.5 * bar_width(s, log);
-      const std::size_t n = std::min(s.x.size(), s.y.size());
-      for (std::size_t i = 0; i < n; ++i) {
-        if (usable(s.x[i]) && usable_y(s.y[i], log)) {
-          ex.add(s.x[i] - half);
-          ex.add(s.x[i] + half);
-        }
-      }
-    } else {
-      for (const auto& run : series_runs(s, log)) {
-        for (const Vec2& p : run) ex.add(p.x);
-      }
-    }
-  }
-  for (const PlotPoint& p : plot.points) {
-    if (usable(p.x) && usable_y(p.y, log)) ex.add(p.x);
-  }
+/// Axis ranges of a plot (x, then y in axis space); y from what lies inside the x range, so
+/// that an explicit x range zooms in; a linear y axis includes 0.
+std::array<double, 4> plot_ranges(const Plot& plot) {
+  Extent ex, ey;
+  for (const PlotSeries& s : plot.series)
+    for (const auto& run : series_runs(s, plot.log_y))
+      for (const Vec2& p : run) ex.add(p.x);
+  for (const PlotPoint& p : plot.points)
+    if (usable(p.x) && usable_y(p.y, plot.log_y)) ex.add(p.x);
   for (const PlotMarker& m : plot.vertical_markers) ex.add(m.value);
-  const bool any_bars = std::any_of(plot.series.begin(), plot.series.end(),
-                                    [](const PlotSeries& s) { return s.style == PlotSeries::Style::bars; });
-  const bool all_bars = !plot.series.empty() && std::all_of(plot.series.begin(), plot.series.end(), [](const PlotSeries& s) {
-    return s.style == PlotSeries::Style::bars;
-  });
-  Ranges r;
-  r.x = resolve_range(ex, plot.x_min, plot.x_max, false, false, false);
-
-  // y from what lies inside the x range (so an explicit x range zooms in).
-  const double x_lo = r.x.lo, x_hi = r.x.hi, tol = 1e-9 * (x_hi - x_lo);
-  auto in_x = [&](double x) { return x >= x_lo - tol && x <= x_hi + tol; };
-  Extent ey;
-  auto add_y = [&](double y) { ey.add(log ? std::log10(y) : y); };
-  for (const PlotSeries& s : plot.series) {
-    if (s.style == PlotSeries::Style::bars) {
-      const std::size_t n = std::min(s.x.size(), s.y.size());
-      for (std::size_t i = 0; i < n; ++i) {
-        if (usable(s.x[i]) && usable_y(s.y[i], log) && in_x(s.x[i])) add_y(s.y[i]);
-      }
-    } else {
-      for (const auto& run : series_runs(s, log)) {
-        for (const Vec2& p : run) {
-          if (in_x(p.x)) add_y(p.y);
-        }
-      }
-    }
-  }
-  for (const PlotPoint& p : plot.points) {
-    if (usable(p.x) && usable_y(p.y, log) && in_x(p.x)) add_y(p.y);
-  }
-  for (const PlotMarker& m : plot.horizontal_markers) {
-    if (usable_y(m.value, log)) add_y(m.value);
-  }
-  // Bars stand on the x axis without a margin below them (matplotlib's sticky edges).
-  r.y = resolve_range(ey, plot.y_min, plot.y_max, log, true, any_bars && all_bars);
-  return r;
+  const auto [x0, x1] = axis_range(ex, plot.x_min, plot.x_max, false);
+  const double tol = 1e-9 * (x1 - x0);
+  const auto add_y = [&](double x, double y) {
+    if (x >= x0 - tol && x <= x1 + tol) ey.add(y);
+  };
+  for (const PlotSeries& s : plot.series)
+    for (const auto& run : series_runs(s, plot.log_y))
+      for (const Vec2& p : run) add_y(p.x, p.y);
+  for (const PlotPoint& p : plot.points)
+    if (usable(p.x) && usable_y(p.y, plot.log_y)) add_y(p.x, plot.log_y ? std::log10(p.y) : p.y);
+  for (const PlotMarker& m : plot.horizontal_markers)
+    if (usable_y(m.value, plot.log_y)) ey.add(plot.log_y ? std::log10(m.value) : m.value);
+  if (!plot.log_y) ey.add(0);
+  const auto [y0, y1] = axis_range(ey, plot.y_min, plot.y_max, plot.log_y);
+  return {x0, x1, y0, y1};
 }
 
-// ---- ticks -----------------------------------------------------------------------------------
+// ---- ticks (the step is ours so that the labels can show the digits it needs) ---------------------
 
-struct Tick {
-  double at = 0;  // axis-space position
-  std::string label;
-  std::string power;  // drawn as a superscript after the label ("10" and "−3" for 10^-3)
+/// A 1, 2 or 5 x 10^k step giving about `target` intervals over `span`.
+double nice_step(double span, int target) {
+  const double raw = span / std::max(1, target);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * mag >= raw * (1 - 1e-9)) return m * mag;
+  return 10 * mag;
+}
+
+struct TickFormat {
+  double step = 1;
+  bool scientific = false;
 };
 
-constexpr double kPowerScale = 0.7;  // superscript size relative to the label
-
-double tick_width(cairo_t* cr, const Text& text, const Tick& t) {
-  double w = text.width(t.label);
-  if (!t.power.empty()) w += 0.05 * text.size() + Text(cr, kPowerScale * text.size()).width(t.power);
-  return w;
-}
-
-void draw_tick_label(cairo_t* cr, const Text& text, const Tick& t, double x, double y, HAlign h, VAlign v) {
-  const double w = tick_width(cr, text, t);
-  const double left = Text::left_of(x, w, h), baseline = text.baseline(y, v);
-  text.draw(t.label, left, baseline, HAlign::left, VAlign::baseline);
-  if (t.power.empty()) return;
-  const Text small(cr, kPowerScale * text.size());
-  small.draw(t.power, left + text.width(t.label) + 0.05 * text.size(), baseline - 0.55 * text.digit_height(), HAlign::left,
-             VAlign::baseline);
-}
-
-/// The Unicode minus sign in place of a leading hyphen (as matplotlib draws negative numbers).
-std::string with_minus(std::string s) {
+/// "0.0025", "150", "5e-7", "0"; a Unicode minus sign for negative values.
+std::string tick_label(double v, const TickFormat& f) {
+  char buf[64];
+  if (std::abs(v) < 1e-9 * f.step) v = 0;
+  if (v == 0) return "0";
+  if (f.scientific) {
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+  } else {
+    const int decimals = std::clamp(static_cast<int>(-std::floor(std::log10(f.step) + 1e-9)), 0, 10);
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  }
+  std::string s = buf;
+  if (const std::size_t e = s.find('e'); e != std::string::npos) {  // "5e-07" -> "5e-7"
+    std::size_t d = e + 1 + (s[e + 1] == '-' || s[e + 1] == '+' ? 1 : 0);
+    while (d + 1 < s.size() && s[d] == '0') s.erase(d, 1);
+    if (s[e + 1] == '+') s.erase(e + 1, 1);
+  }
   if (!s.empty() && s[0] == '-') s = "\u2212" + s.substr(1);
   return s;
 }
 
-/// "1.5e+06" -> "1.5e6", "2e-05" -> "2e-5".
-std::string tidy_exponent(const std::string& s) {
-  const std::size_t e = s.find_first_of("eE");
-  if (e == std::string::npos) return s;
-  std::string mant = s.substr(0, e), exp = s.substr(e + 1);
-  bool neg = false;
-  if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) {
-    neg = exp[0] == '-';
-    exp = exp.substr(1);
-  }
-  while (exp.size() > 1 && exp[0] == '0') exp = exp.substr(1);
-  return mant + "e" + (neg ? "-" : "") + exp;
+void label_callback(PLINT, PLFLT value, PLCHAR_NC_VECTOR label, PLINT length, PLPointer data) {
+  std::snprintf(label, static_cast<std::size_t>(length), "%s", tick_label(value, *static_cast<TickFormat*>(data)).c_str());
 }
 
-std::string format_general(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return with_minus(tidy_exponent(buf));
+TickFormat linear_format(double lo, double hi, int target) {
+  const double max_abs = std::max(std::abs(lo), std::abs(hi));
+  return {nice_step(hi - lo, target), max_abs >= 1e6 || max_abs < 1e-3};
 }
 
-/// Ticks at multiples of a 1/2/5 x 10^k step, about `target` of them over [lo, hi].
-std::vector<double> nice_values(double lo, double hi, int target, double* step_out) {
-  std::vector<double> out;
-  const double raw = (hi - lo) / std::max(1, target);
-  if (!(raw > 0) || !std::isfinite(raw)) return out;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = 10 * mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * mag >= raw * (1 - 1e-9)) {
-      step = m * mag;
-      break;
-    }
-  }
-  const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
-  if (!std::isfinite(first) || !std::isfinite(last) || last - first > 100) return out;
-  for (double i = first; i <= last; i += 1) out.push_back(std::abs(i) < 0.5 ? 0.0 : i * step);
-  if (step_out) *step_out = step;
+// ---- drawing a chart with PLplot ------------------------------------------------------------------
+
+/// PLplot keeps its state in globals (the current stream): one chart at a time.
+std::mutex plplot_mutex;
+
+/// Text for PLplot: sanitized, its escape character '#' doubled.
+std::string pl_text(const std::string& s) {
+  std::string out;
+  for (char c : sanitize_text(s)) out += c == '#' ? std::string("##") : std::string(1, c);
   return out;
 }
 
-std::vector<Tick> linear_ticks(double lo, double hi, int target) {
-  double step = 1;
-  const std::vector<double> values = nice_values(lo, hi, target, &step);
-  std::vector<Tick> ticks;
-  const double max_abs = std::max(std::abs(lo), std::abs(hi));
-  const bool sci = max_abs >= 1e6 || max_abs < 1e-3;
-  const int step_exp = static_cast<int>(std::floor(std::log10(step) + 1e-9));
-  for (double v : values) {
-    char buf[64];
-    if (v == 0) {
-      std::snprintf(buf, sizeof buf, "0");
-    } else if (sci) {
-      // As few mantissa digits as this value needs: "2e6", "2.5e6", "1e7".
-      int digits = 0;
-      for (; digits < 6; ++digits) {
-        std::snprintf(buf, sizeof buf, "%.*e", digits, v);
-        if (std::abs(std::strtod(buf, nullptr) - v) <= 1e-6 * step) break;
-      }
-      std::snprintf(buf, sizeof buf, "%.*e", digits, v);
-    } else {
-      std::snprintf(buf, sizeof buf, "%.*f", std::clamp(-step_exp, 0, 10), v);
-    }
-    ticks.push_back({v, with_minus(tidy_exponent(buf)), ""});
-  }
-  return ticks;
+/// PLplot's character height is about the height of a capital: its cairo driver sets the font
+/// size (the em) this many times larger (measured with DejaVu Sans).
+constexpr double kFontPerCharHeight = 1.31;
+
+/// Approximate advance of a string in ems (for margins and label placement; DejaVu Sans digits
+/// are 0.64 em wide, lower case letters about 0.55).
+double text_width_em(const std::string& s) {
+  double n = 0;
+  for (unsigned char c : s) n += (c & 0xc0u) != 0x80u ? 1 : 0;  // code points
+  return 0.62 * n;
 }
 
-
-/// Log-axis ticks (positions in log10 space): decades labelled 10^k when at least two fit,
-/// else 1/2/5 x 10^k with plain numbers, else linear ticks. `minor` gets 2..9 x 10^k.
-std::vector<Tick> log_ticks(double lo, double hi, int target, std::vector<double>* minor) {
-  std::vector<Tick> ticks;
-  const double first = std::ceil(lo - 1e-9), last = std::floor(hi + 1e-9);
-  const double count = last - first + 1;
-  if (count >= 2 && count < 700) {
-    const int k = std::max(1, static_cast<int>(std::ceil(count / std::max(1, target))));
-    for (double d = first; d <= last; d += 1) {
-      const int di = static_cast<int>(d);
-      if (di % k != 0) continue;
-      ticks.push_back({d, "10", with_minus(std::to_string(di))});
-    }
-    if (k == 1 && minor && count <= 15) {
-      for (double d = std::floor(lo); d <= last; d += 1) {
-        for (int m = 2; m <= 9; ++m) {
-          const double t = d + std::log10(static_cast<double>(m));
-          if (t >= lo && t <= hi) minor->push_back(t);
-        }
-      }
-    }
-    return ticks;
-  }
-  if (count >= 2) return ticks;  // absurd ranges: no ticks rather than thousands
-  // Less than two decades: 1, 2, 5 x 10^k, or every 1..9 x 10^k, as plain numbers.
-  for (const std::vector<double>& mantissas : {std::vector<double>{1, 2, 5}, std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9}}) {
-    ticks.clear();
-    for (double d = std::floor(lo); d <= std::ceil(hi); d += 1) {
-      for (double m : mantissas) {
-        const double t = d + std::log10(m);
-        if (t >= lo - 1e-9 && t <= hi + 1e-9) ticks.push_back({t, format_general(m * std::pow(10.0, d)), ""});
-      }
-    }
-    if (ticks.size() >= 3 && static_cast<int>(ticks.size()) <= target + 1) return ticks;
-  }
-  ticks.clear();
-  for (const Tick& t : linear_ticks(std::pow(10.0, lo), std::pow(10.0, hi), target)) {
-    if (t.at > 0) ticks.push_back({std::log10(t.at), t.label, ""});
-  }
-  return ticks;
+void require_cairo_driver() {
+  static const bool found = [] {
+    std::vector<const char*> menu(256), names(256);
+    int n = static_cast<int>(names.size());
+    const char** menu_ptr = menu.data();
+    const char** names_ptr = names.data();
+    plgDevs(&menu_ptr, &names_ptr, &n);
+    for (int i = 0; i < n; ++i)
+      if (names[static_cast<std::size_t>(i)] && std::strcmp(names[static_cast<std::size_t>(i)], "extcairo") == 0) return true;
+    return false;
+  }();
+  if (!found) throw std::runtime_error("PLplot has no 'extcairo' device: install the Debian package plplot-driver-cairo");
 }
 
-// ---- layout ----------------------------------------------------------------------------------
+enum Corner { kTopRight, kBottomRight, kTopLeft, kBottomLeft };
 
-struct Layout {
+struct Drawn {
   PlotArea area;
-  bool text = true;         // false: too small for any text or ticks
-  double font = 12;         // tick labels, axis labels, legend
-  double title_font = 14;
-  double x_label_font = 12, y_label_font = 12;
-  double unit = 1;          // line widths of the plot are multiplied by this
-  double tick_len = 4, pad = 5, axis_lw = 1;
-  std::vector<Tick> x_ticks, y_ticks;
-  std::vector<double> y_minor;
+  double legend_w = 0, legend_h = 0;     // as fractions of the plot area's width and height
+  std::vector<Vec2> occupied;             // what the legend should not hide, as fractions of the area
 };
 
-double snap(double v, double lw) {
-  const bool odd = static_cast<long>(std::lround(lw)) % 2 == 1;
-  return std::floor(v) + (odd ? 0.5 : 0.0);
-}
-
-std::vector<Tick> explicit_x_ticks(const Plot& plot, const Range& r) {
-  std::vector<Tick> ticks;
-  const double tol = 1e-9 * (r.hi - r.lo);
-  for (const auto& [v, label] : plot.x_ticks) {
-    if (usable(v) && v >= r.lo - tol && v <= r.hi + tol) ticks.push_back({v, sanitize_text(label), ""});
-  }
-  return ticks;
-}
-
-Layout compute_layout(cairo_t* cr, const Plot& plot, int w, int h) {
-  Layout L;
-  L.font = std::clamp(h / 40.0, 9.0, 18.0);
-  L.unit = L.font / 12.0;
-  L.tick_len = 0.35 * L.font;
-  L.pad = 0.4 * L.font;
-  L.axis_lw = std::max(1.0, std::round(0.8 * L.unit));
-  L.title_font = 1.2 * L.font;
-  const Ranges ranges = resolve_ranges(plot);
-  L.area.x_min = ranges.x.lo;
-  L.area.x_max = ranges.x.hi;
-  L.area.log_y = plot.log_y;
-  L.area.y_min = plot.log_y ? std::pow(10.0, ranges.y.lo) : ranges.y.lo;
-  L.area.y_max = plot.log_y ? std::pow(10.0, ranges.y.hi) : ranges.y.hi;
-
-  const Text text(cr, L.font);
-  const std::string title = sanitize_text(plot.title), x_label = sanitize_text(plot.x_label),
-                    y_label = sanitize_text(plot.y_label);
-  L.title_font = fitting_size(cr, title, L.title_font, w - 2 * L.pad, 0.5 * L.font);
-  L.x_label_font = fitting_size(cr, x_label, L.font, w - 2 * L.pad, 0.5 * L.font);
-  const double top = title.empty() ? std::max(L.pad, 0.5 * text.digit_height() + 2)
-                                   : L.pad + Text(cr, L.title_font).line_height() + L.pad;
-  const double bottom = L.tick_len + 0.5 * L.pad + text.line_height() +
-                        (x_label.empty() ? 0.0 : 0.5 * L.pad + Text(cr, L.x_label_font).line_height()) + 0.5 * L.pad;
-  const double area_h = h - top - bottom;
-  if (area_h < 2.5 * L.font || w < 6 * L.font) {
-    // Too small for text: the data and the box fill the image.
-    L.text = false;
-    L.area.left = 0.5;
-    L.area.top = 0.5;
-    L.area.right = std::max(0.5, w - 0.5);
-    L.area.bottom = std::max(0.5, h - 0.5);
-    return L;
-  }
-  const int y_target = std::clamp(static_cast<int>(area_h / (2.8 * L.font)), 2, 9);
-  L.y_ticks = plot.log_y ? log_ticks(ranges.y.lo, ranges.y.hi, y_target, &L.y_minor)
-                         : linear_ticks(ranges.y.lo, ranges.y.hi, y_target);
-  double label_w = 0;
-  for (const Tick& t : L.y_ticks) label_w = std::max(label_w, tick_width(cr, text, t));
-  L.y_label_font = fitting_size(cr, y_label, L.font, area_h, 0.5 * L.font);
-  const double left = L.pad + (y_label.empty() ? 0.0 : Text(cr, L.y_label_font).line_height() + 0.5 * L.pad) +
-                      label_w + 0.5 * L.pad + L.tick_len;
-  double right = L.font;
-  const bool explicit_ticks = !plot.x_ticks.empty();
-  int x_target = 0;
-  for (int attempt = 0; attempt < 8; ++attempt) {
-    const double area_w = w - left - right;
-    if (area_w < 2 * L.font) break;
-    if (attempt == 0) x_target = std::clamp(static_cast<int>(area_w / (6.0 * L.font)), 2, 10);
-    L.x_ticks = explicit_ticks ? explicit_x_ticks(plot, ranges.x) : linear_ticks(ranges.x.lo, ranges.x.hi, x_target);
-    // The rightmost label must stay inside the image; neighbours must not touch.
-    const double scale = area_w / (ranges.x.hi - ranges.x.lo);
-    double overflow = 0;
-    bool crowded = false;
-    double prev_right = -std::numeric_limits<double>::infinity();
-    for (const Tick& t : L.x_ticks) {
-      const double cx = left + (t.at - ranges.x.lo) * scale, tw = text.width(t.label);
-      overflow = std::max(overflow, cx + 0.5 * tw - (w - 2.0));
-      if (cx - 0.5 * tw < prev_right + 0.6 * L.font) crowded = true;
-      prev_right = cx + 0.5 * tw;
-    }
-    if (overflow > 0.5) {
-      right += overflow;
-      continue;
-    }
-    if (crowded && !explicit_ticks && x_target > 2) {
-      --x_target;
-      continue;
-    }
-    break;
-  }
-  L.area.left = snap(left, L.axis_lw);
-  L.area.top = snap(top, L.axis_lw);
-  L.area.right = snap(w - right, L.axis_lw);
-  L.area.bottom = snap(h - bottom, L.axis_lw);
-  if (L.area.right - L.area.left < 2 * L.font || L.area.bottom - L.area.top < 2 * L.font) {
-    L.text = false;
-    L.x_ticks.clear();
-    L.y_ticks.clear();
-    L.y_minor.clear();
-    L.area.left = 0.5;
-    L.area.top = 0.5;
-    L.area.right = std::max(0.5, w - 0.5);
-    L.area.bottom = std::max(0.5, h - 0.5);
-  }
-  return L;
-}
-
-// ---- drawing the plot ------------------------------------------------------------------------
-
-/// Pixel positions; y is in axis space (log10 of the value on a log axis).
-struct Mapper {
-  const PlotArea& a;
-  double y_lo, y_hi;  // axis-space y range
-  double px(double x) const { return clamp_coord(a.x_to_pixel(x)); }
-  double py(double t) const { return clamp_coord(a.bottom - (t - y_lo) / (y_hi - y_lo) * (a.bottom - a.top)); }
-};
-
-/// Sample pixel positions of what a series covers (for placing the legend where it hides least).
-void occupancy(const Mapper& m, const std::vector<std::vector<Vec2>>& runs, std::vector<Vec2>& out) {
-  for (const auto& run : runs) {
-    for (std::size_t i = 0; i < run.size(); ++i) {
-      const Vec2 p{m.px(run[i].x), m.py(run[i].y)};
-      out.push_back(p);
-      if (i + 1 == run.size()) break;
-      const Vec2 q{m.px(run[i + 1].x), m.py(run[i + 1].y)};
-      const double len = length(q - p);
-      const int steps = static_cast<int>(std::min(2000.0, len / 3.0));
-      for (int k = 1; k < steps; ++k) out.push_back(p + (q - p) * (static_cast<double>(k) / steps));
-    }
-  }
-}
-
-struct Label {
-  std::string text;
-  double size = 12;  // font size
-  double x = 0, baseline = 0;  // left x and baseline
-  Box box;
-  PlotColour colour;
-};
-
-void draw_halo_label(cairo_t* cr, const Label& l) {
-  const Text text(cr, l.size);
-  cairo_save(cr);
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
-  cairo_rectangle(cr, l.box.x0, l.box.y0, l.box.x1 - l.box.x0, l.box.y1 - l.box.y0);
-  cairo_fill(cr);
-  set_colour(cr, l.colour);
-  text.draw(l.text, l.x, l.baseline, HAlign::left, VAlign::baseline);
-  cairo_restore(cr);
-}
-
-/// A label box for text whose left edge is x and whose top is y.
-Label make_label(const Text& text, const std::string& s, double x, double y, const PlotColour& colour) {
-  Label l;
-  l.text = s;
-  l.size = text.size();
-  l.x = x;
-  l.baseline = y + text.ascent();
-  const double w = text.width(s), m = 0.15 * text.size();
-  l.box = {x - m, y, x + w + m, y + text.line_height()};
-  l.colour = colour;
-  return l;
-}
-
-bool collides(const Box& b, const std::vector<Label>& placed) {
-  return std::any_of(placed.begin(), placed.end(), [&](const Label& l) { return l.box.overlaps(b); });
-}
-
-void draw_plot(cairo_t* cr, const Plot& plot, const Layout& L, int w) {
-  const PlotArea& a = L.area;
+/// Draws `plot` with PLplot onto `cr` (w x h pixels, already white), the legend in `corner`.
+Drawn draw_chart(cairo_t* cr, const Plot& plot, int w, int h, Corner corner) {
+  const auto [x0, x1, y0, y1] = plot_ranges(plot);
   const bool log = plot.log_y;
-  const double ymin_axis = log ? std::log10(a.y_min) : a.y_min, ymax_axis = log ? std::log10(a.y_max) : a.y_max;
-  const Mapper m{a, ymin_axis, ymax_axis};
-  auto ax = [log](double y) { return log ? std::log10(y) : y; };
-  const Box area_box{a.left, a.top, a.right, a.bottom};
-  std::vector<Vec2> occupied;
+  const double font = std::clamp(h / 40.0, 9.0, 18.0), unit = font / 12.0;  // the em in pixels
+  const double chr = font / kFontPerCharHeight;                              // PLplot's character height
+  const bool text = w >= 12 * font && h >= 8 * font;
+  const int vertical_markers = static_cast<int>(plot.vertical_markers.size());
+  const int first_series = 3, first_marker = first_series + static_cast<int>(plot.series.size());
+  const int first_point = first_marker + vertical_markers + static_cast<int>(plot.horizontal_markers.size());
 
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  PLINT stream = 0;
+  plmkstrm(&stream);
+  plsdev("extcairo");
+  plspage(0, 0, w, h, 0, 0);
+  plscmap0n(first_point + static_cast<int>(plot.points.size()));
+  plscol0(0, 255, 255, 255);  // background
+  plscol0(1, 0, 0, 0);        // axes and text
+  plscol0(2, 204, 204, 204);  // legend frame
+  const auto set = [](int index, const PlotColour& c) {
+    plscol0(index, static_cast<int>(std::lround(255 * clamp01(c.r))), static_cast<int>(std::lround(255 * clamp01(c.g))),
+            static_cast<int>(std::lround(255 * clamp01(c.b))));
+  };
+  for (std::size_t i = 0; i < plot.series.size(); ++i) set(first_series + static_cast<int>(i), plot.series[i].colour);
+  for (int i = 0; i < vertical_markers; ++i) set(first_marker + i, plot.vertical_markers[static_cast<std::size_t>(i)].colour);
+  for (std::size_t i = 0; i < plot.horizontal_markers.size(); ++i)
+    set(first_marker + vertical_markers + static_cast<int>(i), plot.horizontal_markers[i].colour);
+  for (std::size_t i = 0; i < plot.points.size(); ++i) set(first_point + static_cast<int>(i), plot.points[i].colour);
+  plinit();
+  pl_cmd(PLESC_DEVINIT, cr);
+  pladv(0);
+  PLFLT sx0, sx1, sy0, sy1;
+  plgspa(&sx0, &sx1, &sy0, &sy1);
+  const double px_per_mm = w / (sx1 - sx0);
+  const double chr_mm = chr / px_per_mm;
+  plschr(chr_mm, 1.0);
+  plsmaj(0.45 * chr_mm, 1.0);
+  plsmin(0.25 * chr_mm, 1.0);
 
-  // Data, clipped to the area.
-  cairo_save(cr);
-  cairo_rectangle(cr, a.left, a.top, a.right - a.left, a.bottom - a.top);
-  cairo_clip(cr);
-  for (int pass = 0; pass < 2; ++pass) {  // bars under the lines and dots
-    for (const PlotSeries& s : plot.series) {
-      const bool bars = s.style == PlotSeries::Style::bars;
-      if (bars != (pass == 0)) continue;
-      const double lw = (usable(s.line_width) && s.line_width > 0 ? std::min(s.line_width, 100.0) : 1.5) * L.unit;
-      if (bars) {
-        const double half = 0.5 * bar_width(s, log);
-        const double base = log ? a.bottom + 2 * L.axis_lw : m.py(std::clamp(0.0, ymin_axis, ymax_axis));
-        const std::size_t n = std::min(s.x.size(), s.y.size());
-        for (std::size_t i = 0; i < n; ++i) {
-          if (!usable(s.x[i]) || !usable_y(s.y[i], log)) continue;
-          const double x0 = m.px(s.x[i] - half), x1 = m.px(s.x[i] + half), yt = m.py(ax(s.y[i]));
-          cairo_rectangle(cr, x0, std::min(base, yt), std::max(x1 - x0, 1.0), std::abs(base - yt));
-          for (double yy = std::min(base, yt); yy <= std::max(base, yt); yy += 4) {
-            for (double xx = x0; xx <= x1; xx += 4) occupied.push_back({xx, yy});
-          }
-        }
-        set_colour(cr, s.colour, 0.85);
-        cairo_fill(cr);
-        continue;
-      }
-      std::vector<std::vector<Vec2>> runs = series_runs(s, log);
-      for (auto& run : runs) {
-        for (Vec2& p : run) p.y = ax(p.y);
-      }
-      occupancy(m, runs, occupied);
-      set_colour(cr, s.colour);
-      if (s.style == PlotSeries::Style::points) {
-        const double r = std::max(1.5, 2.0 * lw);
-        for (const auto& run : runs) {
-          for (const Vec2& p : run) {
-            cairo_new_sub_path(cr);
-            cairo_arc(cr, m.px(p.x), m.py(p.y), r, 0, 2 * std::numbers::pi);
-          }
-        }
-        cairo_fill(cr);
-        continue;
-      }
-      for (const auto& run : runs) {
-        if (run.size() < 2) continue;
-        cairo_move_to(cr, m.px(run[0].x), m.py(run[0].y));
-        for (std::size_t i = 1; i < run.size(); ++i) cairo_line_to(cr, m.px(run[i].x), m.py(run[i].y));
-      }
-      cairo_set_line_width(cr, lw);
-      set_dash(cr, s.dashed, lw);
-      cairo_stroke(cr);
+  // Margins in pixels, from the text they hold.
+  const int y_target = std::clamp(static_cast<int>(h / (4.0 * font)), 2, 9);
+  TickFormat y_format = linear_format(y0, y1, y_target);
+  double y_label_em = 3;  // "10^-8"
+  if (!log) {
+    y_label_em = 1;
+    for (double v = std::ceil(y0 / y_format.step) * y_format.step; v <= y1; v += y_format.step)
+      y_label_em = std::max(y_label_em, text_width_em(tick_label(v, y_format)));
+  }
+  const std::string title = pl_text(plot.title), x_label = pl_text(plot.x_label), y_label = pl_text(plot.y_label);
+  const double left = text ? font * (y_label_em + 0.9 + (y_label.empty() ? 0.0 : 1.4)) : 0.0;
+  const double right = text ? 1.5 * font : 0.0;
+  const double top = text ? font * (title.empty() ? 0.8 : 2.6) : 0.0;
+  const double bottom = text ? font * (x_label.empty() ? 2.0 : 3.3) : 0.0;
+  plvpor(left / w, 1 - right / w, bottom / h, 1 - top / h);
+  plwind(x0, x1, y0, y1);
+  PLFLT vx0, vx1, vy0, vy1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  Drawn out;
+  out.area = {vx0 * w, (1 - vy1) * h, vx1 * w, (1 - vy0) * h, x0, x1, log ? std::pow(10.0, y0) : y0,
+              log ? std::pow(10.0, y1) : y1, log};
+  const double area_w = out.area.right - out.area.left, area_h = out.area.bottom - out.area.top;
+  const double em_x = font / area_w * (x1 - x0), em_y = font / area_h * (y1 - y0);  // one em in world units
+  // A label on a white box, so that it reads over lines (reference point: left, centre or right
+  // of the string, `just` 0, 0.5 or 1, at the middle of its capitals as PLplot puts it).
+  struct Label {
+    double x, y, just;
+    std::string text;
+    int colour;
+  };
+  std::vector<Label> labels_on_top;  // drawn after the data
+  const auto boxed_label = [&](double x, double y, double just, const std::string& label, int colour) {
+    labels_on_top.push_back({x, y, just, label, colour});
+  };
+  const auto draw_boxed_label = [&](const Label& l) {
+    const double x = l.x, y = l.y, just = l.just;
+    const std::string& label = l.text;
+    const int colour = l.colour;
+    const double lw = (text_width_em(label) + 0.3) * em_x, lx = x - just * lw + (just - 0.5) * 0.3 * em_x;
+    const PLFLT bx[4] = {lx, lx + lw, lx + lw, lx}, by[4] = {y - 0.55 * em_y, y - 0.55 * em_y, y + 0.55 * em_y, y + 0.55 * em_y};
+    plcol0(0);
+    plfill(4, bx, by);
+    plcol0(colour);
+    plptex(x, y, 1, 0, just, label.c_str());
+  };
+
+  // Axes box, ticks and numbers.
+  plcol0(1);
+  plwidth(unit);
+  TickFormat x_format = linear_format(x0, x1, std::clamp(static_cast<int>(area_w / (6.0 * font)), 2, 10));
+  plslabelfunc(label_callback, &x_format);
+  const bool explicit_x = !plot.x_ticks.empty();
+  plbox(!text ? "bc" : explicit_x ? "bc" : "bcnsto", explicit_x ? 0 : x_format.step, 0, "", 0, 0);
+  if (text && explicit_x) {
+    for (const auto& [value, label] : plot.x_ticks) {
+      if (!usable(value) || value < x0 - 1e-9 * (x1 - x0) || value > x1 + 1e-9 * (x1 - x0)) continue;
+      pljoin(value, y0, value, y0 + 0.45 * chr / area_h * (y1 - y0));
+      pljoin(value, y1, value, y1 - 0.45 * chr / area_h * (y1 - y0));
+      plmtex("b", 1.5, (value - x0) / (x1 - x0), 0.5, pl_text(label).c_str());
     }
   }
-  cairo_set_dash(cr, nullptr, 0, 0);
+  plslabelfunc(label_callback, &y_format);
+  plbox("", 0, 0, !text ? "bc" : log ? "bcnstlv" : "bcnstvo", log ? 0 : y_format.step, 0);
+  plslabelfunc(nullptr, nullptr);
+  if (text) {
+    // plmtex's displacements are in character heights.
+    plmtex("b", 3.4, 0.5, 0.5, x_label.c_str());
+    plmtex("l", (y_label_em + 0.9) * kFontPerCharHeight, 0.5, 0.5, y_label.c_str());
+    const double title_scale = std::min(1.2, (w - 2 * font) / font / std::max(1.0, text_width_em(title)));
+    plschr(chr_mm, std::max(0.5, title_scale));
+    plmtex("t", 1.3, 0.5, 0.5, title.c_str());
+    plschr(chr_mm, 1.0);
+  }
+  const auto occupy = [&](double x, double y) {
+    if (x >= x0 && x <= x1 && y >= y0 && y <= y1) out.occupied.push_back({(x - x0) / (x1 - x0), (y - y0) / (y1 - y0)});
+  };
+  // A dashed style scaled with the line: about matplotlib's "--" (in micrometres, as PLplot wants).
+  const auto dash = [&](bool dashed, double width_px) {
+    const PLINT mark = static_cast<PLINT>(3.7 * width_px / px_per_mm * 1000), space = static_cast<PLINT>(1.6 * width_px / px_per_mm * 1000);
+    if (dashed) plstyl(1, &mark, &space);
+    else plstyl(0, nullptr, nullptr);
+  };
 
-  // Marker lines.
-  // Snapped to the pixel grid (as matplotlib's Agg does for straight lines): crisp, one colour.
-  const double marker_lw = std::max(1.0, std::round(1.2 * L.unit));
-  for (const PlotMarker& mk : plot.vertical_markers) {
-    if (!usable(mk.value) || mk.value < a.x_min || mk.value > a.x_max) continue;
-    const double x = snap(m.px(mk.value), marker_lw);
-    cairo_move_to(cr, x, a.top);
-    cairo_line_to(cr, x, a.bottom);
-    for (double yy = a.top; yy <= a.bottom; yy += 3) occupied.push_back({x, yy});
-    set_colour(cr, mk.colour);
-    cairo_set_line_width(cr, marker_lw);
-    set_dash(cr, mk.dashed, marker_lw);
-    cairo_stroke(cr);
+  // Marker lines with their labels (a label that would touch the previous one moves down).
+  double last_label_right = -kHuge, label_drop = 0;
+  for (int i = 0; i < vertical_markers; ++i) {
+    const PlotMarker& m = plot.vertical_markers[static_cast<std::size_t>(i)];
+    if (!usable(m.value) || m.value < x0 || m.value > x1) continue;
+    plcol0(first_marker + i);
+    plwidth(unit);
+    dash(m.dashed, unit);
+    pljoin(m.value, y0, m.value, y1);
+    const std::string label = pl_text(m.label);
+    if (!text || label.empty()) continue;
+    const double label_w = (text_width_em(label) + 0.3) * em_x;
+    const bool on_right = m.value + label_w < x1;
+    const double lx = on_right ? m.value + 0.3 * em_x : m.value - 0.3 * em_x;
+    label_drop = std::min(lx, lx - label_w) < last_label_right ? label_drop + 1.3 : 0;
+    last_label_right = std::max(lx, lx + (on_right ? label_w : 0.0));
+    const double ly = y1 - (0.9 + label_drop) * em_y;
+    boxed_label(lx, ly, on_right ? 0 : 1, label, first_marker + i);
+    for (double f = 0; f <= 1; f += 0.25) occupy(on_right ? lx + f * label_w : lx - f * label_w, ly);
   }
-  for (const PlotMarker& mk : plot.horizontal_markers) {
-    if (!usable_y(mk.value, log) || ax(mk.value) < ymin_axis || ax(mk.value) > ymax_axis) continue;
-    const double y = snap(m.py(ax(mk.value)), marker_lw);
-    cairo_move_to(cr, a.left, y);
-    cairo_line_to(cr, a.right, y);
-    for (double xx = a.left; xx <= a.right; xx += 3) occupied.push_back({xx, y});
-    set_colour(cr, mk.colour);
-    cairo_set_line_width(cr, marker_lw);
-    set_dash(cr, mk.dashed, marker_lw);
-    cairo_stroke(cr);
-  }
-  cairo_set_dash(cr, nullptr, 0, 0);
-
-  cairo_restore(cr);  // unclip
-
-  // Marked points: open circles, not clipped (a peak on the edge of the range stays visible).
-  const double point_r = 0.4 * L.font;
-  for (const PlotPoint& p : plot.points) {
-    if (!usable(p.x) || !usable_y(p.y, log)) continue;
-    const double x = m.px(p.x), y = m.py(ax(p.y));
-    if (!area_box.contains(x, y)) continue;
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, x, y, point_r, 0, 2 * std::numbers::pi);
-    set_colour(cr, p.colour);
-    cairo_set_line_width(cr, 1.5 * L.unit);
-    cairo_stroke(cr);
-  }
-
-  // Axes box.
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, L.axis_lw);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_SQUARE);
-  cairo_rectangle(cr, a.left, a.top, a.right - a.left, a.bottom - a.top);
-  cairo_stroke(cr);
-  if (!L.text) return;
-
-  // Ticks (outward) and their labels.
-  const Text text(cr, L.font);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-  auto crisp = [&](double v) { return snap(v, L.axis_lw); };
-  for (const Tick& t : L.x_ticks) {
-    const double x = crisp(m.px(t.at));
-    cairo_move_to(cr, x, a.bottom);
-    cairo_line_to(cr, x, a.bottom + L.tick_len);
-  }
-  for (const Tick& t : L.y_ticks) {
-    const double y = crisp(m.py(t.at));
-    cairo_move_to(cr, a.left, y);
-    cairo_line_to(cr, a.left - L.tick_len, y);
-  }
-  cairo_stroke(cr);
-  for (double t : L.y_minor) {
-    const double y = crisp(m.py(t));
-    cairo_move_to(cr, a.left, y);
-    cairo_line_to(cr, a.left - 0.55 * L.tick_len, y);
-  }
-  cairo_set_line_width(cr, std::max(1.0, 0.7 * L.axis_lw));
-  cairo_stroke(cr);
-  for (const Tick& t : L.x_ticks) {
-    const double tw = text.width(t.label);
-    const double cx = std::clamp(m.px(t.at), 0.5 * tw + 1, std::max(0.5 * tw + 1, w - 0.5 * tw - 1));
-    text.draw(t.label, cx, a.bottom + L.tick_len + 0.5 * L.pad, HAlign::centre, VAlign::top);
-  }
-  for (const Tick& t : L.y_ticks) {
-    draw_tick_label(cr, text, t, a.left - L.tick_len - 0.5 * L.pad, m.py(t.at), HAlign::right, VAlign::middle);
+  for (std::size_t i = 0; i < plot.horizontal_markers.size(); ++i) {
+    const PlotMarker& m = plot.horizontal_markers[i];
+    const double v = log && m.value > 0 ? std::log10(m.value) : m.value;
+    if (!usable_y(m.value, log) || v < y0 || v > y1) continue;
+    plcol0(first_marker + vertical_markers + static_cast<int>(i));
+    plwidth(unit);
+    dash(m.dashed, unit);
+    pljoin(x0, v, x1, v);
+    if (!text || m.label.empty()) continue;
+    const double ly = v + (v + 1.3 * em_y < y1 ? 0.7 : -0.7) * em_y;
+    boxed_label(x1 - 0.3 * em_x, ly, 1, pl_text(m.label), first_marker + vertical_markers + static_cast<int>(i));
+    occupy(x1 - 0.5 * em_x, ly);
   }
 
-  // Axis labels and title.
-  const std::string x_label = sanitize_text(plot.x_label), y_label = sanitize_text(plot.y_label),
-                    title = sanitize_text(plot.title);
-  if (!x_label.empty()) {
-    const Text xt(cr, L.x_label_font);
-    const double y = a.bottom + L.tick_len + 0.5 * L.pad + text.line_height() + 0.5 * L.pad;
-    xt.draw(x_label, 0.5 * (a.left + a.right), y, HAlign::centre, VAlign::top);
-  }
-  if (!y_label.empty()) {
-    const Text yt(cr, L.y_label_font);
-    cairo_save(cr);
-    cairo_translate(cr, L.pad, 0.5 * (a.top + a.bottom));
-    cairo_rotate(cr, -0.5 * std::numbers::pi);
-    yt.draw(y_label, 0, 0, HAlign::centre, VAlign::top);
-    cairo_restore(cr);
-  }
-  if (!title.empty()) {
-    const Text tt(cr, L.title_font);
-    const double tw = tt.width(title);
-    const double cx = std::clamp(0.5 * (a.left + a.right), 0.5 * tw + L.pad, std::max(0.5 * tw + L.pad, w - 0.5 * tw - L.pad));
-    tt.draw(title, cx, a.top - L.pad, HAlign::centre, VAlign::bottom);
-  }
-
-  // Marker labels: vertical ones at the top beside their line, horizontal ones at the right
-  // above their line; staggered so that they do not overlap each other.
-  const double inset = 0.4 * L.font;
-  const Box inner{a.left + inset, a.top + inset, a.right - inset, a.bottom - inset};
-  std::vector<Label> placed;
-  for (const PlotMarker& mk : plot.vertical_markers) {
-    const std::string s = sanitize_text(mk.label);
-    if (s.empty() || !usable(mk.value) || mk.value < a.x_min || mk.value > a.x_max) continue;
-    const double x = m.px(mk.value), tw = text.width(s);
-    const double gap = 0.3 * L.font;
-    // Right of the line, else left of it; a side is worse when the label would cover another
-    // marker line or an earlier label. Labels that still collide move down a line.
-    auto crosses_other_line = [&](const Box& b) {
-      for (const PlotMarker& o : plot.vertical_markers) {
-        if (&o == &mk || !usable(o.value) || o.value < a.x_min || o.value > a.x_max) continue;
-        const double ox = m.px(o.value);
-        if (ox > b.x0 - 1 && ox < b.x1 + 1) return true;
+  // The data.
+  for (std::size_t i = 0; i < plot.series.size(); ++i) {
+    const PlotSeries& s = plot.series[i];
+    const double width = (usable(s.line_width) && s.line_width > 0 ? std::min(s.line_width, 20.0) : 1.5) * unit;
+    plcol0(first_series + static_cast<int>(i));
+    plwidth(width);
+    dash(s.dashed && s.style != PlotSeries::Style::points, width);
+    for (const auto& run : series_runs(s, log)) {
+      std::vector<PLFLT> xs, ys;
+      for (const Vec2& p : run) {
+        xs.push_back(clamp_coord(p.x));
+        ys.push_back(clamp_coord(p.y));
+        occupy(p.x, p.y);
       }
-      return false;
-    };
-    std::optional<Label> chosen;
-    int chosen_score = 1 << 30;
-    for (int side = 0; side < 2; ++side) {
-      double lx = side == 0 ? x + gap : x - gap - tw;
-      lx = std::clamp(lx, inner.x0, std::max(inner.x0, inner.x1 - tw));
-      const Label l = make_label(text, s, lx, inner.y0, mk.colour);
-      const int score = (l.box.x0 < x && l.box.x1 > x ? 4 : 0) + (crosses_other_line(l.box) ? 2 : 0) +
-                        (collides(l.box, placed) ? 2 : 0) + side;
-      if (score < chosen_score) {
-        chosen_score = score;
-        chosen = l;
-      }
+      if (s.style == PlotSeries::Style::points) plstring(static_cast<PLINT>(xs.size()), xs.data(), ys.data(), "•");
+      else plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
     }
-    Label l = *chosen;
-    for (int k = 0; k < 12 && collides(l.box, placed); ++k) l = make_label(text, s, l.x, l.box.y1 + 1, mk.colour);
-    placed.push_back(l);
   }
-  for (const PlotMarker& mk : plot.horizontal_markers) {
-    const std::string s = sanitize_text(mk.label);
-    if (s.empty() || !usable_y(mk.value, log) || ax(mk.value) < ymin_axis || ax(mk.value) > ymax_axis) continue;
-    const double y = m.py(ax(mk.value)), tw = text.width(s);
-    const double gap = 0.25 * L.font;
-    const double lx = std::max(inner.x0, inner.x1 - tw);
-    Label l = make_label(text, s, lx, y - gap - text.line_height(), mk.colour);
-    if (l.box.y0 < inner.y0 || collides(l.box, placed)) {
-      Label below = make_label(text, s, lx, y + gap, mk.colour);
-      if (below.box.y1 <= inner.y1 && !collides(below.box, placed)) l = below;
-    }
-    for (int k = 0; k < 12 && collides(l.box, placed); ++k) {
-      l = make_label(text, s, l.x - (l.box.x1 - l.box.x0) - 0.5 * L.font, l.box.y0, mk.colour);
-    }
-    placed.push_back(l);
+  dash(false, 1);
+  for (std::size_t i = 0; i < plot.points.size(); ++i) {
+    const PlotPoint& p = plot.points[i];
+    const double py = log && p.y > 0 ? std::log10(p.y) : p.y;
+    if (!usable(p.x) || !usable_y(p.y, log) || p.x < x0 || p.x > x1 || py < y0 || py > y1) continue;
+    plcol0(first_point + static_cast<int>(i));
+    plwidth(1.5 * unit);
+    const PLFLT px[1] = {p.x}, pyv[1] = {py};
+    plstring(1, px, pyv, "○");
+    // The label at the upper right of the circle, or on the side and height where it fits.
+    const std::string label = pl_text(p.label);
+    const bool right = p.x + (text_width_em(label) + 1) * em_x < x1, above = py + 1.6 * em_y < y1;
+    const double lx = p.x + (right ? 0.5 : -0.5) * em_x, ly = py + (above ? 1.0 : -1.0) * em_y;
+    if (text && !label.empty()) boxed_label(lx, ly, right ? 0 : 1, label, first_point + static_cast<int>(i));
+    occupy(lx, ly);
   }
-  // Point labels: upper right of the circle, else another corner that fits and collides less.
-  const Text small(cr, 0.9 * L.font);
-  for (const PlotPoint& p : plot.points) {
-    const std::string s = sanitize_text(p.label);
-    if (s.empty() || !usable(p.x) || !usable_y(p.y, log)) continue;
-    const double x = m.px(p.x), y = m.py(ax(p.y));
-    if (!area_box.contains(x, y)) continue;
-    const double tw = small.width(s), lh = small.line_height(), d = point_r + 0.15 * L.font;
-    const Vec2 corners[4] = {{x + d, y - d - lh}, {x - d - tw, y - d - lh}, {x + d, y + d}, {x - d - tw, y + d}};
-    std::optional<Label> best;
-    int best_score = 1 << 30;
-    for (int k = 0; k < 4; ++k) {
-      Label l = make_label(small, s, corners[k].x, corners[k].y, p.colour);
-      const int score = (l.box.inside(inner) ? 0 : 100) + (collides(l.box, placed) ? 10 : 0) + k;
-      if (score < best_score) {
-        best_score = score;
-        best = l;
+
+  for (const Label& l : labels_on_top) draw_boxed_label(l);
+
+  // The legend: lines (dashed as drawn) or dots, in the asked-for corner.
+  std::vector<std::string> labels;
+  std::vector<const char*> texts, symbols;
+  std::vector<PLINT> options, colours, styles, text_colours, symbol_numbers;
+  std::vector<PLFLT> widths, symbol_scales;
+  for (std::size_t i = 0; i < plot.series.size(); ++i) labels.push_back(pl_text(plot.series[i].label));
+  for (std::size_t i = 0; i < plot.series.size(); ++i) {
+    const PlotSeries& s = plot.series[i];
+    if (labels[i].empty() || !text) continue;
+    const bool points = s.style == PlotSeries::Style::points;
+    texts.push_back(labels[i].c_str());
+    options.push_back(points ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE);
+    colours.push_back(first_series + static_cast<int>(i));
+    text_colours.push_back(1);
+    styles.push_back(s.dashed ? 2 : 1);  // the legend takes PLplot's predefined styles: 2 is dashed
+    widths.push_back((usable(s.line_width) && s.line_width > 0 ? std::min(s.line_width, 6.0) : 1.5) * unit);
+    symbols.push_back("•");
+    symbol_scales.push_back(1.0);
+    symbol_numbers.push_back(1);
+  }
+  if (!texts.empty()) {
+    const PLINT position = PL_POSITION_INSIDE | PL_POSITION_VIEWPORT |
+                           (corner == kTopRight || corner == kBottomRight ? PL_POSITION_RIGHT : PL_POSITION_LEFT) |
+                           (corner == kTopRight || corner == kTopLeft ? PL_POSITION_TOP : PL_POSITION_BOTTOM);
+    PLFLT legend_w = 0, legend_h = 0;
+    pllegend(&legend_w, &legend_h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.015, 0.02, 0.07, 0, 2, 1, 0,
+             0, static_cast<PLINT>(texts.size()), options.data(), 0.8, 1.0, 1.6, 0, text_colours.data(), texts.data(),
+             nullptr, nullptr, nullptr, nullptr, colours.data(), styles.data(), widths.data(), colours.data(),
+             symbol_scales.data(), symbol_numbers.data(), symbols.data());
+    out.legend_w = legend_w;
+    out.legend_h = legend_h;
+  }
+  plend1();
+  return out;
+}
+
+/// The part of the data (and labels) that a legend of the drawn size would hide in `corner`.
+std::size_t hidden_by_legend(const Drawn& d, Corner corner) {
+  const double margin_x = 0.015, margin_y = 0.02;
+  const bool right = corner == kTopRight || corner == kBottomRight, top = corner == kTopRight || corner == kTopLeft;
+  const double lx0 = right ? 1 - margin_x - d.legend_w : margin_x, ly0 = top ? 1 - margin_y - d.legend_h : margin_y;
+  std::size_t n = 0;
+  for (const Vec2& p : d.occupied)
+    n += p.x >= lx0 && p.x <= lx0 + d.legend_w && p.y >= ly0 && p.y <= ly0 + d.legend_h ? 1 : 0;
+  return n;
+}
+
+/// A white ARGB canvas with the chart on it; the legend in the corner where it hides least
+/// (top right when that hides nothing), which takes a second drawing when it is not top right.
+std::pair<Canvas, Drawn> chart_canvas(const Plot& plot, int width, int height) {
+  require_cairo_driver();
+  const int w = std::clamp(width, 1, kMaxSide), h = std::clamp(height, 1, kMaxSide);
+  const std::lock_guard<std::mutex> lock(plplot_mutex);
+  Corner best = kTopRight;
+  for (int pass = 0;; ++pass) {
+    Canvas c = make_canvas(w, h);
+    paint_white(c.cr.get());
+    Drawn d = draw_chart(c.cr.get(), plot, w, h, best);
+    if (pass == 1 || d.legend_w <= 0) return {std::move(c), std::move(d)};
+    std::size_t least = hidden_by_legend(d, kTopRight);
+    for (Corner k : {kBottomRight, kTopLeft, kBottomLeft}) {
+      if (const std::size_t n = hidden_by_legend(d, k); n < least) {
+        least = n;
+        best = k;
       }
     }
-    placed.push_back(*best);
+    if (best == kTopRight) return {std::move(c), std::move(d)};
   }
-  for (const Label& l : placed) draw_halo_label(cr, l);
-
-  // Legend: in the corner (top right preferred) where it hides the least of the data and labels.
-  std::vector<const PlotSeries*> entries;
-  for (const PlotSeries& s : plot.series) {
-    if (!sanitize_text(s.label).empty()) entries.push_back(&s);
-  }
-  if (entries.empty()) return;
-  const double lpad = 0.5 * L.font, handle = 2.0 * L.font, hgap = 0.6 * L.font, row_h = 1.35 * L.font;
-  double max_w = 0;
-  for (const PlotSeries* s : entries) max_w = std::max(max_w, text.width(sanitize_text(s->label)));
-  const double box_w = lpad + handle + hgap + max_w + lpad;
-  const double box_h = 2 * 0.6 * lpad + row_h * static_cast<double>(entries.size());
-  const double lin = 0.5 * L.font;
-  const Box candidates[4] = {{a.right - lin - box_w, a.top + lin, a.right - lin, a.top + lin + box_h},
-                             {a.left + lin, a.top + lin, a.left + lin + box_w, a.top + lin + box_h},
-                             {a.right - lin - box_w, a.bottom - lin - box_h, a.right - lin, a.bottom - lin},
-                             {a.left + lin, a.bottom - lin - box_h, a.left + lin + box_w, a.bottom - lin}};
-  Box lb = candidates[0];
-  long best = -1;
-  for (const Box& c : candidates) {
-    long score = 0;
-    for (const Vec2& p : occupied) score += c.contains(p.x, p.y) ? 1 : 0;
-    for (const Label& l : placed) score += l.box.overlaps(c) ? 1000 : 0;
-    if (best < 0 || score < best) {
-      best = score;
-      lb = c;
-    }
-    if (best == 0) break;
-  }
-  cairo_save(cr);
-  rounded_rectangle(cr, lb, 0.25 * L.font);
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-  cairo_fill_preserve(cr);
-  cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
-  cairo_set_line_width(cr, std::max(1.0, 0.8 * L.unit));
-  cairo_stroke(cr);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    const PlotSeries& s = *entries[i];
-    const double cy = lb.y0 + 0.6 * lpad + row_h * (static_cast<double>(i) + 0.5);
-    const double hx = lb.x0 + lpad;
-    const double lw = (usable(s.line_width) && s.line_width > 0 ? std::min(s.line_width, 0.5 * row_h) : 1.5) * L.unit;
-    set_colour(cr, s.colour, s.style == PlotSeries::Style::bars ? 0.85 : 1.0);
-    switch (s.style) {
-      case PlotSeries::Style::bars:
-        cairo_rectangle(cr, hx, cy - 0.35 * L.font, handle, 0.7 * L.font);
-        cairo_fill(cr);
-        break;
-      case PlotSeries::Style::points:
-        cairo_arc(cr, hx + 0.5 * handle, cy, std::max(1.5, 2.0 * lw), 0, 2 * std::numbers::pi);
-        cairo_fill(cr);
-        break;
-      default:
-        cairo_move_to(cr, hx, cy);
-        cairo_line_to(cr, hx + handle, cy);
-        cairo_set_line_width(cr, lw);
-        set_dash(cr, s.dashed, lw);
-        cairo_stroke(cr);
-        cairo_set_dash(cr, nullptr, 0, 0);
-        break;
-    }
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text.draw(sanitize_text(s.label), hx + handle + hgap, cy, HAlign::left, VAlign::middle);
-  }
-  cairo_restore(cr);
 }
 
 // ---- figure sheets ---------------------------------------------------------------------------
@@ -1228,6 +829,7 @@ void add_polyline(cairo_t* cr, const std::vector<Vec2>& line, bool closed) {
   if (closed && runs == 1 && in_run > 2) cairo_close_path(cr);
 }
 
+
 }  // namespace
 
 // ---- public API ------------------------------------------------------------------------------
@@ -1242,20 +844,11 @@ double PlotArea::y_to_pixel(double y) const {
   return bottom - (y - y_min) / (y_max - y_min) * (bottom - top);
 }
 
-PlotArea plot_area(const Plot& plot, int width, int height) {
-  const int w = std::clamp(width, 1, kMaxSide), h = std::clamp(height, 1, kMaxSide);
-  Canvas measure = make_canvas(1, 1);
-  return compute_layout(measure.cr.get(), plot, w, h).area;
-}
+PlotArea plot_area(const Plot& plot, int width, int height) { return chart_canvas(plot, width, height).second.area; }
 
 Image render_plot(const Plot& plot, int width, int height) {
-  const int w = std::clamp(width, 1, kMaxSide), h = std::clamp(height, 1, kMaxSide);
-  Canvas c = make_canvas(w, h);
-  if (!c.ok()) return Image::rgb(w, h, 1.0f);
-  cairo_t* cr = c.cr.get();
-  paint_white(cr);
-  draw_plot(cr, plot, compute_layout(cr, plot, w, h), w);
-  return surface_to_rgb(c.surface.get(), w, h);
+  const auto [canvas, drawn] = chart_canvas(plot, width, height);
+  return surface_to_rgb(canvas.surface.get(), canvas.width, canvas.height);
 }
 
 Image compose_figure(const std::vector<FigurePanel>& panels, int columns, int cell_width, const std::string& title) {

@@ -1,6 +1,6 @@
 #pragma once
-// Charts and figure sheets drawn with cairo, for the pictures of `inkmat analyze` (the paper's
-// Figs. 4, 6, 7 and 8). Images here are display-referred: RGB values in [0,1] meant to be
+// Charts (drawn by PLplot) and figure sheets (drawn with cairo), for the pictures of
+// `inkmat analyze` (the paper's Figs. 4, 6, 7 and 8). Images here are display-referred: RGB values in [0,1] meant to be
 // written as-is (write_png without sRGB encoding).
 #include <optional>
 #include <string>
@@ -23,9 +23,8 @@ inline constexpr PlotColour kPlotGrey{0.55, 0.55, 0.55};
 
 struct PlotSeries {
   /// line: a polyline (a NaN breaks it); steps: each y held over the interval centred on its x
-  /// (a histogram over bin centres); bars: filled bars from 0, 80% of the closest x spacing wide;
-  /// points: dots.
-  enum class Style { line, steps, bars, points };
+  /// (a histogram over bin centres); points: dots.
+  enum class Style { line, steps, points };
   std::string label;  // shown in the legend when not empty
   std::vector<double> x, y;
   PlotColour colour = kPlotBlue;
@@ -61,17 +60,20 @@ struct Plot {
   std::vector<std::pair<double, std::string>> x_ticks;
 };
 
-/// Draws the plot (white background, axes with ticks and numbers, axis labels, title, legend,
-/// markers) into an RGB image of the given size. Never fails on empty or degenerate data: an
-/// empty plot shows its axes and title.
+/// Draws the plot with PLplot (white background, axes with ticks and numbers, axis labels,
+/// title, legend, markers) into an RGB image of the given size. Never fails on empty or
+/// degenerate data: an empty plot shows its axes and title. Thread-safe (PLplot is used by one
+/// chart at a time); the same plot gives the same pixels.
 /// The legend (series with labels) goes to the top-right corner of the plot area, or to another
 /// corner where it hides less of the data and labels. Sizes are clamped to [1, 16384]; images
 /// too small for text show the data and the axes box only.
+/// Throws std::runtime_error when PLplot's cairo driver (plplot-driver-cairo) is missing.
 Image render_plot(const Plot& plot, int width, int height);
 
 /// Where render_plot(plot, width, height) puts the data: the pixel coordinates (x to the right,
 /// y downwards, (0,0) the top-left corner of the image) of the centre lines of the axes box, and
-/// the axis ranges it shows (explicit ones as given, the others resolved from the data).
+/// the axis ranges it shows (explicit ones as given, the others resolved from the data, with a
+/// 5% margin; a linear y axis includes 0).
 struct PlotArea {
   double left = 0, top = 0, right = 0, bottom = 0;
   double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
