@@ -229,6 +229,26 @@ TEST(AbstractionFigures, WritesEveryPictureAtAReadableSize) {
     EXPECT_LT(lo, 0.2f) << f;
     EXPECT_GT(hi, 0.8f) << f;
   }
+  // The charts (drawn by PLplot) show their data: the blue "after convolution" / spectrum /
+  // histogram curves. Fig. 6 is two 900-pixel charts side by side (margin 900 / 16 = 56).
+  const auto blue_pixels = [](const Image& img) {
+    int n = 0;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x) {
+        const Vec3 c = img.rgb_at(x, y);
+        n += std::abs(c.x - 0.12) + std::abs(c.y - 0.35) + std::abs(c.z - 0.75) < 0.15 ? 1 : 0;
+      }
+    return n;
+  };
+  const Image fig6 = read_image(dir.file("fig/fig6_sh_band_energy.png"));
+  EXPECT_EQ(fig6.width(), 2 * 900 + 3 * 56);
+  EXPECT_GT(fig6.height(), 560);
+  EXPECT_GT(blue_pixels(fig6), 300);
+  for (const char* chart : {"fig7_orientations.png", "fig7_roughness.png"}) {
+    const Image img = read_image(dir.file(std::string("fig/") + chart));
+    EXPECT_GE(img.width(), 900) << chart;
+    EXPECT_GT(blue_pixels(img), 300) << chart;
+  }
 }
 
 TEST(AbstractionFigures, FlatLambertianMaterialStillGivesEveryPicture) {

@@ -1,6 +1,7 @@
-// Tests of output/plot: render_plot puts the axes box, data, markers and text where plot_area
-// says; degenerate plots never crash; compose_figure's size and cell placement; and
-// overlay_polylines' strokes. Set INKMAT_PLOT_PREVIEW=<dir> to also get the example pictures.
+// Tests of output/plot: the charts PLplot draws for us put the axes box, data, markers, points
+// and text where plot_area says (data mapped through the axis ranges we resolve); automatic
+// ranges hold the data; degenerate plots never crash; compose_figure's size and cell placement;
+// and overlay_polylines' strokes. Set INKMAT_PLOT_PREVIEW=<dir> to also get the example pictures.
 #include <inkmat/output/plot.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -44,6 +46,14 @@ int dark_pixels(const Image& im, int x0, int y0, int x1, int y1, double threshol
   for (int y = std::max(0, y0); y < std::min(im.height(), y1); ++y) {
     for (int x = std::max(0, x0); x < std::min(im.width(), x1); ++x) n += darkness(im, x, y) > threshold ? 1 : 0;
   }
+  return n;
+}
+
+template <typename Pred>
+int count_if_pixels(const Image& im, int x0, int y0, int x1, int y1, Pred pred) {
+  int n = 0;
+  for (int y = std::max(0, y0); y < std::min(im.height(), y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(im.width(), x1); ++x) n += pred(x, y) ? 1 : 0;
   return n;
 }
 
@@ -170,14 +180,14 @@ TEST(PlotRender, AxesBoxLiesWherePlotAreaSays) {
   const int mid_x = static_cast<int>((a.left + a.right) / 2) + 3;
   EXPECT_GT(darkness(im, mid_x, static_cast<int>(std::floor(a.top))), 0.5);
   EXPECT_GT(darkness(im, mid_x, static_cast<int>(std::floor(a.bottom))), 0.5);
-  // Ticks point outward: dark pixels just below the bottom edge at the ticks of x = 0 and 1,
-  // just left of the left edge at y = 0 and 1; none just inside.
-  for (double v : {0.0, 1.0}) {
+  // Major ticks (PLplot draws them inward) at our 0.2 steps: dark just inside the bottom edge
+  // at x = 0.4 and 0.6, and just inside the left edge at y = 0.4 and 0.6; white a little further in.
+  for (double v : {0.4, 0.6}) {
     const int tx = static_cast<int>(std::floor(a.x_to_pixel(v))), ty = static_cast<int>(std::floor(a.y_to_pixel(v)));
-    EXPECT_GT(darkness(im, tx, static_cast<int>(a.bottom) + 2), 0.5) << v;
-    EXPECT_GT(darkness(im, static_cast<int>(a.left) - 2, ty), 0.5) << v;
+    EXPECT_GT(std::max(darkness(im, tx, static_cast<int>(a.bottom) - 2), darkness(im, tx + 1, static_cast<int>(a.bottom) - 2)), 0.4) << v;
+    EXPECT_GT(std::max(darkness(im, static_cast<int>(a.left) + 2, ty), darkness(im, static_cast<int>(a.left) + 2, ty + 1)), 0.4) << v;
+    EXPECT_LT(darkness(im, tx, static_cast<int>(a.bottom) - 12), 0.05) << v;
   }
-  EXPECT_LT(darkness(im, static_cast<int>(a.x_to_pixel(0.0)) + 3, static_cast<int>(a.bottom) - 3), 0.1);
 }
 
 TEST(PlotRender, ExplicitRangesAreUsedExactly) {
@@ -192,10 +202,10 @@ TEST(PlotRender, ExplicitRangesAreUsedExactly) {
   EXPECT_DOUBLE_EQ(a.x_max, 3);
   EXPECT_DOUBLE_EQ(a.y_min, 10);
   EXPECT_DOUBLE_EQ(a.y_max, 20);
-  EXPECT_DOUBLE_EQ(a.x_to_pixel(-2), a.left);
-  EXPECT_DOUBLE_EQ(a.x_to_pixel(3), a.right);
-  EXPECT_DOUBLE_EQ(a.y_to_pixel(10), a.bottom);
-  EXPECT_DOUBLE_EQ(a.y_to_pixel(20), a.top);
+  EXPECT_NEAR(a.x_to_pixel(-2), a.left, 1e-9);
+  EXPECT_NEAR(a.x_to_pixel(3), a.right, 1e-9);
+  EXPECT_NEAR(a.y_to_pixel(10), a.bottom, 1e-9);
+  EXPECT_NEAR(a.y_to_pixel(20), a.top, 1e-9);
 }
 
 TEST(PlotRender, AutomaticRangesContainTheDataAndZero) {
@@ -235,12 +245,120 @@ TEST(PlotRender, ConstantSeriesIsDrawnAtTheExpectedRow) {
         best_y = y;
       }
     }
-    EXPECT_GT(best, 0.9);
+    EXPECT_GT(best, 0.6);  // a 1.5-pixel anti-aliased line off the pixel grid: not fully saturated
     EXPECT_NEAR(best_y + 0.5, expected, 1.5) << "column " << x;
   }
   // Nothing red far from the line.
   const int x = static_cast<int>(a.x_to_pixel(0.5));
   EXPECT_LT(likeness(im, x, static_cast<int>(a.y_to_pixel(0.8)), kPlotRed), 0.9);
+}
+
+TEST(PlotRender, KnownCurveIsDrawnWhereItsDataMapAndNowhereElse) {
+  // y = sin(x) over automatic ranges: every blue pixel of the plot area lies within a few pixels
+  // of the curve as plot_area maps it, and every sampled column has the curve where it maps.
+  Plot p;
+  PlotSeries s;
+  s.colour = kPlotBlue;
+  for (int i = 0; i <= 400; ++i) {
+    s.x.push_back(2 * std::numbers::pi * i / 400.0);
+    s.y.push_back(std::sin(s.x.back()));
+  }
+  p.series = {s};
+  const int w = 640, h = 420;
+  const PlotArea a = plot_area(p, w, h);
+  EXPECT_LE(a.x_min, 0);
+  EXPECT_GE(a.x_max, 2 * std::numbers::pi);
+  EXPECT_LE(a.y_min, -1);
+  EXPECT_GE(a.y_max, 1);
+  const Image im = render_plot(p, w, h);
+  // Distance (pixels) from (px, py) to the polyline of the data as plot_area maps it.
+  const auto distance_to_curve = [&](double px, double py) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      best = std::min(best, std::hypot(px - a.x_to_pixel(s.x[i]), py - a.y_to_pixel(s.y[i])));
+    return best;
+  };
+  int blue = 0, stray = 0;
+  for (int y = static_cast<int>(a.top) + 2; y < static_cast<int>(a.bottom) - 1; ++y) {
+    for (int x = static_cast<int>(a.left) + 2; x < static_cast<int>(a.right) - 1; ++x) {
+      if (likeness(im, x, y, kPlotBlue) < 0.85) continue;
+      ++blue;
+      stray += distance_to_curve(x + 0.5, y + 0.5) > 3.0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(blue, 500);
+  EXPECT_EQ(stray, 0);
+  for (double x : {0.5, 1.5, 2.5, 3.5, 4.5, 5.5}) {
+    const int col = static_cast<int>(a.x_to_pixel(x));
+    int best_y = -1;
+    double best = -1;
+    for (int y = 0; y < h; ++y) {
+      if (likeness(im, col, y, kPlotBlue) > best) {
+        best = likeness(im, col, y, kPlotBlue);
+        best_y = y;
+      }
+    }
+    EXPECT_GT(best, 0.85) << x;
+    EXPECT_LT(distance_to_curve(col + 0.5, best_y + 0.5), 2.0) << x;
+  }
+}
+
+TEST(PlotRender, AutomaticRangesContainRandomData) {
+  // Property: whatever the data, the resolved ranges hold every drawable value, and the data
+  // maps inside the axes box.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    Plot p;
+    p.log_y = trial % 2 == 1;
+    const double scale = std::pow(10.0, 6 * u(rng)), offset = 1e3 * u(rng);
+    PlotSeries s;
+    for (int i = 0; i < 30; ++i) {
+      s.x.push_back(offset + scale * u(rng));
+      s.y.push_back(p.log_y ? std::pow(10.0, 8 * u(rng)) : scale * u(rng));
+    }
+    p.series = {s};
+    const PlotArea a = plot_area(p, 400, 300);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      EXPECT_GE(s.x[i], a.x_min);
+      EXPECT_LE(s.x[i], a.x_max);
+      EXPECT_GE(s.y[i], a.y_min);
+      EXPECT_LE(s.y[i], a.y_max);
+      EXPECT_GE(a.x_to_pixel(s.x[i]), a.left - 1e-6);
+      EXPECT_LE(a.x_to_pixel(s.x[i]), a.right + 1e-6);
+      EXPECT_GE(a.y_to_pixel(s.y[i]), a.top - 1e-6);
+      EXPECT_LE(a.y_to_pixel(s.y[i]), a.bottom + 1e-6);
+    }
+    if (!p.log_y) {
+      EXPECT_LE(a.y_min, 0);
+      EXPECT_GE(a.y_max, 0);
+    }
+  }
+}
+
+TEST(PlotRender, PeakPointsAreCircledAtTheirData) {
+  Plot p = unit_plot();
+  p.points = {{0.25, 0.5, "peak", kPlotRed}, {0.98, 0.97, "edge", kPlotRed}};  // the second: labelled inwards
+  const int w = 500, h = 360;
+  const PlotArea a = plot_area(p, w, h);
+  const Image im = render_plot(p, w, h);
+  for (const PlotPoint& pt : p.points) {
+    const int cx = static_cast<int>(a.x_to_pixel(pt.x)), cy = static_cast<int>(a.y_to_pixel(pt.y));
+    int red_near = 0;
+    for (int y = cy - 8; y <= cy + 8; ++y)
+      for (int x = cx - 8; x <= cx + 8; ++x) red_near += likeness(im, x, y, kPlotRed) > 0.8 ? 1 : 0;
+    EXPECT_GT(red_near, 8) << pt.label;
+  }
+  // Far from both points and their labels there is no red.
+  EXPECT_EQ(count_if_pixels(im, static_cast<int>(a.x_to_pixel(0.5)), static_cast<int>(a.y_to_pixel(0.3)),
+                            static_cast<int>(a.x_to_pixel(0.8)), static_cast<int>(a.y_to_pixel(0.05)),
+                            [&](int x, int y) { return likeness(im, x, y, kPlotRed) > 0.8; }),
+            0);
+  // The edge point's label is drawn inside the image, left of the point (red text there).
+  const int ex = static_cast<int>(a.x_to_pixel(0.98)), ey = static_cast<int>(a.y_to_pixel(0.97));
+  EXPECT_GT(count_if_pixels(im, ex - 60, ey, ex - 6, ey + 30, [&](int x, int y) { return likeness(im, x, y, kPlotRed) > 0.6; }),
+            5);
 }
 
 TEST(PlotRender, LogAxisMapsDecadesLinearly) {

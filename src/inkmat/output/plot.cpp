@@ -30,7 +30,8 @@
 // Sanitizer builds: fontconfig (behind cairo's toy font API) keeps a few hundred bytes of its
 // configuration and resolved patterns for the life of the process where LeakSanitizer cannot
 // see them, and reports them at exit from every program that drew text (the CLI included,
-// whose exit code LSan would then change). They are allocated once, not per call.
+// whose exit code LSan would then change). They are allocated once, not per call. PLplot's
+// cairo driver draws its text with pango, which caches fonts the same way.
 #if defined(__SANITIZE_ADDRESS__)
 #define INKMAT_PLOT_LSAN_HOOK 1
 #elif defined(__has_feature)
@@ -40,7 +41,7 @@
 #endif
 #ifdef INKMAT_PLOT_LSAN_HOOK
 extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
-  return "leak:libfontconfig.so\n";
+  return "leak:libfontconfig.so\nleak:libpango-1.0.so\nleak:libpangoft2-1.0.so\n";
 }
 #endif
 
@@ -203,63 +204,36 @@ std::string sanitize_text(const std::string& in) {
   return out;
 }
 
-enum class HAlign { left, centre, right };
-enum class VAlign { top, middle, baseline, bottom };  // middle: centre of the digits' height
-
-/// Text measurement and drawing at one font size on one context.
+/// Text measurement and drawing at one font size on one context (the sheets' titles and captions).
 class Text {
  public:
   Text(cairo_t* cr, double size) : cr_(cr), size_(size) {
     cairo_set_font_size(cr_, size_);
     cairo_font_extents_t fe;
     cairo_font_extents(cr_, &fe);
+    line_height_ = fe.ascent + fe.descent;
     ascent_ = fe.ascent;
-    descent_ = fe.descent;
-    cairo_text_extents_t te;
-    cairo_text_extents(cr_, "0", &te);
-    digit_height_ = te.height > 0 ? te.height : 0.73 * size_;
   }
-  double size() const { return size_; }
-  double ascent() const { return ascent_; }
-  double descent() const { return descent_; }
-  double line_height() const { return ascent_ + descent_; }
-  double digit_height() const { return digit_height_; }
-
+  double line_height() const { return line_height_; }
   /// Advance width of a sanitized string.
   double width(const std::string& s) const {
     if (s.empty()) return 0;
-    use();
+    cairo_set_font_size(cr_, size_);
     cairo_text_extents_t te;
     cairo_text_extents(cr_, s.c_str(), &te);
     return te.x_advance;
   }
-  /// The baseline y for drawing with the given vertical alignment at y.
-  double baseline(double y, VAlign v) const {
-    switch (v) {
-      case VAlign::top: return y + ascent_;
-      case VAlign::middle: return y + 0.5 * digit_height_;
-      case VAlign::baseline: return y;
-      case VAlign::bottom: return y - descent_;
-    }
-    return y;
-  }
-  /// Left x of a string of width w aligned at x.
-  static double left_of(double x, double w, HAlign h) {
-    return h == HAlign::left ? x : h == HAlign::centre ? x - 0.5 * w : x - w;
-  }
-  void draw(const std::string& s, double x, double y, HAlign h, VAlign v) const {
+  /// Draws `s` centred on x, its line's top at y.
+  void draw_centred(const std::string& s, double x, double y) const {
     if (s.empty()) return;
-    use();
-    cairo_move_to(cr_, left_of(x, width(s), h), baseline(y, v));
+    cairo_move_to(cr_, x - 0.5 * width(s), y + ascent_);
     cairo_show_text(cr_, s.c_str());
     cairo_new_path(cr_);
   }
 
  private:
-  void use() const { cairo_set_font_size(cr_, size_); }
   cairo_t* cr_;
-  double size_;
-  double ascent_ = 0, descent_ = 0, digit_height_ = 0;
+  double size_, line_height_ = 0, ascent_ = 0;
 };
 
 /// A font size at most `size` at which `s` fits in `max_width` (not below `min_size`).
@@ -502,15 +476,18 @@ Drawn draw_chart(cairo_t* cr, const Plot& plot, int w, int h, Corner corner) {
   double y_label_em = 3;  // "10^-8"
   if (!log) {
     y_label_em = 1;
-    for (double v = std::ceil(y0 / y_format.step) * y_format.step; v <= y1; v += y_format.step)
-      y_label_em = std::max(y_label_em, text_width_em(tick_label(v, y_format)));
+    const double first = std::ceil(y0 / y_format.step);
+    for (int k = 0; k < 30 && (first + k) * y_format.step <= y1; ++k)
+      y_label_em = std::max(y_label_em, text_width_em(tick_label((first + k) * y_format.step, y_format)));
   }
   const std::string title = pl_text(plot.title), x_label = pl_text(plot.x_label), y_label = pl_text(plot.y_label);
   const double left = text ? font * (y_label_em + 0.9 + (y_label.empty() ? 0.0 : 1.4)) : 0.0;
   const double right = text ? 1.5 * font : 0.0;
   const double top = text ? font * (title.empty() ? 0.8 : 2.6) : 0.0;
   const double bottom = text ? font * (x_label.empty() ? 2.0 : 3.3) : 0.0;
-  plvpor(left / w, 1 - right / w, bottom / h, 1 - top / h);
+  // The box on pixel centres, so that its 1-pixel lines are crisp.
+  const auto snap = [](double px) { return std::floor(px) + 0.5; };
+  plvpor(snap(left) / w, snap(w - right) / w, 1 - snap(h - bottom) / h, 1 - snap(top) / h);
   plwind(x0, x1, y0, y1);
   PLFLT vx0, vx1, vy0, vy1;
   plgvpd(&vx0, &vx1, &vy0, &vy1);
@@ -542,9 +519,14 @@ Drawn draw_chart(cairo_t* cr, const Plot& plot, int w, int h, Corner corner) {
     plptex(x, y, 1, 0, just, label.c_str());
   };
 
+  const double thin = std::max(1.0, unit);  // axes and marker lines
+  // World x or y of the pixel centre nearest to a value (crisp 1-pixel marker lines).
+  const auto snap_x = [&](double x) { return x0 + (snap(out.area.x_to_pixel(x)) - out.area.left) / area_w * (x1 - x0); };
+  const auto snap_y = [&](double y) { return y0 + (out.area.bottom - snap(out.area.bottom - (y - y0) / (y1 - y0) * area_h)) / area_h * (y1 - y0); };
+
   // Axes box, ticks and numbers.
   plcol0(1);
-  plwidth(unit);
+  plwidth(thin);
   TickFormat x_format = linear_format(x0, x1, std::clamp(static_cast<int>(area_w / (6.0 * font)), 2, 10));
   plslabelfunc(label_callback, &x_format);
   const bool explicit_x = !plot.x_ticks.empty();
@@ -579,22 +561,29 @@ Drawn draw_chart(cairo_t* cr, const Plot& plot, int w, int h, Corner corner) {
     else plstyl(0, nullptr, nullptr);
   };
 
-  // Marker lines with their labels (a label that would touch the previous one moves down).
+  // Marker lines with their labels, left to right; a label that would touch the one before
+  // it moves down a line.
+  std::vector<int> by_x(static_cast<std::size_t>(vertical_markers));
+  for (int i = 0; i < vertical_markers; ++i) by_x[static_cast<std::size_t>(i)] = i;
+  std::stable_sort(by_x.begin(), by_x.end(), [&](int a, int b) {
+    return plot.vertical_markers[static_cast<std::size_t>(a)].value < plot.vertical_markers[static_cast<std::size_t>(b)].value;
+  });
   double last_label_right = -kHuge, label_drop = 0;
-  for (int i = 0; i < vertical_markers; ++i) {
+  for (const int i : by_x) {
     const PlotMarker& m = plot.vertical_markers[static_cast<std::size_t>(i)];
     if (!usable(m.value) || m.value < x0 || m.value > x1) continue;
     plcol0(first_marker + i);
-    plwidth(unit);
-    dash(m.dashed, unit);
-    pljoin(m.value, y0, m.value, y1);
+    plwidth(thin);
+    dash(m.dashed, thin);
+    pljoin(snap_x(m.value), y0, snap_x(m.value), y1);
     const std::string label = pl_text(m.label);
     if (!text || label.empty()) continue;
     const double label_w = (text_width_em(label) + 0.3) * em_x;
     const bool on_right = m.value + label_w < x1;
     const double lx = on_right ? m.value + 0.3 * em_x : m.value - 0.3 * em_x;
-    label_drop = std::min(lx, lx - label_w) < last_label_right ? label_drop + 1.3 : 0;
-    last_label_right = std::max(lx, lx + (on_right ? label_w : 0.0));
+    const double label_left = on_right ? lx : lx - label_w;
+    label_drop = label_left < last_label_right ? label_drop + 1.3 : 0;
+    last_label_right = label_left + label_w;
     const double ly = y1 - (0.9 + label_drop) * em_y;
     boxed_label(lx, ly, on_right ? 0 : 1, label, first_marker + i);
     for (double f = 0; f <= 1; f += 0.25) occupy(on_right ? lx + f * label_w : lx - f * label_w, ly);
@@ -604,9 +593,9 @@ Drawn draw_chart(cairo_t* cr, const Plot& plot, int w, int h, Corner corner) {
     const double v = log && m.value > 0 ? std::log10(m.value) : m.value;
     if (!usable_y(m.value, log) || v < y0 || v > y1) continue;
     plcol0(first_marker + vertical_markers + static_cast<int>(i));
-    plwidth(unit);
-    dash(m.dashed, unit);
-    pljoin(x0, v, x1, v);
+    plwidth(thin);
+    dash(m.dashed, thin);
+    pljoin(x0, snap_y(v), x1, snap_y(v));
     if (!text || m.label.empty()) continue;
     const double ly = v + (v + 1.3 * em_y < y1 ? 0.7 : -0.7) * em_y;
     boxed_label(x1 - 0.3 * em_x, ly, 1, pl_text(m.label), first_marker + vertical_markers + static_cast<int>(i));
@@ -627,8 +616,10 @@ Drawn draw_chart(cairo_t* cr, const Plot& plot, int w, int h, Corner corner) {
         ys.push_back(clamp_coord(p.y));
         occupy(p.x, p.y);
       }
-      if (s.style == PlotSeries::Style::points) plstring(static_cast<PLINT>(xs.size()), xs.data(), ys.data(), "•");
-      else plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+      if (s.style != PlotSeries::Style::points) plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+      const double r = std::max(1.5, 2 * width);  // dots: filled circles of this radius in pixels
+      for (std::size_t k = 0; s.style == PlotSeries::Style::points && k < xs.size(); ++k)
+        plarc(xs[k], ys[k], r / area_w * (x1 - x0), r / area_h * (y1 - y0), 0, 360, 0, true);
     }
   }
   dash(false, 1);
@@ -637,14 +628,13 @@ Drawn draw_chart(cairo_t* cr, const Plot& plot, int w, int h, Corner corner) {
     const double py = log && p.y > 0 ? std::log10(p.y) : p.y;
     if (!usable(p.x) || !usable_y(p.y, log) || p.x < x0 || p.x > x1 || py < y0 || py > y1) continue;
     plcol0(first_point + static_cast<int>(i));
-    plwidth(1.5 * unit);
-    const PLFLT px[1] = {p.x}, pyv[1] = {py};
-    plstring(1, px, pyv, "○");
+    plwidth(std::max(1.0, 1.5 * unit));
+    plarc(p.x, py, 0.4 * font / area_w * (x1 - x0), 0.4 * font / area_h * (y1 - y0), 0, 360, 0, false);
     // The label at the upper right of the circle, or on the side and height where it fits.
     const std::string label = pl_text(p.label);
-    const bool right = p.x + (text_width_em(label) + 1) * em_x < x1, above = py + 1.6 * em_y < y1;
-    const double lx = p.x + (right ? 0.5 : -0.5) * em_x, ly = py + (above ? 1.0 : -1.0) * em_y;
-    if (text && !label.empty()) boxed_label(lx, ly, right ? 0 : 1, label, first_point + static_cast<int>(i));
+    const bool to_right = p.x + (text_width_em(label) + 1) * em_x < x1, above = py + 1.6 * em_y < y1;
+    const double lx = p.x + (to_right ? 0.5 : -0.5) * em_x, ly = py + (above ? 1.0 : -1.0) * em_y;
+    if (text && !label.empty()) boxed_label(lx, ly, to_right ? 0 : 1, label, first_point + static_cast<int>(i));
     occupy(lx, ly);
   }
 
@@ -910,7 +900,7 @@ Image compose_figure(const std::vector<FigurePanel>& panels, int columns, int ce
     paint_white(t.cr.get());
     cairo_set_source_rgb(t.cr.get(), 0, 0, 0);
     const Text tt(t.cr.get(), title_size);
-    tt.draw(title_text, 0.5 * W, 0.5 * (title_h - tt.line_height()), HAlign::centre, VAlign::top);
+    tt.draw_centred(title_text, 0.5 * W, 0.5 * (title_h - tt.line_height()));
     blit(t.surface.get(), out, 0, m);
   }
   int y = m + (title_h > 0 ? title_h + m : 0);
@@ -942,8 +932,8 @@ Image compose_figure(const std::vector<FigurePanel>& panels, int columns, int ce
         cairo_set_source_rgb(t.cr.get(), 0, 0, 0);
         const Text ct(t.cr.get(), c.caption.size);
         for (std::size_t l = 0; l < c.caption.lines.size(); ++l) {
-          ct.draw(c.caption.lines[l], 0.5 * cell, caption_gap + line_h * static_cast<double>(l) + 0.5 * (line_h - ct.line_height()),
-                  HAlign::centre, VAlign::top);
+          ct.draw_centred(c.caption.lines[l], 0.5 * cell,
+                          caption_gap + line_h * static_cast<double>(l) + 0.5 * (line_h - ct.line_height()));
         }
         blit(t.surface.get(), out, x, y + b);
       }
