@@ -676,7 +676,7 @@ Drawn draw_chart(cairo_t* cr, const Plot& plot, int w, int h, Corner corner) {
   return out;
 }
 
-/// The part of the data (and labels) that a legend of the drawn size would hide in `corner`.
+/// How many of the data and label samples a legend of the drawn size would hide in `corner`.
 std::size_t hidden_by_legend(const Drawn& d, Corner corner) {
   const double margin_x = 0.015, margin_y = 0.02;
   const bool right = corner == kTopRight || corner == kBottomRight, top = corner == kTopRight || corner == kTopLeft;
