@@ -33,6 +33,7 @@ find_package(embree 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)  # charts; needs plplot-driver-cairo at run time
 find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
 find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 add_library(fftw3::fftw3 UNKNOWN IMPORTED)
@@ -168,7 +169,7 @@ inkmat_stage(inkmat_reports FOLDERS reports
     src/inkmat/reports/gallery_pages.cpp
     src/inkmat/reports/highlight_series.cpp
   PUBLIC inkmat::inkmat
-  PRIVATE PkgConfig::CAIRO fftw3::fftw3 opencv::imgproc opencv::core)
+  PRIVATE PkgConfig::CAIRO PkgConfig::PLPLOT fftw3::fftw3 opencv::imgproc opencv::core)
 
 add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
