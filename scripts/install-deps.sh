@@ -10,7 +10,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopenexr-dev
   libembree-dev libtinyobjloader-dev
-  libfftw3-dev libeigen3-dev libcairo2-dev fonts-dejavu-core
+  libtbb-dev libfftw3-dev libeigen3-dev libcairo2-dev fonts-dejavu-core
   libgtest-dev libbenchmark-dev
   chromium time
 )

@@ -2,9 +2,9 @@
 #include <inkmat/abstraction/abstraction.h>
 
 #include <chrono>
-#include <future>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/parallel.h>
 
 namespace inkmat {
 
@@ -107,23 +107,23 @@ Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, AnalysisTi
   // The two longest measures (sharpness and the texture chain) are independent; each is
   // parallel inside, but only partly, so running them side by side keeps both cores busy.
   a.contrast = specular_contrast(m.brdf, in.diffuse_map_mean_luminance);
-  auto sharpness = std::async(std::launch::async, [&] { return specular_sharpness(m.brdf, normal_map, p.sharpness); });
-
-  if (normal_map) a.roughness = measure_roughness(*normal_map);
-  if (m.diffuse_map) {
-    a.intensity_source = "diffuse map";
-    a.intensity = intensity_from_diffuse(*m.diffuse_map);
-  } else if (normal_map) {
-    a.intensity_source = "height from normal map";
-    a.intensity = intensity_from_normals(*normal_map);
-  } else {
-    a.intensity_source = "none";
-  }
-  if (!a.intensity.empty()) {
-    a.orientations = measure_orientations(a.intensity, p.orientation);
-    a.feature_lines = extract_feature_lines(a.intensity, p.feature_lines);
-  }
-  a.sharpness = sharpness.get();
+  const auto texture_chain = [&] {
+    if (normal_map) a.roughness = measure_roughness(*normal_map);
+    if (m.diffuse_map) {
+      a.intensity_source = "diffuse map";
+      a.intensity = intensity_from_diffuse(*m.diffuse_map);
+    } else if (normal_map) {
+      a.intensity_source = "height from normal map";
+      a.intensity = intensity_from_normals(*normal_map);
+    } else {
+      a.intensity_source = "none";
+    }
+    if (!a.intensity.empty()) {
+      a.orientations = measure_orientations(a.intensity, p.orientation);
+      a.feature_lines = extract_feature_lines(a.intensity, p.feature_lines);
+    }
+  };
+  parallel_invoke([&] { a.sharpness = specular_sharpness(m.brdf, normal_map, p.sharpness); }, texture_chain);
   watch.lap("gloss and texture");
   return a;
 }

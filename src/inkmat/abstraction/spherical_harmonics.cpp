@@ -698,7 +698,8 @@ ShCoefficients sh_project_points(const std::vector<Vec3>& dirs, const std::vecto
     }
     seg_start.push_back(R);
   }
-  const int threads = thread_count();
+  // Per-thread scratch only: each segment writes its own rings.
+  const int threads = thread_slot_count();
   std::vector<FftBuffers> buffers(static_cast<std::size_t>(threads));
   std::vector<std::vector<double>> grids(static_cast<std::size_t>(threads));
   std::vector<std::vector<std::size_t>> bases(static_cast<std::size_t>(threads));

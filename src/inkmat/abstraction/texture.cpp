@@ -346,11 +346,11 @@ Roughness measure_roughness(const Image& normal_map) {
   // the result does not depend on which thread ran which FFT.
   std::array<std::vector<double>, 3> part;
   std::array<std::vector<double>, 3> weight;  // how many frequencies (split linearly) each bin holds
-  // One transform buffer per thread, all in one allocation (see intensity_from_normals).
-  const ComplexBuffer buffers = fft.buffers(std::min(3, thread_count()));
-  parallel_for(3, 1, [&](std::size_t c0, std::size_t c1, int thread) {
-    fftw_complex* const buf = fft.buffer_in(buffers, thread);
+  // One transform buffer per component, all in one allocation (see intensity_from_normals).
+  const ComplexBuffer buffers = fft.buffers(3);
+  parallel_for(3, 1, [&](std::size_t c0, std::size_t c1, int) {
     for (std::size_t c = c0; c < c1; ++c) {
+      fftw_complex* const buf = fft.buffer_in(buffers, static_cast<int>(c));
       const float* src = normal_map.plane(static_cast<int>(c));
       double mean = 0;
       for (std::size_t i = 0; i < normal_map.pixel_count(); ++i) mean += static_cast<double>(src[i]);

@@ -1,59 +1,70 @@
 #include <inkmat/core/parallel.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
-#include <exception>
-#include <mutex>
-#include <thread>
-#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 namespace inkmat {
 
-int thread_count() {
-  static const int count = [] {
-    if (const char* env = std::getenv("INKMAT_THREADS")) {
-      const int n = std::atoi(env);
-      if (n > 0) return n;
-    }
-    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+namespace {
+
+// INKMAT_THREADS caps the pool for the rest of the process. The control is never destroyed:
+// it must outlive every parallel call, those run from static destructors included.
+void apply_thread_limit() {
+  static const tbb::global_control* const limit = []() -> const tbb::global_control* {
+    const char* env = std::getenv("INKMAT_THREADS");
+    const int n = env ? std::atoi(env) : 0;
+    if (n <= 0) return nullptr;
+    return new tbb::global_control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
   }();
-  return count;
+  static_cast<void>(limit);
+}
+
+}  // namespace
+
+int thread_count() {
+  apply_thread_limit();
+  const std::size_t allowed = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  return static_cast<int>(std::min(allowed, static_cast<std::size_t>(tbb::this_task_arena::max_concurrency())));
+}
+
+int thread_slot_count() {
+  apply_thread_limit();
+  return tbb::this_task_arena::max_concurrency();
 }
 
 void parallel_for(std::size_t n, std::size_t grain,
                   const std::function<void(std::size_t, std::size_t, int)>& body) {
   if (n == 0) return;
+  apply_thread_limit();
   grain = std::max<std::size_t>(1, grain);
   const std::size_t chunks = (n + grain - 1) / grain;
-  const int threads = static_cast<int>(std::min<std::size_t>(chunks, static_cast<std::size_t>(thread_count())));
-  if (threads <= 1) {
-    body(0, n, 0);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&](int t) {
-    try {
-      for (;;) {
-        const std::size_t c = next.fetch_add(1);
-        if (c >= chunks) break;
-        const std::size_t b = c * grain;
-        body(b, std::min(n, b + grain), t);
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next.store(chunks);
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(threads - 1));
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
-  worker(0);
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
+  // The range is of chunk indices, split by simple_partitioner down to single chunks, so the
+  // chunk bounds are multiples of `grain` (callers index per-chunk results by begin / grain)
+  // and never depend on the thread count. Isolation: while a thread waits for this loop's
+  // chunks it only runs this loop's tasks (and those nested in them), never a task of an
+  // enclosing loop, which could reenter the caller's per-thread scratch or stall this loop
+  // behind a whole unrelated render.
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, chunks, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          const int thread = tbb::this_task_arena::current_thread_index();
+          for (std::size_t c = r.begin(); c < r.end(); ++c) body(c * grain, std::min(n, c * grain + grain), thread);
+        },
+        tbb::simple_partitioner());
+  });
+}
+
+void parallel_invoke(const std::function<void()>& first, const std::function<void()>& second) {
+  apply_thread_limit();
+  tbb::this_task_arena::isolate([&] { tbb::parallel_invoke(first, second); });
 }
 
 }  // namespace inkmat

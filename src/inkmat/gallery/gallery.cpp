@@ -8,12 +8,12 @@
 #include <exception>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/json_reader.h>
+#include <inkmat/core/parallel.h>
 #include <inkmat/gallery/gallery_pages.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/material/presets.h>
@@ -213,7 +213,9 @@ GalleryReport make_gallery(const GalleryOptions& o) {
   const GalleryPlan plan = plan_gallery(o);
   fs::create_directories(o.out_dir);
 
-  // Two renders at a time; results keep the plan's order. Big jobs are not reordered: the
+  // `concurrent_renders` at a time (each a loop taking the next job), on the same thread pool
+  // as the loops inside each render, so the two levels share the cores instead of
+  // oversubscribing them; results keep the plan's order. Big jobs are not reordered: the
   // plan is short enough that the tail is one render.
   std::vector<GalleryRender> results(plan.jobs.size());
   std::atomic<std::size_t> next{0};
@@ -240,10 +242,7 @@ GalleryReport make_gallery(const GalleryOptions& o) {
     }
   };
   const int workers = std::max(1, std::min<int>(o.concurrent_renders, static_cast<int>(plan.jobs.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  parallel_for(static_cast<std::size_t>(workers), 1, [&](std::size_t, std::size_t, int) { worker(); });
   if (error) std::rethrow_exception(error);
 
   GalleryReport report;

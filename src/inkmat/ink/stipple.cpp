@@ -128,8 +128,9 @@ void lloyd(const Level& L, std::vector<Vec2>& sites, int iterations, double omeg
     for (int x = 0; x < L.w; ++x)
       if (L.wq[static_cast<std::size_t>(y) * L.w + x]) block_ink[static_cast<std::size_t>(y / B) * gw + x / B] = 1;
 
-  const int threads = thread_count();
-  std::vector<std::vector<std::int64_t>> acc(static_cast<std::size_t>(threads));
+  // Per-thread sums of mass and moments: integers, so their total does not depend on which
+  // thread summed which block (exact, associative addition).
+  std::vector<std::vector<std::int64_t>> acc(static_cast<std::size_t>(thread_slot_count()));
   std::vector<float> sx(n), sy(n);
   std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(gw) * gh + 1), cell_items(n);
   const double inv = 1.0 / L.scale;
