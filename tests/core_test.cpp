@@ -2,6 +2,7 @@
 // reader's error reporting, and Frame::around.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cmath>
 #include <cstdint>
@@ -10,10 +11,13 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/image.h>
@@ -31,61 +35,113 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 // ---------------------------------------------------------------------------------------
 // parallel_for
 
-TEST(ParallelFor, ThreadCountIsPositiveAndStable) {
-  const int t = thread_count();
-  EXPECT_GE(t, 1);
-  EXPECT_EQ(thread_count(), t);
+// Caps the pool for one scope, as INKMAT_THREADS does for a process.
+tbb::global_control at_most(std::size_t threads) {
+  return tbb::global_control(tbb::global_control::max_allowed_parallelism, threads);
 }
 
-TEST(ParallelFor, CoversTheRangeExactlyOnce) {
+TEST(ParallelFor, ThreadCountFollowsTheLimitInForce) {
+  const int machine = thread_count();
+  EXPECT_GE(machine, 1);
+  EXPECT_GE(thread_slot_count(), machine);
+  {
+    const auto one = at_most(1);
+    EXPECT_EQ(thread_count(), 1);
+    // Only the calling thread runs the chunks.
+    std::atomic<int> others{0};
+    const auto caller = std::this_thread::get_id();
+    parallel_for(64, 1, [&](std::size_t, std::size_t, int) {
+      if (std::this_thread::get_id() != caller) others.fetch_add(1);
+    });
+    EXPECT_EQ(others.load(), 0);
+  }
+  {
+    const auto two = at_most(2);
+    EXPECT_EQ(thread_count(), std::min(machine, 2));
+  }
+  EXPECT_EQ(thread_count(), machine);
+}
+
+TEST(ParallelFor, CoversTheRangeExactlyOnceInFixedChunks) {
   const std::size_t sizes[] = {0, 1, 2, 3, 7, 64, 100, 1000, 4097, 100003};
   const std::size_t grains[] = {0, 1, 3, 64, 1000, 1u << 20};
   for (std::size_t n : sizes) {
     for (std::size_t grain : grains) {
       std::vector<std::atomic<int>> hits(n);
       for (auto& h : hits) h.store(0);
-      std::atomic<int> bad_chunks{0}, big_chunks{0}, bad_threads{0}, calls{0};
+      const std::size_t g = std::max<std::size_t>(1, grain);
+      std::atomic<int> bad_chunks{0}, bad_threads{0}, calls{0};
       parallel_for(n, grain, [&](std::size_t b, std::size_t e, int t) {
         calls.fetch_add(1);
-        if (!(b < e) || e > n) bad_chunks.fetch_add(1);
-        if (e - b > std::max<std::size_t>(1, grain)) big_chunks.fetch_add(1);
-        if (t < 0 || t >= thread_count()) bad_threads.fetch_add(1);
+        // Chunk c is exactly [c g, min(n, (c + 1) g)), whatever the thread count.
+        if (b % g != 0 || e != std::min(n, b + g)) bad_chunks.fetch_add(1);
+        if (t < 0 || t >= thread_slot_count()) bad_threads.fetch_add(1);
         for (std::size_t i = b; i < e && i < n; ++i) hits[i].fetch_add(1);
       });
       SCOPED_TRACE("n=" + std::to_string(n) + " grain=" + std::to_string(grain));
       EXPECT_EQ(bad_chunks.load(), 0);
-      // With one thread the whole range is a single call; otherwise chunks are at most `grain`.
-      if (thread_count() > 1) {
-        EXPECT_EQ(big_chunks.load(), 0);
-      }
       EXPECT_EQ(bad_threads.load(), 0);
       std::size_t wrong = 0;
       for (std::size_t i = 0; i < n; ++i) wrong += hits[i].load() != 1;
       EXPECT_EQ(wrong, 0u);
-      if (n == 0) {
-        EXPECT_EQ(calls.load(), 0);
-      }
-      // At most one call per chunk of `grain` items (fewer when run serially).
-      const std::size_t g = std::max<std::size_t>(1, grain);
-      EXPECT_LE(static_cast<std::size_t>(calls.load()), (n + g - 1) / g);
+      EXPECT_EQ(static_cast<std::size_t>(calls.load()), (n + g - 1) / g);
     }
   }
 }
 
-TEST(ParallelFor, ChunksRespectTheGrainWhenParallel) {
-  if (thread_count() < 2) GTEST_SKIP() << "single thread: parallel_for runs the whole range as one chunk";
-  std::mutex m;
-  std::vector<std::pair<std::size_t, std::size_t>> chunks;
-  parallel_for(1000, 64, [&](std::size_t b, std::size_t e, int) {
-    std::lock_guard<std::mutex> lock(m);
-    chunks.emplace_back(b, e);
-  });
-  std::sort(chunks.begin(), chunks.end());
-  ASSERT_EQ(chunks.size(), 16u);
-  for (std::size_t i = 0; i < chunks.size(); ++i) {
-    EXPECT_EQ(chunks[i].first, i * 64);
-    EXPECT_EQ(chunks[i].second, std::min<std::size_t>(1000, i * 64 + 64));
+TEST(ParallelFor, ChunksAreTheSameAtOneAndTwoThreads) {
+  auto chunks_at = [](std::size_t threads) {
+    const auto limit = at_most(threads);
+    std::mutex m;
+    std::vector<std::pair<std::size_t, std::size_t>> chunks;
+    parallel_for(1000, 64, [&](std::size_t b, std::size_t e, int) {
+      std::lock_guard<std::mutex> lock(m);
+      chunks.emplace_back(b, e);
+    });
+    std::sort(chunks.begin(), chunks.end());
+    return chunks;
+  };
+  const auto serial = chunks_at(1);
+  ASSERT_EQ(serial.size(), 16u);
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    EXPECT_EQ(serial[i].first, i * 64);
+    EXPECT_EQ(serial[i].second, std::min<std::size_t>(1000, i * 64 + 64));
   }
+  EXPECT_EQ(chunks_at(2), serial);
+}
+
+TEST(ParallelFor, NoTwoRunningChunksOfALoopShareAThreadIndexEvenWhenNested) {
+  // Per-thread scratch is safe only if a thread waiting inside a chunk (for a nested loop)
+  // never starts another chunk of the same loop. Each loop marks its indices in use. Eight
+  // threads (more than this machine's cores, on purpose): with two, the thieves take the
+  // outer loop's chunks first and the clash this looks for hardly ever arises.
+  const auto eight = at_most(8);
+  tbb::task_arena arena(8);
+  std::atomic<int> clashes{0}, inner_chunks{0};
+  arena.execute([&] {
+    ASSERT_EQ(thread_slot_count(), 8);
+    auto mark = [&](std::vector<std::atomic<int>>& in_use, int t) {
+      if (in_use[static_cast<std::size_t>(t)].fetch_add(1) != 0) clashes.fetch_add(1);
+    };
+    for (int repeat = 0; repeat < 10; ++repeat) {
+      std::vector<std::atomic<int>> outer(8);
+      for (auto& u : outer) u.store(0);
+      parallel_for(64, 1, [&](std::size_t b, std::size_t, int t) {
+        mark(outer, t);
+        std::vector<std::atomic<int>> inner(8);
+        for (auto& u : inner) u.store(0);
+        parallel_for(1 + (b % 4) * 8, 1, [&](std::size_t, std::size_t, int ti) {
+          mark(inner, ti);
+          std::this_thread::sleep_for(std::chrono::microseconds(300));
+          inner_chunks.fetch_add(1);
+          inner[static_cast<std::size_t>(ti)].fetch_sub(1);
+        });
+        outer[static_cast<std::size_t>(t)].fetch_sub(1);
+      });
+    }
+  });
+  EXPECT_EQ(clashes.load(), 0);
+  EXPECT_EQ(inner_chunks.load(), 10 * 16 * (1 + 9 + 17 + 25));
 }
 
 TEST(ParallelFor, RowsCoverEveryRowOnce) {
@@ -102,8 +158,8 @@ TEST(ParallelFor, RowsCoverEveryRowOnce) {
 }
 
 TEST(ParallelFor, PropagatesAnExceptionFromAWorker) {
-  // Thrown from a late chunk (likely a worker thread), from the first chunk, and from the
-  // serial path (a single chunk).
+  // Thrown from a late chunk (likely a worker thread), from the first chunk, and from a
+  // loop of a single chunk.
   for (std::size_t bad : {std::size_t{0}, std::size_t{517}, std::size_t{9999}}) {
     std::atomic<int> after{0};
     try {
@@ -121,6 +177,30 @@ TEST(ParallelFor, PropagatesAnExceptionFromAWorker) {
   // Every chunk throwing: exactly one exception comes out, and the call returns.
   EXPECT_THROW(parallel_for(1000, 1, [](std::size_t, std::size_t, int) { throw std::out_of_range("all"); }),
                std::out_of_range);
+  // From a loop nested in a loop, at one thread and at two.
+  for (std::size_t threads : {1u, 2u}) {
+    const auto limit = at_most(threads);
+    EXPECT_THROW(parallel_for(8, 1,
+                              [](std::size_t b, std::size_t, int) {
+                                parallel_for(100, 10, [&](std::size_t ib, std::size_t, int) {
+                                  if (b == 5 && ib == 70) throw std::invalid_argument("nested");
+                                });
+                              }),
+                 std::invalid_argument)
+        << threads << " threads";
+  }
+  // The first error stops the loop: after chunk 0 throws, most of the 10000 chunks never start.
+  {
+    std::atomic<int> started{0};
+    EXPECT_THROW(parallel_for(10000, 1,
+                              [&](std::size_t b, std::size_t, int) {
+                                started.fetch_add(1);
+                                if (b == 0) throw std::runtime_error("first");
+                                std::this_thread::sleep_for(std::chrono::microseconds(20));
+                              }),
+                 std::runtime_error);
+    EXPECT_LT(started.load(), 1000);
+  }
   // Still usable afterwards.
   std::atomic<std::size_t> sum{0};
   parallel_for(100, 7, [&](std::size_t b, std::size_t e, int) {

@@ -12,10 +12,12 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
 
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
+#include <inkmat/core/parallel.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/ink/hatch.h>
 #include <inkmat/ink/highlight.h>
@@ -285,6 +287,40 @@ TEST(Engine, SameSeedGivesIdenticalSvgAnotherSeedADifferentOne) {
     EXPECT_EQ(a, b) << to_string(style.marks);
     EXPECT_NE(a, c) << to_string(style.marks);
   }
+}
+
+TEST(Engine, OneThreadAndTwoThreadsGiveByteIdenticalOutput) {
+  // The whole pipeline (render, abstraction, stipple and hatch), run from scratch under a cap
+  // of one thread and of two: every parallel loop's result must not depend on the count.
+  struct Output {
+    std::string tone, intensity;  // the images' bytes (NaN-safe, bit for bit)
+    std::string abstraction, stipple, hatch;
+  };
+  auto run_at = [](std::size_t threads) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const Scene s = load_scene_json(scene_text(160), "engine_test.json", "");
+    const Abstraction a = compute_abstraction(s, render_gbuffer(s));
+    auto bytes = [](const Image& image) {
+      return std::string(reinterpret_cast<const char*>(image.data().data()), image.data().size() * sizeof(float));
+    };
+    Output out;
+    out.tone = bytes(a.tone);
+    out.intensity = bytes(a.intensity);
+    out.abstraction = abstraction_to_json(a).dump();
+    out.stipple = drawing_to_svg(draw_ink(a, stipple_style(3)), stipple_style(3).page);
+    out.hatch = drawing_to_svg(draw_ink(a, hatch_style(3)), hatch_style(3).page);
+    return out;
+  };
+  if (thread_count() < 2) GTEST_SKIP() << "one core: two threads would run as one";
+  const Output one = run_at(1), two = run_at(2);
+  ASSERT_FALSE(one.tone.empty());
+  ASSERT_FALSE(one.intensity.empty());
+  EXPECT_TRUE(one.tone == two.tone);
+  EXPECT_TRUE(one.intensity == two.intensity);
+  EXPECT_EQ(one.abstraction, two.abstraction);
+  EXPECT_EQ(one.stipple, two.stipple);
+  EXPECT_EQ(one.hatch, two.hatch);
+  EXPECT_NE(one.stipple.find("<circle"), std::string::npos);
 }
 
 TEST(Engine, SvgOfADrawingIsWellFormedWithTheFourLayers) {
