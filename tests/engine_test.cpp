@@ -4,6 +4,7 @@
 // `inkmat render` / `inkmat draw` end to end.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -315,11 +316,15 @@ TEST(Engine, OneThreadAndTwoThreadsGiveByteIdenticalOutput) {
   const Output one = run_at(1), two = run_at(2);
   ASSERT_FALSE(one.tone.empty());
   ASSERT_FALSE(one.intensity.empty());
-  EXPECT_TRUE(one.tone == two.tone);
-  EXPECT_TRUE(one.intensity == two.intensity);
-  EXPECT_EQ(one.abstraction, two.abstraction);
-  EXPECT_EQ(one.stipple, two.stipple);
-  EXPECT_EQ(one.hatch, two.hatch);
+  // Where two outputs first differ (their texts are too long to print whole).
+  auto first_difference = [](const std::string& a, const std::string& b) {
+    return std::mismatch(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(std::min(a.size(), b.size())), b.begin()).first - a.begin();
+  };
+  EXPECT_TRUE(one.tone == two.tone) << "tone differs from byte " << first_difference(one.tone, two.tone);
+  EXPECT_TRUE(one.intensity == two.intensity) << "intensity differs from byte " << first_difference(one.intensity, two.intensity);
+  EXPECT_TRUE(one.abstraction == two.abstraction) << "abstraction.json differs from byte " << first_difference(one.abstraction, two.abstraction);
+  EXPECT_TRUE(one.stipple == two.stipple) << "stipple SVG differs from byte " << first_difference(one.stipple, two.stipple);
+  EXPECT_TRUE(one.hatch == two.hatch) << "hatch SVG differs from byte " << first_difference(one.hatch, two.hatch);
   EXPECT_NE(one.stipple.find("<circle"), std::string::npos);
 }
 
