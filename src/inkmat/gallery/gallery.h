@@ -16,7 +16,8 @@
 //                               hatch.{svg,png}, abstraction figures, parameters.json
 //
 // Renders run two at a time (the machine's two cores; each render is itself parallel where its
-// stages are), in a fixed order of results, so the pages are the same for any thread count.
+// stages are, on the same thread pool), in a fixed order of results, so the pages are the same
+// for any thread count.
 // Every file is written atomically; the pages are written last.
 #include <functional>
 #include <string>

@@ -167,7 +167,7 @@ std::string index_page(const std::vector<GalleryRender>& renders, const GalleryO
     << "Click a name for all of a material's pictures and the scene that re-renders it.</p>\n"
     << "<p class=\"muted\">" << materials << " materials, " << report.renders << " renders in " << number(report.seconds, "%.1f")
     << " s (" << number(report.render_seconds, "%.1f") << " s of rendering, " << o.concurrent_renders << " at a time, "
-    << thread_count() << " threads each).</p>\n";
+    << thread_count() << " threads shared).</p>\n";
   // Materials grouped by class in the order of the paper's Fig. 3 (stable within a class), and
   // a contents line, so a reader can jump to the material they want.
   const std::vector<std::string> class_order = {"stone", "fabric", "organic", "synthetic", "metal"};
