@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)  # charts; needs plplot-driver-cairo at run time
@@ -85,7 +86,7 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/raster.cpp
     src/inkmat/core/blur.cpp
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenEXR::OpenEXR opencv::imgcodecs opencv::imgproc opencv::core)
+  PRIVATE TBB::tbb OpenEXR::OpenEXR opencv::imgcodecs opencv::imgproc opencv::core)
 target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
 
 # 1. scene: the JSON scene and what it names; materials: BRDF, normal maps, procedural maps, presets
@@ -216,7 +217,7 @@ if(INKMAT_BUILD_TESTS)
     tests/gallery_test.cpp
     tests/regression_test.cpp
   )
-  target_link_libraries(inkmat_tests PRIVATE inkmat_reports GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
+  target_link_libraries(inkmat_tests PRIVATE inkmat_reports TBB::tbb GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
     INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
