@@ -26,7 +26,14 @@ endif()
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenEXR 3 REQUIRED)
+# OpenImageIO (image files): Debian's OpenImageIOConfig.cmake fails unless openimageio-tools
+# (which pulls in Qt) is installed too, as it checks for /usr/bin/oiiotool & co. So, found directly.
+find_path(OIIO_INCLUDE_DIR OpenImageIO/imageio.h REQUIRED)
+find_library(OIIO_LIBRARY OpenImageIO REQUIRED)
+find_library(OIIO_UTIL_LIBRARY OpenImageIO_Util REQUIRED)
+add_library(OpenImageIO::OpenImageIO UNKNOWN IMPORTED)
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES IMPORTED_LOCATION "${OIIO_LIBRARY}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${OIIO_INCLUDE_DIR}" INTERFACE_LINK_LIBRARIES "${OIIO_UTIL_LIBRARY}")
 find_package(embree 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -38,9 +45,9 @@ set_target_properties(fftw3::fftw3 PROPERTIES IMPORTED_LOCATION "${FFTW3_LIBRARY
                                               INTERFACE_INCLUDE_DIRECTORIES "${FFTW3_INCLUDE_DIR}")
 
 # Debian splits OpenCV into per-module packages; only the full libopencv-dev ships the CMake
-# config, and it drags in every module. We need three, so we find them directly.
+# config, and it drags in every module. We need two, so we find them directly.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(module core imgproc imgcodecs)
+foreach(module core imgproc)
   find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
   add_library(opencv::${module} UNKNOWN IMPORTED)
   set_target_properties(opencv::${module} PROPERTIES IMPORTED_LOCATION "${OPENCV_${module}_LIBRARY}"
@@ -112,7 +119,7 @@ target_include_directories(inkmat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(inkmat PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(inkmat
   PUBLIC inkmat_warnings inkmat_sanitizers Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenEXR::OpenEXR fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgcodecs opencv::imgproc opencv::core)
+  PRIVATE OpenImageIO::OpenImageIO fftw3::fftw3 PkgConfig::CAIRO embree tinyobjloader::tinyobjloader opencv::imgproc opencv::core)
 
 add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
@@ -157,7 +164,7 @@ if(INKMAT_BUILD_TESTS)
     tests/material_ordering_test.cpp
     tests/gallery_test.cpp
   )
-  target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
+  target_link_libraries(inkmat_tests PRIVATE inkmat::inkmat GTest::gtest GTest::gtest_main opencv::imgproc opencv::core OpenImageIO::OpenImageIO)
   target_compile_definitions(inkmat_tests PRIVATE
     INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"

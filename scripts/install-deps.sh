@@ -7,8 +7,8 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   nlohmann-json3-dev libcli11-dev
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libopenexr-dev
+  libopencv-core-dev libopencv-imgproc-dev
+  libopenimageio-dev
   libembree-dev libtinyobjloader-dev
   libfftw3-dev libeigen3-dev libcairo2-dev fonts-dejavu-core
   libgtest-dev libbenchmark-dev

@@ -375,11 +375,11 @@ TEST_F(BadScene, NormalMapPngWithDamagedData) {
   write_png(rgb_pattern(16, 16), dir.file("damaged.png"));
   std::vector<unsigned char> bytes = read_bytes(dir.file("damaged.png"));
   ASSERT_GT(bytes.size(), 80u);
-  bytes[bytes.size() - 20] ^= 0x5a;  // inside the IDAT data: its CRC no longer matches
+  bytes[bytes.size() - 20] ^= 0x5a;  // the IDAT data's zlib checksum: it no longer matches the pixels
   write_bytes(dir.file("damaged.png"), bytes);
   json s = base_scene();
   s["material"]["normal_map"] = "damaged.png";
-  expect_error(s, "material.normal_map", {"cannot read image", "damaged.png", "corrupt PNG file", "CRC mismatch"});
+  expect_error(s, "material.normal_map", {"cannot read image", "damaged.png", "corrupt PNG file", "compressed image data is damaged"});
 }
 
 TEST_F(BadScene, NormalMapTruncatedPng) {

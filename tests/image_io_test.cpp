@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <set>
@@ -20,6 +21,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <inkmat/core/error.h>
@@ -566,6 +568,117 @@ TEST(ExrRead, TruncatedTiledFileEvenWhenLevelZeroSurvives) {
   }
 }
 
+// ---- files written by other programs (here OpenImageIO itself): tiled, mip-mapped, .hdr ------
+
+// Planar image -> interleaved samples, the layout OpenImageIO writes from.
+std::vector<float> interleaved(const Image& image) {
+  std::vector<float> out(image.pixel_count() * static_cast<std::size_t>(image.channels()));
+  for (std::size_t i = 0; i < image.pixel_count(); ++i)
+    for (int c = 0; c < image.channels(); ++c) out[i * static_cast<std::size_t>(image.channels()) + static_cast<std::size_t>(c)] = image.plane(c)[i];
+  return out;
+}
+
+OIIO::ImageSpec spec_of(const Image& image) {
+  OIIO::ImageSpec spec(image.width(), image.height(), image.channels(), OIIO::TypeDesc::FLOAT);
+  spec.channelnames = image.channel_names();
+  return spec;
+}
+
+// Writes `levels` (level 0 first) as one file with OpenImageIO; a tile size makes it tiled.
+void write_with_oiio(const std::string& path, const char* format, const std::vector<Image>& levels, int tile = 0) {
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(format);
+  ASSERT_TRUE(out) << OIIO::geterror();
+  for (std::size_t level = 0; level < levels.size(); ++level) {
+    OIIO::ImageSpec spec = spec_of(levels[level]);
+    if (tile > 0) spec.tile_width = spec.tile_height = tile;
+    spec.attribute("compression", "zip");
+    if (levels.size() > 1) {  // what OpenImageIO's EXR writer takes for a mip-map
+      spec.attribute("textureformat", "Plain Texture");
+      spec.attribute("openexr:levelmode", 1);  // Imf::MIPMAP_LEVELS
+    }
+    const auto mode = level == 0 ? OIIO::ImageOutput::Create : OIIO::ImageOutput::AppendMIPLevel;
+    ASSERT_TRUE(out->open(path, spec, mode)) << out->geterror();
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, interleaved(levels[level]).data())) << out->geterror();
+  }
+  ASSERT_TRUE(out->close()) << out->geterror();
+}
+
+// Every level OpenEXR expects of a mip-mapped file, each one its own random image.
+std::vector<Image> mip_levels(int width, int height, unsigned seed) {
+  std::vector<Image> levels;
+  for (int w = width, h = height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+    levels.push_back(random_bits_image(w, h, {"R", "G", "B"}, seed++));
+    if (w == 1 && h == 1) break;
+  }
+  return levels;
+}
+
+TEST(ExrRead, TiledFileBitwise) {
+  TempDir dir;
+  const Image image = random_bits_image(70, 45, {"R", "G", "B"}, 40);  // 16x16 tiles: ragged right and bottom edges
+  write_with_oiio(dir.file("tiled.exr"), "openexr", {image}, 16);
+  ASSERT_FALSE(HasFatalFailure());
+  ASSERT_EQ(OIIO::ImageInput::open(dir.file("tiled.exr"))->spec().tile_width, 16);  // it is tiled
+  expect_bitwise_equal(image, read_image(dir.file("tiled.exr")));
+}
+
+TEST(ExrRead, MipMappedFileGivesLevelZero) {
+  TempDir dir;
+  const std::vector<Image> levels = mip_levels(70, 45, 41);
+  ASSERT_EQ(levels.size(), 7u);  // 70x45, 35x22, 17x11, 8x5, 4x2, 2x1, 1x1
+  write_with_oiio(dir.file("mip.exr"), "openexr", levels, 32);
+  ASSERT_FALSE(HasFatalFailure());
+  int stored = 0;
+  for (auto in = OIIO::ImageInput::open(dir.file("mip.exr")); in->seek_subimage(0, stored);) ++stored;
+  ASSERT_EQ(stored, 7);
+  expect_bitwise_equal(levels[0], read_image(dir.file("mip.exr")));
+}
+
+TEST(ExrRead, MipMappedFileCutInsideTheSmallLevels) {
+  TempDir dir;
+  const std::string path = dir.file("mip_cut.exr");
+  write_with_oiio(path, "openexr", mip_levels(128, 128, 42), 32);
+  ASSERT_FALSE(HasFatalFailure());
+  // Level 0 is 3/4 of the pixels: at 95% only (part of) the smaller levels is gone.
+  cut_file(path, fs::file_size(path) * 95 / 100);
+  EXPECT_TRUE(ReadFailsWith(path, "truncated"));
+}
+
+TEST(HdrRead, RoundTripThroughOpenImageIOExact) {
+  // Values RGBE holds exactly: mantissas 0..255 under one exponent per pixel, the largest >= 128.
+  Image image = Image::rgb(37, 19);  // wide enough for run-length encoded scanlines
+  std::mt19937 rng(43);
+  for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+    const int exponent = static_cast<int>(rng() % 24) - 12;
+    const int largest = static_cast<int>(rng() % 3);
+    for (int c = 0; c < 3; ++c) {
+      const auto mantissa = c == largest ? 128 + rng() % 128 : rng() % 256;
+      image.plane(c)[i] = std::ldexp(static_cast<float>(mantissa), exponent - 8);
+    }
+  }
+  TempDir dir;
+  write_with_oiio(dir.file("round.hdr"), "hdr", {image});
+  ASSERT_FALSE(HasFatalFailure());
+  const Image back = read_image(dir.file("round.hdr"));
+  EXPECT_EQ(back.channel_names(), std::vector<std::string>({"R", "G", "B"}));
+  expect_bitwise_equal(image, back);
+}
+
+TEST(HdrRead, RoundTripThroughOpenImageIOWithinRgbePrecision) {
+  const Image image = random_image(64, 32, {"R", "G", "B"}, 44);
+  TempDir dir;
+  write_with_oiio(dir.file("any.hdr"), "hdr", {image});
+  ASSERT_FALSE(HasFatalFailure());
+  const Image back = read_image(dir.file("any.hdr"));
+  ASSERT_EQ(back.width(), 64);
+  ASSERT_EQ(back.height(), 32);
+  for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+    // 8-bit mantissas under the largest channel's exponent: error below 2^-7 of that channel.
+    const float largest = std::max({image.plane(0)[i], image.plane(1)[i], image.plane(2)[i]});
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(back.plane(c)[i], image.plane(c)[i], largest / 128.0f) << i << " " << c;
+  }
+}
+
 // ---- bad inputs --------------------------------------------------------------------------------
 
 TEST(ReadErrors, MissingFile) {
@@ -632,9 +745,14 @@ TEST(ReadErrors, TruncatedPng) {
 TEST(ReadErrors, PngWithBadCrcOrZeroSize) {
   TempDir dir;
   Bytes png = make_png(2, 2, 8, 0, {1, 2, 3, 4});
-  png[png.size() - 20] ^= 0x40;  // a byte inside the IDAT data
-  write_bytes(dir.file("crc.png"), png);
-  EXPECT_TRUE(ReadFailsWith(dir.file("crc.png"), "corrupt"));
+  Bytes crc_field = png;
+  png[png.size() - 20] ^= 0x40;  // the IDAT data's zlib checksum (IEND is the last 12 bytes, IDAT's CRC 4 before)
+  write_bytes(dir.file("adler.png"), png);
+  EXPECT_TRUE(ReadFailsWith(dir.file("adler.png"), "corrupt PNG file"));
+  EXPECT_TRUE(ReadFailsWith(dir.file("adler.png"), "compressed image data is damaged"));
+  crc_field[crc_field.size() - 13] ^= 0x01;  // the IDAT chunk's CRC itself
+  write_bytes(dir.file("crc.png"), crc_field);
+  EXPECT_TRUE(ReadFailsWith(dir.file("crc.png"), "CRC mismatch"));
 
   write_bytes(dir.file("zero.png"), make_png(0, 2, 8, 0, {}));
   EXPECT_TRUE(ReadFailsWith(dir.file("zero.png"), "zero size"));

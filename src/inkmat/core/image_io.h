@@ -1,6 +1,7 @@
 #pragma once
-// Image files in and out. Inputs: PNG (8/16-bit), JPEG, OpenEXR (scanline or tiled; a
-// mip-mapped file is read at level 0) and Radiance .hdr. Outputs: PNG and OpenEXR, always
+// Image files in and out, through OpenImageIO. Inputs: PNG (8/16-bit), JPEG, OpenEXR (scanline
+// or tiled; a mip-mapped file is read at level 0; no subsampled channels) and Radiance .hdr.
+// Outputs: PNG and OpenEXR, always
 // written atomically (a temporary beside the target, then rename), so a failure never leaves
 // a partial file.
 //
