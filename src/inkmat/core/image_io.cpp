@@ -244,11 +244,11 @@ template <typename T>
 bool read_planes(OIIO::ImageInput& input, OIIO::TypeDesc type, int first, int end, const ChannelChoice& choice,
                  float divisor, Image& image) {
   const std::size_t n = image.pixel_count(), stride = static_cast<std::size_t>(end - first);
-  std::vector<T> samples(n * stride);
-  if (!input.read_image(0, 0, first, end, type, samples.data())) return false;
+  const std::unique_ptr<T[]> samples(new T[n * stride]);  // not zeroed: the read fills it all
+  if (!input.read_image(0, 0, first, end, type, samples.get())) return false;
   for (std::size_t c = 0; c < choice.index.size(); ++c) {
     float* plane = image.plane(static_cast<int>(c));
-    const T* s = samples.data() + (choice.index[c] - first);
+    const T* s = samples.get() + (choice.index[c] - first);
     for (std::size_t i = 0; i < n; ++i) plane[i] = static_cast<float>(s[i * stride]) / divisor;
   }
   return true;
