@@ -28,7 +28,14 @@ endfunction()
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenEXR 3 REQUIRED)
+# OpenImageIO (image files): Debian's OpenImageIOConfig.cmake fails unless openimageio-tools
+# (which pulls in Qt) is installed too, as it checks for /usr/bin/oiiotool & co. So, found directly.
+find_path(OIIO_INCLUDE_DIR OpenImageIO/imageio.h REQUIRED)
+find_library(OIIO_LIBRARY OpenImageIO REQUIRED)
+find_library(OIIO_UTIL_LIBRARY OpenImageIO_Util REQUIRED)
+add_library(OpenImageIO::OpenImageIO UNKNOWN IMPORTED)
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES IMPORTED_LOCATION "${OIIO_LIBRARY}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${OIIO_INCLUDE_DIR}" INTERFACE_LINK_LIBRARIES "${OIIO_UTIL_LIBRARY}")
 find_package(embree 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(TBB REQUIRED)
@@ -42,9 +49,9 @@ set_target_properties(fftw3::fftw3 PROPERTIES IMPORTED_LOCATION "${FFTW3_LIBRARY
                                               INTERFACE_INCLUDE_DIRECTORIES "${FFTW3_INCLUDE_DIR}")
 
 # Debian splits OpenCV into per-module packages; only the full libopencv-dev ships the CMake
-# config, and it drags in every module. We need three, so we find them directly.
+# config, and it drags in every module. We need two, so we find them directly.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(module core imgproc imgcodecs)
+foreach(module core imgproc)
   find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
   add_library(opencv::${module} UNKNOWN IMPORTED)
   set_target_properties(opencv::${module} PROPERTIES IMPORTED_LOCATION "${OPENCV_${module}_LIBRARY}"
@@ -86,7 +93,7 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/raster.cpp
     src/inkmat/core/blur.cpp
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE TBB::tbb OpenEXR::OpenEXR opencv::imgcodecs opencv::imgproc opencv::core)
+  PRIVATE TBB::tbb OpenImageIO::OpenImageIO opencv::imgproc opencv::core)
 target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
 
 # 1. scene: the JSON scene and what it names; materials: BRDF, normal maps, procedural maps, presets
@@ -217,7 +224,7 @@ if(INKMAT_BUILD_TESTS)
     tests/gallery_test.cpp
     tests/regression_test.cpp
   )
-  target_link_libraries(inkmat_tests PRIVATE inkmat_reports TBB::tbb GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
+  target_link_libraries(inkmat_tests PRIVATE inkmat_reports TBB::tbb GTest::gtest GTest::gtest_main opencv::imgproc opencv::core OpenImageIO::OpenImageIO)
   target_compile_definitions(inkmat_tests PRIVATE
     INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
@@ -251,7 +258,8 @@ endif()
 
 if(INKMAT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/flow_hatch_bench.cpp bench/engine_bench.cpp)
+  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/flow_hatch_bench.cpp bench/engine_bench.cpp bench/image_io_bench.cpp)
   target_link_libraries(inkmat_bench PRIVATE inkmat_reports benchmark::benchmark)
   inkmat_defaults(inkmat_bench)
+  target_compile_definitions(inkmat_bench PRIVATE INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
 endif()

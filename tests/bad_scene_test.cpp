@@ -112,7 +112,7 @@ const BadSceneCase kCases[] = {
   {.name = "UnknownProceduralKind", .edit = R"({"material": {"normal_map": {"procedural": "fbn", "size": 16}}})", .where = "material.normal_map.procedural", .fragments = {"\"fbm\", \"bumps\", \"flat\"", "did you mean \"fbm\"?"}},
   {.name = "NormalMapFileMissing", .edit = R"({"material": {"normal_map": "maps/missing.png"}})", .where = "material.normal_map", .fragments = {"cannot read image '{dir}/maps/missing.png'", "does not exist"}},
   {.name = "NormalMapCorruptPng", .edit = R"({"material": {"normal_map": "x.png"}})", .file = "x.png", .where = "material.normal_map", .fragments = {"cannot read image", "x.png", "no PNG signature"}},
-  {.name = "NormalMapPngWithDamagedData", .edit = R"({"material": {"normal_map": "damaged.png"}})", .file = "damaged.png", .where = "material.normal_map", .fragments = {"cannot read image", "damaged.png", "corrupt PNG file", "CRC mismatch"}},
+  {.name = "NormalMapPngWithDamagedData", .edit = R"({"material": {"normal_map": "damaged.png"}})", .file = "damaged.png", .where = "material.normal_map", .fragments = {"cannot read image", "damaged.png", "corrupt PNG file", "compressed image data is damaged"}},
   {.name = "NormalMapTruncatedPng", .edit = R"({"material": {"normal_map": "cut.png"}})", .file = "cut.png", .where = "material.normal_map", .fragments = {"cannot read image", "cut.png", "truncated PNG file"}},
   {.name = "NormalMapGrayscalePng", .edit = R"({"material": {"normal_map": "gray.png"}})", .file = "gray.png", .where = "material.normal_map", .fragments = {"normal map needs 3 channels", "gray.png"}},
   {.name = "NormalMapNotAFileNameOrObject", .edit = R"({"material": {"normal_map": 3}})", .where = "material.normal_map", .fragments = {"expected a file name or a {\"procedural\": ...} object", "got 3"}},
@@ -174,7 +174,7 @@ bool write_fixture(const std::string& name, const std::string& path) {
        [](const std::string& p) {
          write_png(rgb_pattern(16, 16), p);
          std::vector<unsigned char> bytes = read_bytes(p);
-         bytes.at(bytes.size() - 20) ^= 0x5a;  // inside the IDAT data: its CRC no longer matches
+         bytes.at(bytes.size() - 20) ^= 0x5a;  // the IDAT data's zlib checksum: it no longer matches the pixels
          write_bytes(p, bytes);
        }},
       {"cut.png",
