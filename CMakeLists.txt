@@ -69,7 +69,7 @@ function(inkmat_stage target)
   inkmat_defaults(${target})
 endfunction()
 
-# core: images and their IO, maths, polylines, rasterisers, blur, errors, parallel-for, progress, JSON
+# core: images and their IO, FFT, maths, polylines, rasterisers, blur, errors, parallel-for, progress, JSON
 inkmat_stage(inkmat_core FOLDERS core
   SOURCES
     src/inkmat/core/error.cpp
@@ -78,13 +78,13 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/parallel.cpp
     src/inkmat/core/progress.cpp
     src/inkmat/core/json_reader.cpp
-    src/inkmat/core/fftw_lock.cpp
+    src/inkmat/core/fft.cpp
     src/inkmat/core/quadrature.cpp
     src/inkmat/core/polyline.cpp
     src/inkmat/core/raster.cpp
     src/inkmat/core/blur.cpp
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenEXR::OpenEXR opencv::imgcodecs opencv::imgproc opencv::core)
+  PRIVATE OpenEXR::OpenEXR opencv::imgcodecs opencv::imgproc opencv::core fftw3::fftw3)
 target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
 
 # 1. scene: the JSON scene and what it names; materials: BRDF, normal maps, procedural maps, presets
@@ -122,7 +122,7 @@ inkmat_stage(inkmat_abstraction FOLDERS abstraction
     src/inkmat/abstraction/analyze.cpp
     src/inkmat/abstraction/abstraction_io.cpp
   PUBLIC inkmat_render
-  PRIVATE fftw3::fftw3 opencv::imgproc opencv::core)
+  PRIVATE opencv::imgproc opencv::core)
 
 # 4. ink: the pen-and-ink engine of §5
 inkmat_stage(inkmat_ink FOLDERS ink
@@ -168,7 +168,7 @@ inkmat_stage(inkmat_reports FOLDERS reports
     src/inkmat/reports/gallery_pages.cpp
     src/inkmat/reports/highlight_series.cpp
   PUBLIC inkmat::inkmat
-  PRIVATE PkgConfig::CAIRO fftw3::fftw3 opencv::imgproc opencv::core)
+  PRIVATE PkgConfig::CAIRO opencv::imgproc opencv::core)
 
 add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
@@ -181,6 +181,7 @@ if(INKMAT_BUILD_TESTS)
   add_executable(inkmat_tests
     tests/test_support.cpp
     tests/core_test.cpp
+    tests/fft_test.cpp
     tests/image_io_test.cpp
     tests/geometry_test.cpp
     tests/mesh_test.cpp

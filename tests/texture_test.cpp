@@ -13,10 +13,10 @@
 #include <utility>
 #include <vector>
 
-#include <fftw3.h>
 #include <gtest/gtest.h>
 
 #include <inkmat/abstraction/texture.h>
+#include <inkmat/core/fft.h>
 #include <inkmat/core/image.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/material/procedural.h>
@@ -552,25 +552,18 @@ std::pair<double, double> slope_correlations(const Image& n, const Image& height
 /// Independent bump size of a height map: the lag (px) at which its radially averaged
 /// autocorrelation first drops below 1/2; empty for a constant map.
 std::optional<double> autocorrelation_half_width(const Image& height) {
-  const int w = height.width(), h = height.height(), hw = w / 2 + 1;
+  const int w = height.width(), h = height.height();
   const std::size_t n = height.pixel_count();
-  std::unique_ptr<double[], decltype(&fftw_free)> real(fftw_alloc_real(n), &fftw_free);
-  const std::size_t half = static_cast<std::size_t>(h) * static_cast<std::size_t>(hw);
-  std::unique_ptr<fftw_complex[], decltype(&fftw_free)> spec(fftw_alloc_complex(half), &fftw_free);
-  fftw_plan forward = fftw_plan_dft_r2c_2d(h, w, real.get(), spec.get(), FFTW_ESTIMATE);
-  fftw_plan backward = fftw_plan_dft_c2r_2d(h, w, spec.get(), real.get(), FFTW_ESTIMATE);
+  const RealFft2d fft(w, h);
+  const FftBuffer<Complex> spec = fft.buffer();
   double mean = 0;
   for (float v : height.data()) mean += static_cast<double>(v);
   mean /= static_cast<double>(n);
-  for (std::size_t i = 0; i < n; ++i) real[i] = static_cast<double>(height.data()[i]) - mean;
-  fftw_execute(forward);
-  for (std::size_t i = 0; i < half; ++i) {
-    spec[i][0] = spec[i][0] * spec[i][0] + spec[i][1] * spec[i][1];  // Wiener-Khinchin
-    spec[i][1] = 0;
-  }
-  fftw_execute(backward);
-  fftw_destroy_plan(forward);
-  fftw_destroy_plan(backward);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) fft.real_row(spec.data(), y)[x] = static_cast<double>(height.at(x, y)) - mean;
+  fft.forward(spec.data());
+  for (std::size_t i = 0; i < fft.spectrum_size(); ++i) spec[i] = std::norm(spec[i]);  // Wiener-Khinchin
+  fft.inverse(spec.data());
   const int max_lag = std::min(w, h) / 2;
   std::vector<double> sum(static_cast<std::size_t>(max_lag) + 1, 0.0), count(sum.size(), 0.0);
   for (int y = 0; y < h; ++y)
@@ -578,7 +571,7 @@ std::optional<double> autocorrelation_half_width(const Image& height) {
       const int dx = x <= w / 2 ? x : x - w, dy = y <= h / 2 ? y : y - h;
       const auto r = static_cast<std::size_t>(std::lround(std::hypot(dx, dy)));
       if (r > static_cast<std::size_t>(max_lag)) continue;
-      sum[r] += real[static_cast<std::size_t>(y) * w + x];
+      sum[r] += fft.real_row(spec.data(), y)[x];
       count[r] += 1;
     }
   if (!(sum[0] > 1e-9 * static_cast<double>(n) * static_cast<double>(n))) return std::nullopt;

@@ -1,18 +1,15 @@
 #include <inkmat/abstraction/spherical_harmonics.h>
 
-#include <fftw3.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <mutex>
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/quadrature.h>
-#include <inkmat/core/fftw_lock.h>
+#include <inkmat/core/fft.h>
 #include <inkmat/core/parallel.h>
 
 namespace inkmat {
@@ -269,54 +266,15 @@ ShCoefficients legendre_sum(const RingSpectra& rings, int L) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// FFTW: the planner is not thread-safe (process-wide), so plans are made and destroyed under
-// the lock of core/fftw_lock.h; the new-array execute is thread-safe. FFTW_ESTIMATE keeps plans,
-// hence results, deterministic.
-class R2cPlans {
- public:
-  R2cPlans() = default;
-  R2cPlans(const R2cPlans&) = delete;
-  R2cPlans& operator=(const R2cPlans&) = delete;
-  ~R2cPlans() {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    for (auto& [n, plan] : plans_) fftw_destroy_plan(plan);
-  }
-  // Out-of-place r2c plan of size n, for fftw_malloc'ed (SIMD-aligned) arrays.
-  fftw_plan get(int n) {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    auto it = plans_.find(n);
-    if (it != plans_.end()) return it->second;
-    double* in = fftw_alloc_real(static_cast<std::size_t>(n));
-    fftw_complex* out = fftw_alloc_complex(static_cast<std::size_t>(n / 2 + 1));
-    fftw_plan plan = fftw_plan_dft_r2c_1d(n, in, out, FFTW_ESTIMATE);
-    fftw_free(in);
-    fftw_free(out);
-    INKMAT_CHECK(plan != nullptr, "FFTW could not plan a real transform of size " << n);
-    plans_.emplace(n, plan);
-    return plan;
-  }
-
- private:
-  std::map<int, fftw_plan> plans_;
-};
-
+// Per-thread FFT buffers (core/fft.h), grown to the largest ring's transform.
 struct FftBuffers {
-  double* in = nullptr;
-  fftw_complex* out = nullptr;
+  FftBuffer<double> in;
+  FftBuffer<Complex> out;
   int capacity = 0;
-  FftBuffers() = default;
-  FftBuffers(const FftBuffers&) = delete;
-  FftBuffers& operator=(const FftBuffers&) = delete;
-  ~FftBuffers() {
-    fftw_free(in);
-    fftw_free(out);
-  }
   void reserve(int n) {
     if (n <= capacity) return;
-    fftw_free(in);
-    fftw_free(out);
-    in = fftw_alloc_real(static_cast<std::size_t>(n));
-    out = fftw_alloc_complex(static_cast<std::size_t>(n / 2 + 1));
+    in = FftBuffer<double>(static_cast<std::size_t>(n));
+    out = FftBuffer<Complex>(static_cast<std::size_t>(n / 2 + 1));
     capacity = n;
   }
 };
@@ -483,8 +441,7 @@ ShCoefficients sh_project_function(const std::function<double(const Vec3&)>& f, 
   rings.allocate_spectra();
 
   // f is called from this thread only (callers' callables need not be thread-safe).
-  R2cPlans plans;
-  const fftw_plan plan = plans.get(np);
+  const RealFft1d fft(np);
   FftBuffers buf;
   buf.reserve(np);
   std::vector<double> cp(static_cast<std::size_t>(np)), sp(static_cast<std::size_t>(np));
@@ -495,11 +452,11 @@ ShCoefficients sh_project_function(const std::function<double(const Vec3&)>& f, 
   for (std::size_t r = 0; r < static_cast<std::size_t>(nt); ++r) {
     for (std::size_t k = 0; k < static_cast<std::size_t>(np); ++k)
       buf.in[k] = f({rings.s[r] * cp[k], rings.s[r] * sp[k], rings.x[r]});
-    fftw_execute_dft_r2c(plan, buf.in, buf.out);
+    fft.forward(buf.in.data(), buf.out.data());
     const double scale = gw[r] * 2 * kPi / np;
     for (int m = 0; m <= L; ++m) {
-      rings.re[rings.offset[r] + static_cast<std::size_t>(m)] = scale * buf.out[m][0];
-      rings.im[rings.offset[r] + static_cast<std::size_t>(m)] = scale * buf.out[m][1];
+      rings.re[rings.offset[r] + static_cast<std::size_t>(m)] = scale * buf.out[static_cast<std::size_t>(m)].real();
+      rings.im[rings.offset[r] + static_cast<std::size_t>(m)] = scale * buf.out[static_cast<std::size_t>(m)].imag();
     }
   }
   return legendre_sum(rings, L);
@@ -668,12 +625,15 @@ ShCoefficients sh_project_points(const std::vector<Vec3>& dirs, const std::vecto
   });
   rings.allocate_spectra();
 
-  R2cPlans plans;
   int max_fft = 0;
-  std::vector<fftw_plan> ring_plan(R, nullptr);
+  std::vector<RealFft1d> ring_fft;  // one per distinct size (few: see fft_size)
+  std::vector<std::size_t> ring_plan(R, 0);
   for (std::size_t r = 0; r < R; ++r)
     if (fft_n[r] > 0) {
-      ring_plan[r] = plans.get(fft_n[r]);
+      std::size_t i = 0;
+      while (i < ring_fft.size() && ring_fft[i].size() != fft_n[r]) ++i;
+      if (i == ring_fft.size()) ring_fft.emplace_back(fft_n[r]);
+      ring_plan[r] = i;
       max_fft = std::max(max_fft, fft_n[r]);
     }
 
@@ -780,11 +740,11 @@ ShCoefficients sh_project_points(const std::vector<Vec3>& dirs, const std::vecto
         g[Mr] += g[0];  // sample -1 is sample M-1
         g[1] += g[Mr + 1];
         g[2] += g[Mr + 2];
-        std::copy(g + 1, g + 1 + Mr, buf.in);
-        fftw_execute_dft_r2c(ring_plan[r], buf.in, buf.out);
+        std::copy(g + 1, g + 1 + Mr, buf.in.data());
+        ring_fft[ring_plan[r]].forward(buf.in.data(), buf.out.data());
         for (int m = 0; m <= rings.mcut[r]; ++m) {
-          rings.re[off + static_cast<std::size_t>(m)] = scale * buf.out[m][0];
-          rings.im[off + static_cast<std::size_t>(m)] = scale * buf.out[m][1];
+          rings.re[off + static_cast<std::size_t>(m)] = scale * buf.out[static_cast<std::size_t>(m)].real();
+          rings.im[off + static_cast<std::size_t>(m)] = scale * buf.out[static_cast<std::size_t>(m)].imag();
         }
       }
     }

@@ -5,15 +5,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <memory>
-#include <mutex>
 
-#include <fftw3.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <inkmat/core/error.h>
-#include <inkmat/core/fftw_lock.h>
+#include <inkmat/core/fft.h>
 #include <inkmat/core/parallel.h>
 
 namespace inkmat {
@@ -21,64 +18,6 @@ namespace inkmat {
 namespace {
 
 constexpr double kTwoPi = 2 * kPi;
-
-// ---------------------------------------------------------------------------------------------
-// FFTW helpers. The planner (and plan destruction) is not thread-safe, so both run under the
-// process-wide lock of core/fftw_lock.h; execution with the new-array interface is thread-safe
-// and runs in parallel_for tasks. FFTW_ESTIMATE plans do not depend on timing, so results are
-// deterministic.
-
-struct FftwFree {
-  void operator()(void* p) const { fftw_free(p); }
-};
-using ComplexBuffer = std::unique_ptr<fftw_complex[], FftwFree>;
-
-/// In-place 2D real<->complex transforms of an h x w (rows x columns) array. A buffer holds
-/// the half spectrum, h x (w/2 + 1) complex values, or the real array with rows padded to
-/// 2 (w/2 + 1) doubles (FFTW's in-place layout): one buffer per transform halves the memory
-/// (and first-touch page faults) of out-of-place transforms. Buffers must come from buffer()
-/// (fftw_malloc alignment, as at planning).
-class Fft2d {
- public:
-  Fft2d(int w, int h) : w_(w), h_(h) {
-    ComplexBuffer b = buffer();
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    // FFTW_ESTIMATE: planning takes milliseconds and never touches the array; MEASURE would
-    // take a third of a second per size to gain a quarter of the transform time.
-    forward_ = fftw_plan_dft_r2c_2d(h, w, real(b.get()), b.get(), FFTW_ESTIMATE);
-    backward_ = fftw_plan_dft_c2r_2d(h, w, b.get(), real(b.get()), FFTW_ESTIMATE);
-    INKMAT_CHECK(forward_ != nullptr && backward_ != nullptr, "FFTW planning failed for " << w << "x" << h);
-  }
-  ~Fft2d() {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftw_destroy_plan(forward_);
-    fftw_destroy_plan(backward_);
-  }
-  Fft2d(const Fft2d&) = delete;
-  Fft2d& operator=(const Fft2d&) = delete;
-
-  int half_width() const { return w_ / 2 + 1; }
-  std::size_t spectrum_size() const { return static_cast<std::size_t>(h_) * static_cast<std::size_t>(half_width()); }
-  ComplexBuffer buffer() const { return ComplexBuffer(fftw_alloc_complex(spectrum_size())); }
-  /// `count` buffers in one allocation (see buffer_in); slots start on 64-byte boundaries, so
-  /// each keeps fftw_malloc's SIMD alignment.
-  ComplexBuffer buffers(int count) const {
-    return ComplexBuffer(fftw_alloc_complex(slot() * static_cast<std::size_t>(count)));
-  }
-  fftw_complex* buffer_in(const ComplexBuffer& b, int i) const { return b.get() + slot() * static_cast<std::size_t>(i); }
-  static double* real(fftw_complex* b) { return reinterpret_cast<double*>(b); }
-  /// Row y of the real array in buffer b (w values, padded).
-  double* real_row(fftw_complex* b, int y) const {
-    return real(b) + static_cast<std::size_t>(y) * 2 * static_cast<std::size_t>(half_width());
-  }
-  std::size_t slot() const { return (spectrum_size() + 3) / 4 * 4; }  // 4 complex = 64 bytes
-  void forward(fftw_complex* b) const { fftw_execute_dft_r2c(forward_, real(b), b); }
-  void backward(fftw_complex* b) const { fftw_execute_dft_c2r(backward_, b, real(b)); }
-
- private:
-  int w_, h_;
-  fftw_plan forward_ = nullptr, backward_ = nullptr;
-};
 
 /// Signed frequency index of FFT row/column i of an n-point transform.
 int signed_index(int i, int n) { return i <= n / 2 ? i : i - n; }
@@ -331,7 +270,7 @@ Roughness measure_roughness(const Image& normal_map) {
   const int omega_limit = static_cast<int>(std::floor(S * std::sqrt(0.5))) + 1;
   const std::size_t bins = static_cast<std::size_t>(omega_limit) + 1;
 
-  const Fft2d fft(w, h);
+  const RealFft2d fft(w, h);
   const int hw = fft.half_width();
   const double pixels = static_cast<double>(w) * static_cast<double>(h);
   const double norm = 1.0 / (pixels * pixels);
@@ -340,9 +279,9 @@ Roughness measure_roughness(const Image& normal_map) {
   std::array<std::vector<double>, 3> part;
   std::array<std::vector<double>, 3> weight;  // how many frequencies (split linearly) each bin holds
   // One transform buffer per thread, all in one allocation (see intensity_from_normals).
-  const ComplexBuffer buffers = fft.buffers(std::min(3, thread_count()));
+  const FftBuffer<Complex> buffers = fft.buffers(std::min(3, thread_count()));
   parallel_for(3, 1, [&](std::size_t c0, std::size_t c1, int thread) {
-    fftw_complex* const buf = fft.buffer_in(buffers, thread);
+    Complex* const buf = fft.buffer_in(buffers, thread);
     for (std::size_t c = c0; c < c1; ++c) {
       const float* src = normal_map.plane(static_cast<int>(c));
       double mean = 0;
@@ -360,17 +299,17 @@ Roughness measure_roughness(const Image& normal_map) {
       count.assign(bins, 0.0);
       for (int yi = 0; yi < h; ++yi) {
         const double ky = static_cast<double>(signed_index(yi, h)) / h;
-        const fftw_complex* zrow = buf + static_cast<std::size_t>(yi) * static_cast<std::size_t>(hw);
+        const Complex* zrow = buf + static_cast<std::size_t>(yi) * static_cast<std::size_t>(hw);
         for (int xi = 0; xi < hw; ++xi) {
           const double kx = static_cast<double>(xi) / w;
           const double k2 = kx * kx + ky * ky;
           if (k2 == 0) continue;
-          const fftw_complex& z = zrow[xi];
+          const Complex z = zrow[xi];
           // The half spectrum stands for columns xi and w - xi, except DC and Nyquist columns.
           const double multiplicity = (xi == 0 || 2 * xi == w) ? 1.0 : 2.0;
           // Spectral derivative: |d n/dx|^2 <-> (2 pi |k|)^2 |N(k)|^2. With `norm` the spectrum
           // sums to the mean of |grad n|^2 over the pixels (Parseval), before the averaging below.
-          const double e = multiplicity * kTwoPi * kTwoPi * k2 * (z[0] * z[0] + z[1] * z[1]) * norm;
+          const double e = multiplicity * kTwoPi * kTwoPi * k2 * (z.real() * z.real() + z.imag() * z.imag()) * norm;
           const double omega = S * std::sqrt(k2);
           const auto i0 = static_cast<std::size_t>(omega);
           const double t = omega - static_cast<double>(i0);
@@ -462,7 +401,7 @@ Image intensity_from_normals(const Image& normal_map) {
   const int w = normal_map.width(), h = normal_map.height();
   Image out = Image::gray(w, h);
   if (normal_map.empty()) return out;
-  const Fft2d fft(w, h);
+  const RealFft2d fft(w, h);
   const int hw = fft.half_width();
   // Slopes of the height h(x, y_rows): n ∝ (-dh/dx, -dh/dy_up, 1) and dh/dy_up = -dh/dy_rows,
   // so p = dh/dx = -nx/nz and q = dh/dy_rows = +ny/nz. nz is clamped so that grazing normals
@@ -471,8 +410,8 @@ Image intensity_from_normals(const Image& normal_map) {
   // P and Q in one allocation: two adjacent big blocks, freed together, would make malloc give
   // the memory back to the system and fault it in anew on every call (measured: 4000 page
   // faults, 45 ms per 1024^2 call on the development VM).
-  const ComplexBuffer both = fft.buffers(2);
-  const std::array<fftw_complex*, 2> spec{fft.buffer_in(both, 0), fft.buffer_in(both, 1)};
+  const FftBuffer<Complex> both = fft.buffers(2);
+  const std::array<Complex*, 2> spec{fft.buffer_in(both, 0), fft.buffer_in(both, 1)};
   parallel_for(2, 1, [&](std::size_t c0, std::size_t c1, int) {
     for (std::size_t c = c0; c < c1; ++c) {
       const float* n = normal_map.plane(c == 0 ? 0 : 1);
@@ -491,8 +430,8 @@ Image intensity_from_normals(const Image& normal_map) {
   // Frankot–Chellappa: the least-squares integrable height, H = -i (wx P + wy Q) / (wx^2 + wy^2)
   // (FFTW's forward sign: d/dx <-> i wx). DC (the unknown offset) and the Nyquist row/column,
   // where a real derivative has no defined phase, are set to zero.
-  fftw_complex* hs = spec[0];
-  const fftw_complex* qs = spec[1];
+  Complex* hs = spec[0];
+  const Complex* qs = spec[1];
   for (int yi = 0; yi < h; ++yi) {
     const double wy = kTwoPi * signed_index(yi, h) / h;
     for (int xi = 0; xi < hw; ++xi) {
@@ -501,16 +440,15 @@ Image intensity_from_normals(const Image& normal_map) {
       const double d = wx * wx + wy * wy;
       const bool nyquist = (2 * xi == w) || (2 * yi == h);
       if (d == 0 || nyquist) {
-        hs[k][0] = hs[k][1] = 0;
+        hs[k] = 0;
         continue;
       }
-      const double re = wx * hs[k][0] + wy * qs[k][0];
-      const double im = wx * hs[k][1] + wy * qs[k][1];
-      hs[k][0] = im / d;  // -i (re + i im) = im - i re
-      hs[k][1] = -re / d;
+      const double re = wx * hs[k].real() + wy * qs[k].real();
+      const double im = wx * hs[k].imag() + wy * qs[k].imag();
+      hs[k] = {im / d, -re / d};  // -i (re + i im) = im - i re
     }
   }
-  fft.backward(hs);
+  fft.inverse(hs);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int y = 0; y < h; ++y) {
     const double* row = fft.real_row(hs, y);

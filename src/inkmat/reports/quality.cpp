@@ -9,15 +9,13 @@
 #include <complex>
 #include <cstdint>
 #include <limits>
-#include <mutex>
 #include <vector>
 
-#include <fftw3.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <inkmat/core/blur.h>
-#include <inkmat/core/fftw_lock.h>
+#include <inkmat/core/fft.h>
 #include <inkmat/core/parallel.h>
 
 namespace inkmat {
@@ -127,14 +125,10 @@ std::vector<double> radial_power_spectrum(const std::vector<Vec2>& points, int w
   // Splat with the triangular-shaped cloud kernel (quadratic B-spline) on a grid of half-pixel cells.
   const int gx = 2 * width, gy = 2 * height;
   const int cxn = gx / 2 + 1;
-  double* in = fftw_alloc_real(static_cast<std::size_t>(gx) * gy);
-  fftw_complex* outc = fftw_alloc_complex(static_cast<std::size_t>(cxn) * gy);
-  fftw_plan plan;
-  {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    plan = fftw_plan_dft_r2c_2d(gy, gx, in, outc, FFTW_ESTIMATE);
-  }
-  std::fill(in, in + static_cast<std::size_t>(gx) * gy, 0.0);
+  const RealFft2d fft(gx, gy);
+  FftBuffer<double> in(static_cast<std::size_t>(gx) * gy);
+  FftBuffer<Complex> outc(fft.spectrum_size());
+  std::fill(in.data(), in.data() + in.size(), 0.0);
   for (const Vec2& p : points) {
     const double u = p.x * 2.0, v = p.y * 2.0;  // grid units, cell centres at integer + 0.5
     const int iu = static_cast<int>(std::floor(u)), iv = static_cast<int>(std::floor(v));
@@ -149,7 +143,7 @@ std::vector<double> radial_power_spectrum(const std::vector<Vec2>& points, int w
       }
     }
   }
-  fftw_execute(plan);
+  fft.forward(in.data(), outc.data());
   auto sinc = [](double t) { return t == 0 ? 1.0 : std::sin(kPi * t) / (kPi * t); };
   const int kxmax = width / 2, kymax = height / 2;
   for (int ky = -kymax; ky <= kymax; ++ky) {
@@ -158,9 +152,9 @@ std::vector<double> radial_power_spectrum(const std::vector<Vec2>& points, int w
     for (int kx = 0; kx <= kxmax; ++kx) {
       if (kx == 0 && ky <= 0) continue;  // DC excluded; the half plane kx = 0, ky > 0 stands for both signs
       const double dx = std::pow(sinc(static_cast<double>(kx) / gx), 3);
-      const fftw_complex& F = outc[static_cast<std::size_t>(row) * cxn + kx];
+      const Complex F = outc[static_cast<std::size_t>(row) * cxn + static_cast<std::size_t>(kx)];
       const double t = dx * dy;
-      const double p = (F[0] * F[0] + F[1] * F[1]) / (t * t) / static_cast<double>(n);
+      const double p = (F.real() * F.real() + F.imag() * F.imag()) / (t * t) / static_cast<double>(n);
       const double fr = std::hypot(static_cast<double>(kx) * L / width, static_cast<double>(ky) * L / height);
       const int bin = static_cast<int>(std::lround(fr));
       if (bin < bins) {
@@ -169,12 +163,6 @@ std::vector<double> radial_power_spectrum(const std::vector<Vec2>& points, int w
       }
     }
   }
-  {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftw_destroy_plan(plan);
-  }
-  fftw_free(in);
-  fftw_free(outc);
   for (int b = 0; b < bins; ++b) sum[static_cast<std::size_t>(b)] = cnt[static_cast<std::size_t>(b)] > 0 ? sum[static_cast<std::size_t>(b)] / cnt[static_cast<std::size_t>(b)] : 0.0;
   return sum;
 }
