@@ -69,7 +69,7 @@ function(inkmat_stage target)
   inkmat_defaults(${target})
 endfunction()
 
-# core: images and their IO, FFT, maths, polylines, rasterisers, blur, errors, parallel-for, progress, JSON
+# core: images and their IO, bilinear sampling, FFT, maths, polylines, rasterisers, blur, errors, parallel-for, progress, JSON
 inkmat_stage(inkmat_core FOLDERS core
   SOURCES
     src/inkmat/core/error.cpp
@@ -182,6 +182,7 @@ if(INKMAT_BUILD_TESTS)
     tests/test_support.cpp
     tests/core_test.cpp
     tests/fft_test.cpp
+    tests/sampling_test.cpp
     tests/image_io_test.cpp
     tests/geometry_test.cpp
     tests/mesh_test.cpp

@@ -1,8 +1,7 @@
 #include <inkmat/core/image.h>
 
-#include <cmath>
-
 #include <inkmat/core/error.h>
+#include <inkmat/core/sampling.h>
 
 namespace inkmat {
 
@@ -25,16 +24,8 @@ void Image::set_rgb(int x, int y, const Vec3& v) {
 }
 
 Vec3 Image::sample_rgb_wrap(double u, double v) const {
-  // Texel centres sit at (i + 0.5) / width; v is flipped so that v = 0 is the bottom row.
-  const double fx = u * width_ - 0.5;
-  const double fy = (1.0 - v) * height_ - 0.5;
-  const double x0f = std::floor(fx), y0f = std::floor(fy);
-  const double tx = fx - x0f, ty = fy - y0f;
-  auto wrap = [](long i, int n) { long m = i % n; return static_cast<int>(m < 0 ? m + n : m); };
-  const int x0 = wrap(static_cast<long>(x0f), width_), x1 = wrap(static_cast<long>(x0f) + 1, width_);
-  const int y0 = wrap(static_cast<long>(y0f), height_), y1 = wrap(static_cast<long>(y0f) + 1, height_);
-  const Vec3 a = rgb_at(x0, y0), b = rgb_at(x1, y0), c = rgb_at(x0, y1), d = rgb_at(x1, y1);
-  return (a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty;
+  // v is flipped so that v = 0 is the bottom row.
+  return sample_bilinear_rgb(*this, u * width_, (1.0 - v) * height_, Edge::wrap, Edge::wrap);
 }
 
 }  // namespace inkmat

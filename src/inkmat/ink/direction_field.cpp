@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <inkmat/core/parallel.h>
+#include <inkmat/core/sampling.h>
 
 namespace inkmat {
 
@@ -234,13 +235,9 @@ Vec2 DirectionField::read(const std::vector<float>& c2, const std::vector<float>
                           const Vec2& prefer) const {
   if (grid_w_ == 0) return {1, 0};
   const double sx = static_cast<double>(grid_w_) / width_, sy = static_cast<double>(grid_h_) / height_;
-  const double gx = std::clamp(p.x * sx - 0.5, 0.0, grid_w_ - 1.0), gy = std::clamp(p.y * sy - 0.5, 0.0, grid_h_ - 1.0);
-  const int x0 = std::min(static_cast<int>(gx), grid_w_ - 1), y0 = std::min(static_cast<int>(gy), grid_h_ - 1);
-  const int x1 = std::min(x0 + 1, grid_w_ - 1), y1 = std::min(y0 + 1, grid_h_ - 1);
-  const double fx = gx - x0, fy = gy - y0;
+  const BilinearTaps taps = bilinear_taps(p.x * sx, p.y * sy, grid_w_, grid_h_, Edge::clamp, Edge::clamp);
   auto lerp = [&](const std::vector<float>& v) {
-    auto at = [&](int x, int y) { return static_cast<double>(v[static_cast<std::size_t>(y) * grid_w_ + x]); };
-    return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+    return taps.mix([&](int x, int y) { return static_cast<double>(v[static_cast<std::size_t>(y) * grid_w_ + x]); });
   };
   const double c = lerp(c2), s = lerp(s2);
   const double phi = 0.5 * std::atan2(s, c) - angle_rad;  // displayed counter-clockwise = y-down clockwise

@@ -11,6 +11,7 @@
 
 #include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
+#include <inkmat/core/sampling.h>
 #include <inkmat/ink/direction_field.h>
 #include <inkmat/ink/flow_hatch.h>
 #include <inkmat/ink/hatch.h>
@@ -409,14 +410,10 @@ Image diffuse_tone(const Abstraction& a) {
       if (filled[k]) continue;
       const int x = static_cast<int>(unknown[k] % W), y = static_cast<int>(unknown[k] / W);
       // Bilinear read of the small grids at this pixel's centre.
-      const double gx = std::clamp((x + 0.5) * small.width / W - 0.5, 0.0, small.width - 1.0);
-      const double gy = std::clamp((y + 0.5) * small.height / H - 0.5, 0.0, small.height - 1.0);
-      const int x0 = static_cast<int>(gx), y0 = static_cast<int>(gy);
-      const int x1 = std::min(x0 + 1, small.width - 1), y1 = std::min(y0 + 1, small.height - 1);
-      const double fx = gx - x0, fy = gy - y0;
+      const BilinearTaps taps = bilinear_taps((x + 0.5) * small.width / W, (y + 0.5) * small.height / H, small.width,
+                                              small.height, Edge::clamp, Edge::clamp);
       auto bilinear = [&](const cv::Mat& m) {
-        return (1 - fy) * ((1 - fx) * static_cast<double>(m.at<float>(y0, x0)) + fx * static_cast<double>(m.at<float>(y0, x1))) +
-               fy * ((1 - fx) * static_cast<double>(m.at<float>(y1, x0)) + fx * static_cast<double>(m.at<float>(y1, x1)));
+        return taps.mix([&](int gx, int gy) { return static_cast<double>(m.at<float>(gy, gx)); });
       };
       const double w = bilinear(den);
       if (w > 0.05) {

@@ -7,6 +7,7 @@
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/hash.h>
+#include <inkmat/core/sampling.h>
 
 namespace inkmat {
 
@@ -17,12 +18,7 @@ namespace {
 double lookup(const Image& img, const Vec2& p) {
   const int w = img.width(), h = img.height();
   if (!(p.x >= 0 && p.y >= 0 && p.x <= w && p.y <= h)) return 0;
-  const double fx = std::clamp(p.x - 0.5, 0.0, w - 1.0), fy = std::clamp(p.y - 0.5, 0.0, h - 1.0);
-  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
-  const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
-  const double tx = fx - x0, ty = fy - y0;
-  const auto at = [&](int x, int y) { return static_cast<double>(img.at(x, y)); };
-  return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x1, y0)) + ty * ((1 - tx) * at(x0, y1) + tx * at(x1, y1));
+  return sample_bilinear(img, p.x, p.y, Edge::clamp, Edge::clamp);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <random>
 
 #include <inkmat/core/parallel.h>
+#include <inkmat/core/sampling.h>
 
 namespace inkmat {
 
@@ -50,19 +51,9 @@ double lobe_mean_cosine(double c, double n) {
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
 
-Vec3 bilinear_clamped(const Image& img, double s, double t, bool wrap_x) {
-  const int w = img.width(), h = img.height();
-  const double fx = s * w - 0.5, fy = t * h - 0.5;
-  const double x0f = std::floor(fx), y0f = std::floor(fy);
-  const double tx = fx - x0f, ty = fy - y0f;
-  auto cx = [&](long x) {
-    if (wrap_x) { long m = x % w; return static_cast<int>(m < 0 ? m + w : m); }
-    return static_cast<int>(std::clamp<long>(x, 0, w - 1));
-  };
-  const int xa = cx(static_cast<long>(x0f)), xb = cx(static_cast<long>(x0f) + 1);
-  const int ya = std::clamp(static_cast<int>(y0f), 0, h - 1), yb = std::clamp(static_cast<int>(y0f) + 1, 0, h - 1);
-  const Vec3 a = img.rgb_at(xa, ya), b = img.rgb_at(xb, ya), c = img.rgb_at(xa, yb), d = img.rgb_at(xb, yb);
-  return (a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty;
+// A table at (s, t) in [0, 1]^2 (texel centres at (i + 0.5) / size), clamped in t.
+Vec3 table_bilinear(const Image& img, double s, double t, Edge edge_s) {
+  return sample_bilinear_rgb(img, s * img.width(), t * img.height(), edge_s, Edge::clamp);
 }
 
 // What a pre-convolved sharp-lobe map stores per texel r: the lobe-weighted mean radiance
@@ -96,20 +87,7 @@ struct LobeMoments {
   }
   // Bilinear in a lat-long image (wrapping in longitude, clamped in latitude).
   static LobeMoments bilinear(const Image& img, double s, double t) {
-    const int w = img.width(), h = img.height();
-    const double fx = s * w - 0.5, fy = t * h - 0.5;
-    const double x0f = std::floor(fx), y0f = std::floor(fy);
-    const double tx = fx - x0f, ty = fy - y0f;
-    auto wrap = [w](long x) { long m = x % w; return static_cast<int>(m < 0 ? m + w : m); };
-    const int xs[2] = {wrap(static_cast<long>(x0f)), wrap(static_cast<long>(x0f) + 1)};
-    const int ys[2] = {std::clamp(static_cast<int>(y0f), 0, h - 1), std::clamp(static_cast<int>(y0f) + 1, 0, h - 1)};
-    const double wx[2] = {1 - tx, tx}, wy[2] = {1 - ty, ty};
-    double acc[12] = {};
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) {
-        const double wgt = wx[i] * wy[j];
-        for (int c = 0; c < 12; ++c) acc[c] += wgt * static_cast<double>(img.at(xs[i], ys[j], c));
-      }
+    const auto acc = sample_bilinear_channels<12>(img, s * img.width(), t * img.height(), Edge::wrap, Edge::clamp);
     LobeMoments m;
     m.radiance = {acc[0], acc[1], acc[2]};
     for (int c = 0; c < 3; ++c) m.moment[c] = {acc[3 + 3 * c], acc[4 + 3 * c], acc[5 + 3 * c]};
@@ -361,10 +339,10 @@ void EnvironmentIntegrator::splat_spikes(const SpecularLobe& lobe, Image& convol
 Vec3 EnvironmentIntegrator::irradiance(const Vec3& n) const {
   double s, t;
   latlong_coords(env_->to_map(n), s, t);
-  // Map the vertex-centred rows onto bilinear_clamped's texel-centred convention.
+  // Map the vertex-centred rows onto the sampler's texel-centred convention.
   const int h = irradiance_table_.height();
   const double t_texel = (t * (h - 1) + 0.5) / h;
-  return bilinear_clamped(irradiance_table_, s, t_texel, true);
+  return table_bilinear(irradiance_table_, s, t_texel, Edge::wrap);
 }
 
 Vec3 EnvironmentIntegrator::wide_lobes_sampled(const Vec3& n, const Vec3& wo) const {
@@ -431,7 +409,7 @@ Vec3 EnvironmentIntegrator::lobe_radiance(const Vec3& n, const Vec3& wo) const {
     if (has_table_) {
       double s, t;
       octahedral_coords({dot(n, cam_right_), dot(n, cam_up_), dot(n, cam_back_)}, s, t);
-      total += bilinear_clamped(wide_table_, s, t, false);
+      total += table_bilinear(wide_table_, s, t, Edge::clamp);
     } else {
       total += wide_lobes_sampled(n, wo);
     }

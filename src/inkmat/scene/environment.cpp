@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <inkmat/core/parallel.h>
+#include <inkmat/core/sampling.h>
 
 namespace inkmat {
 
@@ -105,6 +106,16 @@ EnvironmentMap::EnvironmentMap(const Image& image, EnvMapping mapping, double ro
   sin_r_ = std::sin(r);
 }
 
+namespace {
+
+// A lat-long level at (s, t) in [0, 1]^2: wrapping in longitude, clamped at the poles.
+Vec3 latlong_bilinear(const Image& img, double s, double t) {
+  const auto c = sample_bilinear_channels<3>(img, s * img.width(), t * img.height(), Edge::wrap, Edge::clamp);
+  return {c[0], c[1], c[2]};
+}
+
+}  // namespace
+
 Vec3 EnvironmentMap::to_world(const Vec3& m) const {
   return {cos_r_ * m.x + sin_r_ * m.z, m.y, -sin_r_ * m.x + cos_r_ * m.z};
 }
@@ -112,32 +123,10 @@ Vec3 EnvironmentMap::to_map(const Vec3& w) const {
   return {cos_r_ * w.x - sin_r_ * w.z, w.y, sin_r_ * w.x + cos_r_ * w.z};
 }
 
-Vec3 EnvironmentMap::bilinear(const Image& img, double s, double t) const {
-  const int w = img.width(), h = img.height();
-  const double fx = s * w - 0.5, fy = t * h - 0.5;
-  const double x0f = std::floor(fx), y0f = std::floor(fy);
-  const double tx = fx - x0f, ty = fy - y0f;
-  auto wrap = [w](long x) { long m = x % w; return static_cast<int>(m < 0 ? m + w : m); };
-  const int xa = wrap(static_cast<long>(x0f)), xb = wrap(static_cast<long>(x0f) + 1);
-  const int ya = std::clamp(static_cast<int>(y0f), 0, h - 1), yb = std::clamp(static_cast<int>(y0f) + 1, 0, h - 1);
-  const float* r = img.plane(0);
-  const float* g = img.plane(1);
-  const float* b = img.plane(2);
-  const std::size_t ia = static_cast<std::size_t>(ya) * static_cast<std::size_t>(w);
-  const std::size_t ib = static_cast<std::size_t>(yb) * static_cast<std::size_t>(w);
-  const double w00 = (1 - tx) * (1 - ty), w10 = tx * (1 - ty), w01 = (1 - tx) * ty, w11 = tx * ty;
-  auto mix = [&](const float* p) {
-    auto px = [&](std::size_t i) { return static_cast<double>(p[i]); };
-    return w00 * px(ia + static_cast<std::size_t>(xa)) + w10 * px(ia + static_cast<std::size_t>(xb)) +
-           w01 * px(ib + static_cast<std::size_t>(xa)) + w11 * px(ib + static_cast<std::size_t>(xb));
-  };
-  return {mix(r), mix(g), mix(b)};
-}
-
 Vec3 EnvironmentMap::radiance(const Vec3& dir) const {
   double s, t;
   latlong_coords(to_map(dir), s, t);
-  return bilinear(pyramid_[0], s, t);
+  return latlong_bilinear(pyramid_[0], s, t);
 }
 
 Vec3 EnvironmentMap::radiance_nearest(const Vec3& dir) const {
@@ -160,9 +149,9 @@ Vec3 EnvironmentMap::radiance_filtered(const Vec3& dir, double solid_angle) cons
   const int l0 = static_cast<int>(level);
   const int l1 = std::min(l0 + 1, levels() - 1);
   const double f = level - l0;
-  const Vec3 a = bilinear(pyramid_[static_cast<std::size_t>(l0)], s, t);
+  const Vec3 a = latlong_bilinear(pyramid_[static_cast<std::size_t>(l0)], s, t);
   if (f <= 1e-6 || l1 == l0) return a;
-  return a * (1 - f) + bilinear(pyramid_[static_cast<std::size_t>(l1)], s, t) * f;
+  return a * (1 - f) + latlong_bilinear(pyramid_[static_cast<std::size_t>(l1)], s, t) * f;
 }
 
 double EnvironmentMap::mean_luminance() const {

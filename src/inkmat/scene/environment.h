@@ -56,7 +56,6 @@ class EnvironmentMap {
   double mean_luminance() const;
 
  private:
-  Vec3 bilinear(const Image& img, double s, double t) const;
   std::vector<Image> pyramid_;
   double rotation_deg_ = 0, cos_r_ = 1, sin_r_ = 0;
 };
