@@ -25,8 +25,10 @@ TEST(Fft, SinusoidHasItsEnergyInOneBin1d) {
   // 3 cos(2 pi k0 j / n + phi) -> (3 n / 2) e^{i phi} at k0, nothing elsewhere.
   EXPECT_NEAR(std::abs(out[k0]), 1.5 * n, 1e-9);
   EXPECT_NEAR(std::arg(out[k0]), 0.4, 1e-12);
-  for (int k = 0; k < fft.spectrum_size(); ++k)
-    if (k != k0) EXPECT_LT(std::abs(out[static_cast<std::size_t>(k)]), 1e-9) << "bin " << k;
+  for (int k = 0; k < fft.spectrum_size(); ++k) {
+    if (k == k0) continue;
+    EXPECT_LT(std::abs(out[static_cast<std::size_t>(k)]), 1e-9) << "bin " << k;
+  }
   for (int j = 0; j < n; ++j) EXPECT_EQ(in[static_cast<std::size_t>(j)], kept[static_cast<std::size_t>(j)]) << "input kept";
 }
 
