@@ -78,6 +78,7 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/parallel.cpp
     src/inkmat/core/progress.cpp
     src/inkmat/core/json_reader.cpp
+    src/inkmat/core/settings_table.cpp
     src/inkmat/core/fftw_lock.cpp
     src/inkmat/core/quadrature.cpp
     src/inkmat/core/polyline.cpp

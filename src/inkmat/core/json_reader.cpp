@@ -217,12 +217,12 @@ std::string JsonNode::as_string() const {
 }
 
 std::string JsonNode::as_enum(std::initializer_list<const char*> choices) const {
+  return as_enum(std::vector<std::string>(choices.begin(), choices.end()));
+}
+
+std::string JsonNode::as_enum(const std::vector<std::string>& names) const {
   std::string list;
-  std::vector<std::string> names;
-  for (const char* c : choices) {
-    list += (list.empty() ? "" : ", ") + std::string("\"") + c + "\"";
-    names.emplace_back(c);
-  }
+  for (const std::string& c : names) list += (list.empty() ? "" : ", ") + std::string("\"") + c + "\"";
   if (!value_->is_string()) fail("expected one of " + list + ", got " + describe_json(*value_));
   const std::string s = value_->get<std::string>();
   if (std::find(names.begin(), names.end(), s) != names.end()) return s;

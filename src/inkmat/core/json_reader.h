@@ -64,6 +64,7 @@ class JsonNode {
   bool as_bool() const;
   std::string as_string() const;
   std::string as_enum(std::initializer_list<const char*> choices) const;
+  std::string as_enum(const std::vector<std::string>& choices) const;
   Vec3 as_vec3() const;                          // [x, y, z], finite
   Vec3 as_direction() const;                     // [x, y, z], finite, non-zero length; normalised
   /// A number (all channels equal) or [r, g, b], each within `range`.
