@@ -96,6 +96,7 @@ inkmat_stage(inkmat_scene FOLDERS scene material
     src/inkmat/scene/builtin_meshes.cpp
     src/inkmat/scene/camera.cpp
     src/inkmat/scene/environment.cpp
+    src/inkmat/scene/analysis_settings.cpp
     src/inkmat/scene/scene_reader.cpp
     src/inkmat/scene/default_scene.cpp
     src/inkmat/material/lafortune.cpp
@@ -171,7 +172,7 @@ inkmat_stage(inkmat_reports FOLDERS reports
   PUBLIC inkmat::inkmat
   PRIVATE PkgConfig::CAIRO fftw3::fftw3 opencv::imgproc opencv::core)
 
-add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp)
+add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp apps/inkmat/schema_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
 target_link_libraries(inkmat_cli PRIVATE inkmat_reports CLI11::CLI11)
 inkmat_defaults(inkmat_cli)
@@ -182,6 +183,7 @@ if(INKMAT_BUILD_TESTS)
   add_executable(inkmat_tests
     tests/test_support.cpp
     tests/core_test.cpp
+    tests/settings_table_test.cpp
     tests/image_io_test.cpp
     tests/geometry_test.cpp
     tests/mesh_test.cpp

@@ -101,4 +101,13 @@ struct GalleryArgs {
 };
 int run_gallery(const GalleryArgs& args);
 
+struct SchemaArgs {
+  std::string section;      // "style" or "analysis": print its table
+  std::string update_docs;  // or rewrite the generated tables of this file
+};
+void add_schema_args(CLI::App& cmd, SchemaArgs& a);
+int run_schema(const SchemaArgs& args);
+/// (section, its markdown table) for every settings section with a field table.
+std::vector<std::pair<std::string, std::string>> settings_tables_markdown();
+
 }  // namespace inkmat_cli

@@ -146,6 +146,10 @@ int main(int argc, char** argv) {
   gallery->add_option("--concurrent", gallery_args.concurrent, "renders at a time")->check(CLI::Range(1, 64));
   gallery->add_flag("-q,--quiet", gallery_args.quiet, "print no progress");
 
+  inkmat_cli::SchemaArgs schema_args;
+  CLI::App* schema = app.add_subcommand("schema", "print a settings section's table of keys (docs/SCENE.md), or update that file's");
+  inkmat_cli::add_schema_args(*schema, schema_args);
+
   CLI::App* scene_cmd = app.add_subcommand("default-scene", "print the built-in default scene as JSON (a starting point)");
 
   try {
@@ -176,6 +180,7 @@ int main(int argc, char** argv) {
     if (*eval) return inkmat_cli::run_eval(eval_args);
     if (*materials) return inkmat_cli::run_materials(materials_args);
     if (*gallery) return inkmat_cli::run_gallery(gallery_args);
+    if (*schema) return inkmat_cli::run_schema(schema_args);
     SceneArgs& args = *photoreal ? photo_args : (*gbuffer ? gb_args : an_args);
     const std::string& out_dir = *gbuffer ? gb_out : an_out;
     if ((*gbuffer || *analyze) && std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir))

@@ -27,14 +27,8 @@
 
 namespace inkmat {
 
-/// Every parameter of the stage; defaults are the option structs' own, the scene's `analysis`
-/// section overrides them (docs/SCENE.md).
-struct AnalysisParameters {
-  SharpnessOptions sharpness;
-  OrientationOptions orientation;
-  FeatureLineOptions feature_lines;
-  bool operator==(const AnalysisParameters&) const = default;
-};
+// AnalysisParameters, every parameter of the stage: scene/analysis_settings.h (the scene's
+// `analysis` section is read into it at load).
 
 /// Where the abstraction came from.
 struct AbstractionInputs {

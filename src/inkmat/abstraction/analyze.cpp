@@ -31,23 +31,6 @@ double mean_luminance(const Image& rgb) {
 
 }  // namespace
 
-AnalysisParameters analysis_parameters(const AnalysisSettings& s) {
-  AnalysisParameters p;
-  if (s.sharpness_energy_fraction) p.sharpness.energy_fraction = *s.sharpness_energy_fraction;
-  if (s.sharpness_distribution) p.sharpness.distribution = normal_distribution_from_string(*s.sharpness_distribution);
-  if (s.sharpness_truncation_tolerance) p.sharpness.truncation_tolerance = *s.sharpness_truncation_tolerance;
-  if (s.sharpness_band_cap) p.sharpness.band_cap = *s.sharpness_band_cap;
-  if (s.orientation_bins) p.orientation.bins = *s.orientation_bins;
-  if (s.orientation_tophat_width_deg) p.orientation.tophat_width_rad = *s.orientation_tophat_width_deg * kPi / 180.0;
-  if (s.orientation_peak_threshold) p.orientation.peak_threshold = *s.orientation_peak_threshold;
-  if (s.orientation_smoothing_deg) p.orientation.smoothing_rad = *s.orientation_smoothing_deg * kPi / 180.0;
-  if (s.feature_line_smoothing_px) p.feature_lines.smoothing_px = *s.feature_line_smoothing_px;
-  if (s.feature_line_simplify_px) p.feature_lines.simplify_px = *s.feature_line_simplify_px;
-  if (s.feature_line_min_length_px) p.feature_lines.min_length_px = *s.feature_line_min_length_px;
-  if (s.feature_line_range_percentile) p.feature_lines.range_percentile = *s.feature_line_range_percentile;
-  return p;
-}
-
 Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimings* timings) {
   INKMAT_CHECK(g.width() == scene.camera.width && g.height() == scene.camera.height,
                "G-buffer " << g.width() << "x" << g.height() << " is not of the scene's view");
@@ -77,7 +60,7 @@ Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimin
   in.uv_scale_v = m.uv_scale_v;
   in.view_width = g.width();
   in.view_height = g.height();
-  a.parameters = analysis_parameters(scene.analysis);
+  a.parameters = scene.analysis;
   const AnalysisParameters& p = a.parameters;
 
   // Tone (§4.1): the G-buffer's maps as they are; one exposure for all three.

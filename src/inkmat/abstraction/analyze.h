@@ -15,9 +15,6 @@
 
 namespace inkmat {
 
-/// The defaults with the scene's `analysis` overrides applied.
-AnalysisParameters analysis_parameters(const AnalysisSettings& settings);
-
 /// Computes every parameter from the scene's material and the G-buffer of its view. Uses both
 /// cores. Deterministic. `timings` (optional) gets the seconds of each measure.
 Abstraction compute_abstraction(const Scene& scene, const GBuffer& gbuffer, StageTimings* timings = nullptr);

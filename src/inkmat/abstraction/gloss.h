@@ -9,6 +9,7 @@
 
 #include <inkmat/core/image.h>
 #include <inkmat/material/lafortune.h>
+#include <inkmat/scene/analysis_settings.h>
 
 namespace inkmat {
 
@@ -37,27 +38,10 @@ struct LobeAlbedoPeak {
 };
 LobeAlbedoPeak peak_lobe_albedo(const LafortuneBrdf& brdf);
 
-/// Which distribution is convolved with the lobe. The paper convolves the distribution of
-/// *normals* (§4.2, Eq. 2) and we follow it by default so that figures compare with its numbers;
-/// `mirrored` takes the mirror directions of the view along +z instead, which turn twice as
-/// fast as the normals and so spread the highlight as a renderer would.
-enum class NormalDistribution { normals, mirrored };
+// NormalDistribution and SharpnessOptions: scene/analysis_settings.h (the scene's `analysis`).
 std::string to_string(NormalDistribution d);
 /// Throws std::invalid_argument for anything but "normals" or "mirrored".
 NormalDistribution normal_distribution_from_string(const std::string& s);
-
-struct SharpnessOptions {
-  double energy_fraction = 0.99;   // the paper's 99% cutoff
-  NormalDistribution distribution = NormalDistribution::normals;
-  /// Band limit L is the smallest band whose neglected energy of the flat lobe is at most
-  /// `truncation_tolerance` x the lobe's band-0 energy — a bound on the truncation error for any
-  /// normal distribution, since no distribution adds energy to a band — capped at `band_cap`.
-  /// For one lobe L ~ sqrt(n ln(n / tolerance)): n = 10 -> 9, 180 -> 46, 1000 -> 117, 7700 (the
-  /// sharpest MERL fits) -> 349; the default cap of 512 binds from n = 15874 on.
-  double truncation_tolerance = 1e-3;
-  int band_cap = 512;
-  bool operator==(const SharpnessOptions&) const = default;
-};
 
 /// A BRDF without lobes (or whose lobes reflect nothing) gives the default object: zeros and
 /// empty spectra.

@@ -16,6 +16,7 @@
 #include <inkmat/core/image.h>
 #include <inkmat/core/polyline.h>
 #include <inkmat/core/vec.h>
+#include <inkmat/scene/analysis_settings.h>
 
 namespace inkmat {
 
@@ -89,17 +90,7 @@ Image intensity_from_normals(const Image& normal_map);
 //   The bark's peaks are broad (the histogram goes from 0.5 to 1.85 times uniform over 90
 //   degrees), hence the wide element: with 60 degrees it rises only 0.76 unsmoothed (0.61 with
 //   8 degrees of smoothing), less than the value noise.
-struct OrientationOptions {
-  int bins = 360;                          // histogram bins over [0, 2 pi)
-  double tophat_width_rad = 5 * kPi / 6;   // structuring element of the circular white top-hat
-  /// A top-hat peak counts when it rises above its surroundings by at least this many times the
-  /// uniform bin value 1/bins (the histogram sums to 1).
-  double peak_threshold = 0.9;
-  /// Circular Gaussian smoothing (sigma) of the histogram before the top-hat; 0 = none. Removes
-  /// sampling spikes one or two bins wide (lattice noise, JPEG blocks), keeps material peaks.
-  double smoothing_rad = kPi / 15;
-  bool operator==(const OrientationOptions&) const = default;
-};
+// OrientationOptions: scene/analysis_settings.h (the scene's `analysis`).
 
 struct Orientations {
   std::vector<double> histogram;  // gradient-magnitude-weighted, smoothed, sums to 1 (0s for a flat image)
@@ -118,18 +109,7 @@ Orientations measure_orientations(const Image& intensity, const OrientationOptio
 // ---------------------------------------------------------------------------------------------
 // Feature lines (§4.3, Fig. 8).
 
-struct FeatureLineOptions {
-  /// Gaussian smoothing of the traced edges: sigma along the line, the line being first
-  /// resampled at about 1 px spacing. Closed lines wrap; open lines keep their endpoints.
-  double smoothing_px = 2.0;
-  double simplify_px = 0.25;       // Douglas–Peucker tolerance after smoothing
-  int min_length_px = 8;           // shorter edge chains are dropped
-  /// The "min" and "max" of the (min+max)/2 threshold are taken at this percentile from each
-  /// end (0 = the paper's plain extremes). 1% changes nothing on maps without outliers and
-  /// keeps a few bright specks — measured on ambientCG Bark014 — from setting the threshold.
-  double range_percentile = 1.0;
-  bool operator==(const FeatureLineOptions&) const = default;
-};
+// FeatureLineOptions: scene/analysis_settings.h (the scene's `analysis`).
 
 /// intensity -> binary at (min+max)/2 (robust extremes, see range_percentile; pixels above it are set) -> Canny -> edge pixels thinned
 /// to one-pixel 8-connected curves and traced into chains (junctions end chains; cycles give

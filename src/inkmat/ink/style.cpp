@@ -1,64 +1,147 @@
-// The `style` section (style.h, docs/SCENE.md).
+// The `style` section (style.h, docs/SCENE.md): its field table, which parse_style and
+// style_to_json read and write through.
 #include <inkmat/ink/style.h>
 
-#include <optional>
-
-#include <inkmat/core/json_reader.h>
+#include <inkmat/core/vec.h>
 
 namespace inkmat {
 
 namespace {
 
+const EnumNames<InkStyle::Marks> kMarks = {{InkStyle::Marks::stipple, "stipple"}, {InkStyle::Marks::hatch, "hatch"}};
+const EnumNames<InkStyle::HatchLayout> kLayouts = {{InkStyle::HatchLayout::flow, "flow"},
+                                                   {InkStyle::HatchLayout::aligned, "aligned"}};
+const EnumNames<InkStyle::Direction> kDirections = {{InkStyle::Direction::vertical, "vertical"},
+                                                    {InkStyle::Direction::horizontal, "horizontal"}};
+const EnumNames<InkStyle::TextureMarks> kTextureMarks = {{InkStyle::TextureMarks::automatic, "auto"},
+                                                         {InkStyle::TextureMarks::lines, "lines"},
+                                                         {InkStyle::TextureMarks::dots, "dots"}};
+const EnumNames<InkStyle::GlossMethod> kGloss = {{InkStyle::GlossMethod::swap, "swap"},
+                                                 {InkStyle::GlossMethod::threshold, "threshold"},
+                                                 {InkStyle::GlossMethod::plain, "plain"},
+                                                 {InkStyle::GlossMethod::none, "none"}};
+const EnumNames<InkStyle::Demarcation> kDemarcation = {{InkStyle::Demarcation::automatic, "auto"},
+                                                       {InkStyle::Demarcation::always, "always"},
+                                                       {InkStyle::Demarcation::never, "never"}};
+
 template <typename E>
-struct EnumNames {
-  E value;
-  const char* name;
-};
-
-constexpr EnumNames<InkStyle::Marks> kMarks[] = {{InkStyle::Marks::stipple, "stipple"}, {InkStyle::Marks::hatch, "hatch"}};
-constexpr EnumNames<InkStyle::Direction> kDirections[] = {{InkStyle::Direction::vertical, "vertical"},
-                                                          {InkStyle::Direction::horizontal, "horizontal"}};
-constexpr EnumNames<InkStyle::HatchLayout> kLayouts[] = {{InkStyle::HatchLayout::flow, "flow"},
-                                                          {InkStyle::HatchLayout::aligned, "aligned"}};
-constexpr EnumNames<InkStyle::GlossMethod> kGloss[] = {{InkStyle::GlossMethod::swap, "swap"},
-                                                       {InkStyle::GlossMethod::threshold, "threshold"},
-                                                       {InkStyle::GlossMethod::plain, "plain"},
-                                                       {InkStyle::GlossMethod::none, "none"}};
-constexpr EnumNames<InkStyle::Demarcation> kDemarcation[] = {{InkStyle::Demarcation::automatic, "auto"},
-                                                             {InkStyle::Demarcation::always, "always"},
-                                                             {InkStyle::Demarcation::never, "never"}};
-constexpr EnumNames<InkStyle::TextureMarks> kTextureMarks[] = {{InkStyle::TextureMarks::automatic, "auto"},
-                                                               {InkStyle::TextureMarks::lines, "lines"},
-                                                               {InkStyle::TextureMarks::dots, "dots"}};
-
-template <typename E, std::size_t N>
-const char* name_of(const EnumNames<E> (&table)[N], E v) {
-  for (const auto& e : table)
-    if (e.value == v) return e.name;
+const char* name_of(const EnumNames<E>& names, E value) {
+  for (const auto& [v, name] : names)
+    if (v == value) return name.c_str();
   return "?";
 }
 
-template <typename E, std::size_t N>
-void read_enum(const JsonNode& n, const char* key, const EnumNames<E> (&table)[N], E& out) {
-  const auto v = n.get(key);
-  if (!v) return;
-  if (!v->raw().is_string()) v->fail("expected a string");
-  const std::string s = v->raw().get<std::string>();
-  for (const auto& e : table)
-    if (s == e.name) {
-      out = e.value;
-      return;
-    }
-  std::string choices;
-  for (const auto& e : table) choices += std::string(choices.empty() ? "" : ", ") + "\"" + e.name + "\"";
-  v->fail("expected one of " + choices + ", got " + describe_json(v->raw()));
-}
-
-void read_number(const JsonNode& n, const char* key, double& out, const NumberRange& range) {
-  if (const auto v = n.get(key)) out = v->as_number(range);
-}
-
 }  // namespace
+
+const SettingsTable<InkStyle>& style_table() {
+  using S = InkStyle;
+  using P = PrototypeOptions;
+  static const SettingsTable<S> table = [] {
+    SettingsTable<S> t;
+    t.enumeration("marks", &S::marks, kMarks,
+        "the tone marks (§5.3): blue-noise stipples, or hatching lines (`hatch.layout`)");
+    t.uint64("seed", &S::seed,
+        "the marks' randomness", "the scene's `seed`");
+    t.number("page.width_mm", member(&S::page, &PageSettings::width_mm), NumberRange::closed(0, 10000),
+        "the drawing's width on paper; `0`: the larger side is 200 mm. The height follows the view", "mm");
+    t.number("page.pen_width_mm", member(&S::page, &PageSettings::pen_width_mm), NumberRange::closed(0.01, 20),
+        "the one pen: width of every stroke and diameter of every stipple", "mm");
+    t.enumeration("hatch.layout", &S::hatch_layout, kLayouts,
+        "`flow`: long lines along a direction field that follows the material's dominant orientation "
+        "(carried on the surface through uv) or, without one, the form and the shading, evenly "
+        "spaced, in up to three crossing families for dark tones (ARCHITECTURE, stage 4, \"Flow "
+        "hatching\"). `aligned`: the paper's Fig. 12, every line vertical or horizontal, translated "
+        "copies of a prototype chain (byte-identical to the drawings before `flow` existed, for the "
+        "same seed)");
+    t.enumeration("hatch.direction", &S::hatch_direction, kDirections,
+        "`aligned` only: how every tone line is aligned");
+    t.number("hatch.spacing_fraction", &S::hatch_spacing_fraction, NumberRange{0, 1, true, false},
+        "`aligned` only: f in ω_dist = f × R × τ(tone), the least distance between tone lines; τ is "
+        "the tone normalised by the pen (ARCHITECTURE, stage 4), so that the lines' ink reproduces "
+        "the tone");
+    t.integer("hatch.families", &S::hatch_families, 1, 3,
+        "`flow` only: how many crossing families may be laid. One family stops getting denser at "
+        "lines 2.5 pens apart (coverage 0.4); the second then starts, then the third; past all three "
+        "the first darkens on towards black. With 1 the one family darkens to black alone");
+    t.number("hatch.cross_angle_deg", &S::hatch_cross_angle_deg, NumberRange::closed(20, 90),
+        "`flow` only: the second family's angle to the first (counter-clockwise as displayed); the "
+        "third halves the wider angle the two leave (125° for 70°)", "degrees");
+    t.number("hatch.taper_mm", &S::hatch_taper_mm, NumberRange::closed(0, 100),
+        "`flow` only: a line's end inside the object (not at its edge) breaks over this length into "
+        "dashes whose gaps grow towards the tip, as a pen lifting off; `0`: ends are plain", "mm");
+    t.number("hatch.stagger", &S::hatch_stagger, NumberRange::unit(),
+        "`flow` only: the spread of the lines' priorities. Where a family fades out (into paper "
+        "white, or into the family before it) its lines are laid at its fade spacing (12 pens for the "
+        "first family, 8 for the others) and each is drawn only where the family's coverage exceeds "
+        "its priority × the fade coverage: with `1` the ends spread over the whole fade, with `0` "
+        "they all lie on one tone");
+    t.boolean("texture.enabled", &S::texture,
+        "draw the texture marks of §5.2 (needs feature lines: a normal or diffuse map)");
+    t.enumeration("texture.marks", &S::texture_marks, kTextureMarks,
+        "texture marks as strokes (`auto`) or as dots along the lines");
+    t.number_or_word("texture.scale", &S::texture_scale, NumberRange{0, 1000, true, false}, "auto", 0,
+        "drawing pixels per material-texture pixel; `auto`: measured from the view's uv where the "
+        "surface faces the camera");
+    t.number("texture.warp_fraction", &S::warp_fraction, NumberRange::closed(0, 100),
+        "ω_warp / R for the warp α = ω_warp (|nz|(1 − |nz|))² (the paper's \"2.5\", read as 0.25 R: "
+        "see ARCHITECTURE)");
+    t.number("texture.prototype.length_fraction", member(&S::prototype, &P::length_fraction), NumberRange::closed(0, 1),
+        "ω_length / R (§5.1)");
+    t.number("texture.prototype.angle_tolerance_rad", member(&S::prototype, &P::angle_tolerance_rad), NumberRange{0, kPi / 2, true, false},
+        "ω_angle (§5.1); the default is 0.01π", "radians");
+    t.number("texture.prototype.turn_window_px", member(&S::prototype, &P::turn_window_px), NumberRange{0, 1000, true, false},
+        "drawing pixels over which a line's turning is summed when splitting it (at most ω_length / "
+        "4, with the sampling step shrunk alongside, so small drawings split lines as large ones do)", "drawing px");
+    t.number("texture.prototype.split_turn_rad", member(&S::prototype, &P::split_turn_rad), NumberRange{0, kPi, true, false},
+        "turning within the window that counts as a corner", "radians");
+    t.number("texture.prototype.straight_turn_rad", member(&S::prototype, &P::straight_turn_rad), NumberRange{0, kPi, true, false},
+        "turning within the window below which a run is straight", "radians");
+    t.number("texture.prototype.min_straightness", member(&S::prototype, &P::min_straightness), NumberRange::unit(),
+        "chord / length of a kept oriented segment");
+    t.integer("texture.prototype.fallback_count", member(&S::prototype, &P::fallback_count), 0, 100000,
+        "when no segment matches a dominant orientation, this many best-aligned long ones are kept");
+    t.enumeration("gloss.method", &S::gloss, kGloss,
+        "`swap`: the paper's gloss-preserving placement; `threshold`: marks removed where the "
+        "textured highlight exceeds the threshold; `plain`: standard stippling of the full textured "
+        "tone (the paper's Fig. 10d); `none`: no highlight");
+    t.number("gloss.highlight_threshold", &S::highlight_threshold, NumberRange::non_negative(),
+        "a mark is a highlight mark where the untextured highlight's **local contrast** exceeds this: "
+        "K = min(L − B, S), S the untextured specular, L = diffuse tone + S (exposed luminance, as "
+        "the tone), B the median of L over a window of 0.12 × the view's size round the mark (over "
+        "the surrounding surface alone inside an island of specular; docs/ARCHITECTURE.md stage 5). "
+        "It sets the size of the drawn highlights: nothing below it is highlight, a faint highlight "
+        "shows its bright core, a strong one most of its extent. Where the specular stands out, the "
+        "rest of it is drawn as tone (the target is tone − K)");
+    t.number("gloss.highlight_softness", &S::highlight_softness, NumberRange::unit(),
+        "each mark's own threshold is spread uniformly over 1 … (1 + this) × `highlight_threshold`, "
+        "so a highlight's edge is a band where marks thin out: wide for a broad lobe (soft "
+        "highlight), narrow for a sharp one (crisp); 0 gives hard-edged highlights");
+    t.number("gloss.p_sharp", &S::p_sharp, NumberRange::non_negative(),
+        "highlights are demarcated when the specular sharpness exceeds this (Phong n ≈ 500 on a flat "
+        "surface), along the contrast's iso-line at 1 + softness/2 × the threshold (the hole's "
+        "visible edge)");
+    t.enumeration("gloss.demarcation", &S::demarcation, kDemarcation,
+        "`auto`: above `p_sharp`; with `auto` and `always`, a **small highlight** on a light tone is "
+        "outlined at any sharpness (below)");
+    t.number("combine.texture_gap", &S::texture_gap, NumberRange::closed(0, 10),
+        "§5.4: tone marks keep pen + texture_gap × (their own spacing at that tone, at most 8 pens) "
+        "from texture marks");
+    t.boolean("contour.enabled", &S::contour,
+        "draw the object's outline");
+    t.integer("sketchy.strokes", &S::sketchy_strokes, 1, 20,
+        "strokes per contour or demarcation curve");
+    t.number("sketchy.jitter_mm", &S::sketchy_jitter_mm, NumberRange::closed(0, 100),
+        "sideways wobble of each stroke", "mm");
+    t.number("sketchy.wobble_mm", &S::sketchy_wobble_mm, NumberRange{0, 10000, true, false},
+        "wavelength of that wobble", "mm");
+    t.number("sketchy.overshoot_mm", &S::sketchy_overshoot_mm, NumberRange::closed(0, 1000),
+        "ends over- or undershoot by up to this", "mm");
+    t.number("sketchy.max_stroke_mm", &S::sketchy_max_stroke_mm, NumberRange{0, 100000, true, false},
+        "long curves are drawn as overlapping strokes of at most this", "mm");
+    return t;
+  }();
+  return table;
+}
 
 const char* to_string(InkStyle::Marks m) { return name_of(kMarks, m); }
 const char* to_string(InkStyle::Direction d) { return name_of(kDirections, d); }
@@ -66,127 +149,11 @@ const char* to_string(InkStyle::HatchLayout l) { return name_of(kLayouts, l); }
 
 InkStyle parse_style(const nlohmann::json& style, const std::string& file, const std::string& path, std::uint64_t seed) {
   InkStyle s;
-  s.seed = seed;
-  const JsonNode n(style, file, path);
-  n.require_object();
-  read_enum(n, "marks", kMarks, s.marks);
-  if (const auto seed_node = n.get("seed")) s.seed = seed_node->as_uint64();
-
-  if (const auto page = n.get("page")) {
-    page->require_object();
-    read_number(*page, "width_mm", s.page.width_mm, NumberRange::closed(0, 10000));
-    read_number(*page, "pen_width_mm", s.page.pen_width_mm, NumberRange{0.01, 20, false, false});
-    page->finish();
-  }
-  if (const auto hatch = n.get("hatch")) {
-    hatch->require_object();
-    read_enum(*hatch, "layout", kLayouts, s.hatch_layout);
-    read_enum(*hatch, "direction", kDirections, s.hatch_direction);
-    read_number(*hatch, "spacing_fraction", s.hatch_spacing_fraction, NumberRange{0, 1, true, false});
-    s.hatch_families = hatch->int_or("families", s.hatch_families, 1, 3);
-    read_number(*hatch, "cross_angle_deg", s.hatch_cross_angle_deg, NumberRange::closed(20, 90));
-    read_number(*hatch, "taper_mm", s.hatch_taper_mm, NumberRange::closed(0, 100));
-    read_number(*hatch, "stagger", s.hatch_stagger, NumberRange::unit());
-    hatch->finish();
-  }
-  if (const auto texture = n.get("texture")) {
-    texture->require_object();
-    s.texture = texture->bool_or("enabled", s.texture);
-    read_enum(*texture, "marks", kTextureMarks, s.texture_marks);
-    if (const auto scale = texture->get("scale")) {
-      if (scale->raw().is_string()) {
-        scale->as_enum({"auto"});
-        s.texture_scale = 0;
-      } else {
-        s.texture_scale = scale->as_number(NumberRange{0, 1000, true, false});
-      }
-    }
-    read_number(*texture, "warp_fraction", s.warp_fraction, NumberRange::closed(0, 100));
-    if (const auto p = texture->get("prototype")) {
-      p->require_object();
-      PrototypeOptions& o = s.prototype;
-      read_number(*p, "length_fraction", o.length_fraction, NumberRange::closed(0, 1));
-      read_number(*p, "angle_tolerance_rad", o.angle_tolerance_rad, NumberRange{0, 1.5707963267948966, true, false});
-      read_number(*p, "turn_window_px", o.turn_window_px, NumberRange{0, 1000, true, false});
-      read_number(*p, "split_turn_rad", o.split_turn_rad, NumberRange{0, 3.141592653589793, true, false});
-      read_number(*p, "straight_turn_rad", o.straight_turn_rad, NumberRange{0, 3.141592653589793, true, false});
-      read_number(*p, "min_straightness", o.min_straightness, NumberRange::unit());
-      o.fallback_count = p->int_or("fallback_count", o.fallback_count, 0, 100000);
-      p->finish();
-    }
-    texture->finish();
-  }
-  if (const auto gloss = n.get("gloss")) {
-    gloss->require_object();
-    read_enum(*gloss, "method", kGloss, s.gloss);
-    read_number(*gloss, "highlight_threshold", s.highlight_threshold, NumberRange::non_negative());
-    read_number(*gloss, "highlight_softness", s.highlight_softness, NumberRange::unit());
-    read_number(*gloss, "p_sharp", s.p_sharp, NumberRange::non_negative());
-    read_enum(*gloss, "demarcation", kDemarcation, s.demarcation);
-    gloss->finish();
-  }
-  if (const auto combine = n.get("combine")) {
-    combine->require_object();
-    read_number(*combine, "texture_gap", s.texture_gap, NumberRange::closed(0, 10));
-    combine->finish();
-  }
-  if (const auto contour = n.get("contour")) {
-    contour->require_object();
-    s.contour = contour->bool_or("enabled", s.contour);
-    contour->finish();
-  }
-  if (const auto sk = n.get("sketchy")) {
-    sk->require_object();
-    s.sketchy_strokes = sk->int_or("strokes", s.sketchy_strokes, 1, 20);
-    read_number(*sk, "jitter_mm", s.sketchy_jitter_mm, NumberRange::closed(0, 100));
-    read_number(*sk, "wobble_mm", s.sketchy_wobble_mm, NumberRange{0, 10000, true, false});
-    read_number(*sk, "overshoot_mm", s.sketchy_overshoot_mm, NumberRange::closed(0, 1000));
-    read_number(*sk, "max_stroke_mm", s.sketchy_max_stroke_mm, NumberRange{0, 100000, true, false});
-    sk->finish();
-  }
-  n.finish();
+  s.seed = seed;  // unless the style gives its own
+  style_table().read(style, file, path, s);
   return s;
 }
 
-nlohmann::json style_to_json(const InkStyle& s) {
-  nlohmann::json j;
-  j["marks"] = name_of(kMarks, s.marks);
-  j["seed"] = s.seed;
-  j["page"] = {{"width_mm", s.page.width_mm}, {"pen_width_mm", s.page.pen_width_mm}};
-  j["hatch"] = {{"layout", name_of(kLayouts, s.hatch_layout)},
-                {"direction", name_of(kDirections, s.hatch_direction)},
-                {"spacing_fraction", s.hatch_spacing_fraction},
-                {"families", s.hatch_families},
-                {"cross_angle_deg", s.hatch_cross_angle_deg},
-                {"taper_mm", s.hatch_taper_mm},
-                {"stagger", s.hatch_stagger}};
-  const PrototypeOptions& o = s.prototype;
-  j["texture"] = {{"enabled", s.texture},
-                  {"marks", name_of(kTextureMarks, s.texture_marks)},
-                  {"warp_fraction", s.warp_fraction},
-                  {"prototype",
-                   {{"length_fraction", o.length_fraction},
-                    {"angle_tolerance_rad", o.angle_tolerance_rad},
-                    {"turn_window_px", o.turn_window_px},
-                    {"split_turn_rad", o.split_turn_rad},
-                    {"straight_turn_rad", o.straight_turn_rad},
-                    {"min_straightness", o.min_straightness},
-                    {"fallback_count", o.fallback_count}}}};
-  if (s.texture_scale > 0) j["texture"]["scale"] = s.texture_scale;
-  else j["texture"]["scale"] = "auto";
-  j["gloss"] = {{"method", name_of(kGloss, s.gloss)},
-                {"highlight_threshold", s.highlight_threshold},
-                {"highlight_softness", s.highlight_softness},
-                {"p_sharp", s.p_sharp},
-                {"demarcation", name_of(kDemarcation, s.demarcation)}};
-  j["combine"] = {{"texture_gap", s.texture_gap}};
-  j["contour"] = {{"enabled", s.contour}};
-  j["sketchy"] = {{"strokes", s.sketchy_strokes},
-                  {"jitter_mm", s.sketchy_jitter_mm},
-                  {"wobble_mm", s.sketchy_wobble_mm},
-                  {"overshoot_mm", s.sketchy_overshoot_mm},
-                  {"max_stroke_mm", s.sketchy_max_stroke_mm}};
-  return j;
-}
+nlohmann::json style_to_json(const InkStyle& s) { return style_table().write(s); }
 
 }  // namespace inkmat

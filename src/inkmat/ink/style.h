@@ -7,12 +7,14 @@
 // Lengths on paper are in millimetres (pen, page, sketchy strokes); the paper's own thresholds
 // are fractions of the drawing's resolution R = its larger side in pixels (§5). The effective
 // style is written beside every drawing (style_to_json), and reading that back gives the same
-// InkStyle, so a drawing can be made again exactly.
+// InkStyle, so a drawing can be made again exactly. Both go through style_table(), the one
+// list of the section's keys.
 #include <cstdint>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include <inkmat/core/settings_table.h>
 #include <inkmat/ink/prototype_lines.h>
 #include <inkmat/ink/sketchy.h>
 #include <inkmat/ink/drawing.h>
@@ -75,6 +77,10 @@ struct InkStyle {
 
   bool operator==(const InkStyle&) const = default;
 };
+
+/// The `style` section's keys: how each is read, checked, written and documented (the table of
+/// docs/SCENE.md is its markdown_table()).
+const SettingsTable<InkStyle>& style_table();
 
 /// Reads a `style` object; `file` and `path` (e.g. "style") name it in errors. Unknown keys,
 /// wrong types and values out of range throw InputError naming the JSON path. `seed` is the

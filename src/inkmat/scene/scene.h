@@ -2,7 +2,7 @@
 // Stage 1 of the pipeline — the Scene: everything the paper takes as input (§3.1).
 //
 //   input:  a JSON scene file (docs/SCENE.md) and the image/mesh files it names
-//   output: Scene {camera, object, material, lights, render settings, style, seed}
+//   output: Scene {camera, object, material, lights, render and analysis settings, style, seed}
 //
 // A Scene is fully loaded and validated: every file it names is read, every value is checked,
 // so later stages never see bad input. Camera space: x right, y up, z towards the camera.
@@ -17,6 +17,7 @@
 
 #include <inkmat/core/image.h>
 #include <inkmat/material/lafortune.h>
+#include <inkmat/scene/analysis_settings.h>
 #include <inkmat/scene/environment.h>
 #include <inkmat/scene/geometry.h>
 #include <inkmat/scene/mesh.h>
@@ -96,23 +97,6 @@ struct RenderSettings {
   int supersample = 1;             // k: k x k stratified samples per pixel for the photoreal image
 };
 
-/// Parameters of the abstraction stage (docs/SCENE.md, `analysis`). Empty = the stage's own
-/// default (abstraction/gloss.h, abstraction/texture.h), so defaults live in one place.
-struct AnalysisSettings {
-  std::optional<double> sharpness_energy_fraction;   // the paper's 99% cutoff, in (0, 1)
-  std::optional<std::string> sharpness_distribution; // "normals" (the paper) or "mirrored"
-  std::optional<double> sharpness_truncation_tolerance;
-  std::optional<int> sharpness_band_cap;
-  std::optional<int> orientation_bins;
-  std::optional<double> orientation_tophat_width_deg;
-  std::optional<double> orientation_peak_threshold;
-  std::optional<double> orientation_smoothing_deg;
-  std::optional<double> feature_line_smoothing_px;
-  std::optional<double> feature_line_simplify_px;
-  std::optional<int> feature_line_min_length_px;
-  std::optional<double> feature_line_range_percentile;
-};
-
 struct Scene {
   std::string file;       // the scene file ("" for the built-in default)
   std::string base_dir;   // paths are relative to this
@@ -121,7 +105,7 @@ struct Scene {
   Material material;
   std::vector<Light> lights;
   RenderSettings render;
-  AnalysisSettings analysis;
+  AnalysisParameters analysis;  // the `analysis` section over the defaults (analysis_settings.h)
   nlohmann::json style = nlohmann::json::object();  // validated by the ink engine
   std::uint64_t seed = 1;
 };

@@ -348,31 +348,6 @@ struct Reader {
     return r;
   }
 
-  AnalysisSettings analysis(const JsonNode& n) const {
-    n.require_object();
-    AnalysisSettings a;
-    const auto number = [&](const char* key, std::optional<double>& out, const NumberRange& range) {
-      if (const auto v = n.get(key)) out = v->as_number(range);
-    };
-    const auto integer = [&](const char* key, std::optional<int>& out, int lo, int hi) {
-      if (const auto v = n.get(key)) out = v->as_int(lo, hi);
-    };
-    number("sharpness_energy_fraction", a.sharpness_energy_fraction, NumberRange{0, 1, true, true});
-    if (const auto v = n.get("sharpness_distribution")) a.sharpness_distribution = v->as_enum({"normals", "mirrored"});
-    number("sharpness_truncation_tolerance", a.sharpness_truncation_tolerance, NumberRange{0, 0.1, true, false});
-    integer("sharpness_band_cap", a.sharpness_band_cap, 8, 2048);
-    integer("orientation_bins", a.orientation_bins, 36, 3600);
-    number("orientation_tophat_width_deg", a.orientation_tophat_width_deg, NumberRange{1, 180, false, true});
-    number("orientation_peak_threshold", a.orientation_peak_threshold, NumberRange::positive());
-    number("orientation_smoothing_deg", a.orientation_smoothing_deg, NumberRange::closed(0, 90));
-    number("feature_line_smoothing_px", a.feature_line_smoothing_px, NumberRange::closed(0, 100));
-    number("feature_line_simplify_px", a.feature_line_simplify_px, NumberRange::closed(0, 10));
-    integer("feature_line_min_length_px", a.feature_line_min_length_px, 0, 100000);
-    number("feature_line_range_percentile", a.feature_line_range_percentile, NumberRange{0, 50, false, true});
-    n.finish();
-    return a;
-  }
-
   Scene scene(const nlohmann::json& root) const {
     const JsonNode n(root, file, "");
     n.require_object();
@@ -386,7 +361,7 @@ struct Reader {
     if (lights.size() == 0) lights.fail("expected at least one light");
     for (const JsonNode& l : lights.elements()) s.lights.push_back(light(l));
     if (const auto r = n.get("render")) s.render = render(*r);
-    if (const auto a = n.get("analysis")) s.analysis = analysis(*a);
+    if (const auto a = n.get("analysis")) analysis_table().read(*a, s.analysis);
     if (const auto st = n.get("style")) {
       st->require_object();
       s.style = st->raw();
