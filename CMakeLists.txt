@@ -88,6 +88,7 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/progress.cpp
     src/inkmat/core/json_reader.cpp
     src/inkmat/core/fft.cpp
+    src/inkmat/core/settings_table.cpp
     src/inkmat/core/quadrature.cpp
     src/inkmat/core/polyline.cpp
     src/inkmat/core/raster.cpp
@@ -104,6 +105,7 @@ inkmat_stage(inkmat_scene FOLDERS scene material
     src/inkmat/scene/builtin_meshes.cpp
     src/inkmat/scene/camera.cpp
     src/inkmat/scene/environment.cpp
+    src/inkmat/scene/analysis_settings.cpp
     src/inkmat/scene/scene_reader.cpp
     src/inkmat/scene/default_scene.cpp
     src/inkmat/material/lafortune.cpp
@@ -179,7 +181,7 @@ inkmat_stage(inkmat_reports FOLDERS reports
   PUBLIC inkmat::inkmat
   PRIVATE PkgConfig::CAIRO PkgConfig::PLPLOT opencv::imgproc opencv::core)
 
-add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp)
+add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp apps/inkmat/schema_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
 target_link_libraries(inkmat_cli PRIVATE inkmat_reports CLI11::CLI11)
 inkmat_defaults(inkmat_cli)
@@ -192,6 +194,7 @@ if(INKMAT_BUILD_TESTS)
     tests/core_test.cpp
     tests/fft_test.cpp
     tests/sampling_test.cpp
+    tests/settings_table_test.cpp
     tests/image_io_test.cpp
     tests/geometry_test.cpp
     tests/mesh_test.cpp
