@@ -41,7 +41,9 @@
 #endif
 #ifdef INKMAT_PLOT_LSAN_HOOK
 extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
-  return "leak:libfontconfig.so\nleak:libpango-1.0.so\nleak:libpangoft2-1.0.so\n";
+  // OpenImageIO 2.4 keeps the error string of a failed ImageInput read in storage it never
+  // frees (seen reading a truncated PNG); the leak is the library's, once per failed read.
+  return "leak:libfontconfig.so\nleak:libpango-1.0.so\nleak:libpangoft2-1.0.so\nleak:libOpenImageIO.so\n";
 }
 #endif
 
