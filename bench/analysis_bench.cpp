@@ -7,8 +7,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/abstraction/analyze.h>
+#include <inkmat/abstraction/gloss.h>
+#include <inkmat/abstraction/texture.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/scene/scene.h>
 

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <limits>
 #include <string>
 #include <vector>
@@ -26,6 +28,7 @@
 #include <inkmat/ink/style.h>
 #include <inkmat/ink/warp.h>
 #include <inkmat/output/drawing_writer.h>
+#include <inkmat/pipeline/pipeline.h>
 #include <inkmat/scene/scene.h>
 
 #include "test_support.h"
@@ -604,4 +607,50 @@ TEST(EngineTextureDensity, BurlapMarksRunAlongWarpAndWeft) {
 }
 
 }  // namespace
+
+// Every stage of the pipeline reports its progress, rising to 1, in the pipeline's order; and
+// the timings name the three stages in the same order.
+TEST(Pipeline, ProgressRisesThroughEveryStageToOneInOrder) {
+  struct Recorder final : Progress {
+    std::mutex mutex;
+    std::vector<std::string> order;                  // stage names, as first heard
+    std::map<std::string, std::vector<double>> seen;  // fractions per stage
+    void report(const std::string& stage, double fraction) override {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!seen.count(stage)) order.push_back(stage);
+      seen[stage].push_back(fraction);
+    }
+  } recorder;
+  const Scene s = load_scene_json(scene_text(96), "pipeline_test.json", "");
+  PipelineOptions options;
+  options.styles = {scene_style(s), scene_style(s)};
+  options.styles[1].marks = InkStyle::Marks::hatch;
+  options.progress = &recorder;
+  const PipelineResult r = run_pipeline(s, options);
+  ASSERT_EQ(r.drawings.size(), 2u);
+  EXPECT_EQ(recorder.order,
+            (std::vector<std::string>{"preparing lighting", "rendering", "analysing", "drawing 1 of 2", "drawing 2 of 2"}));
+  for (const auto& [stage, fractions] : recorder.seen) {
+    ASSERT_GE(fractions.size(), 2u) << stage << " reported only once";
+    EXPECT_EQ(fractions.front(), 0.0) << stage;
+    EXPECT_EQ(fractions.back(), 1.0) << stage;
+    // Workers may report out of order, but never past 1 and never below 0.
+    for (double f : fractions) EXPECT_TRUE(f >= 0 && f <= 1) << stage << ": " << f;
+  }
+  // The engine's six laps are heard as six steps of one sixth.
+  EXPECT_GE(recorder.seen["drawing 1 of 2"].size(), 7u);
+
+  std::vector<std::string> prefixes;
+  for (const auto& [name, seconds] : r.timings) {
+    const std::string prefix = name.substr(0, name.find(':'));
+    if (prefixes.empty() || prefixes.back() != prefix) prefixes.push_back(prefix);
+    EXPECT_GE(seconds, 0) << name;
+  }
+  EXPECT_EQ(prefixes, (std::vector<std::string>{"render", "analysis", "ink"}));
+
+  // The pipeline's drawing is the one its stages make when called one by one.
+  const Drawing alone = draw_ink(compute_abstraction(s, render_gbuffer(s)), options.styles[1]);
+  EXPECT_EQ(drawing_to_svg(alone, options.styles[1].page), drawing_to_svg(r.drawings[1].drawing, options.styles[1].page));
+}
+
 }  // namespace inkmat

@@ -14,8 +14,10 @@
 
 #include <gtest/gtest.h>
 
-#include <inkmat/abstraction/analyze.h>
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/abstraction/analyze.h>
+#include <inkmat/abstraction/gloss.h>
+#include <inkmat/abstraction/texture.h>
 #include <inkmat/material/merl_fits.h>
 #include <inkmat/material/presets.h>
 #include <inkmat/scene/scene.h>

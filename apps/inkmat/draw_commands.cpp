@@ -248,7 +248,9 @@ int run_draw(const std::string& abstraction_path, const DrawArgs& a) {
   const inkmat::Abstraction abstraction = inkmat::load_abstraction(abstraction_path);
   const inkmat::InkStyle style = effective_style(nlohmann::json::object(), "", 1, a, settings ? &*settings : nullptr);
   timer.lap("abstraction: load");
-  const std::vector<inkmat::PipelineDrawing> drawn = inkmat::draw_styles(abstraction, {style}, &timings, !a.debug_dir.empty());
+  inkmat::StderrProgress progress(a.quiet ? inkmat::StderrProgress::Mode::quiet : inkmat::StderrProgress::Mode::automatic);
+  const std::vector<inkmat::PipelineDrawing> drawn =
+      inkmat::draw_styles(abstraction, {style}, &timings, !a.debug_dir.empty(), &progress);
   nlohmann::json record;
   record["command"] = "draw";
   record["abstraction"] = fs::absolute(abstraction_path).string();

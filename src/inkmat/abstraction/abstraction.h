@@ -6,8 +6,8 @@
 //
 //   Abstraction —
 //     tone     (§4.1) tone map and textured / untextured specular maps, one shared exposure
-//     gloss    (§4.2) specular contrast; specular sharpness by SH convolution (abstraction/gloss.h)
-//     texture  (§4.3) roughness, dominant orientations, feature lines (abstraction/texture.h),
+//     gloss    (§4.2) specular contrast; specular sharpness by SH convolution (measures.h; gloss.h computes)
+//     texture  (§4.3) roughness, dominant orientations, feature lines (measures.h; texture.h computes),
 //              all measured on the flat material sample, in material-texture pixels
 //     view     mask, geometric normals and uv of the view, which the ink engine needs besides
 //     inputs   what it was computed from: material, map sources and sizes, every parameter
@@ -21,9 +21,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include <inkmat/abstraction/gloss.h>
-#include <inkmat/abstraction/texture.h>
+#include <inkmat/abstraction/measures.h>
 #include <inkmat/core/image.h>
+#include <inkmat/core/polyline.h>
+#include <inkmat/scene/analysis_settings.h>
 
 namespace inkmat {
 

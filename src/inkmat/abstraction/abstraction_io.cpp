@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/abstraction/gloss.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/json_reader.h>

@@ -3,6 +3,8 @@
 
 #include <chrono>
 
+#include <inkmat/abstraction/gloss.h>
+#include <inkmat/abstraction/texture.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/parallel.h>
 
@@ -31,10 +33,13 @@ double mean_luminance(const Image& rgb) {
 
 }  // namespace
 
-Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimings* timings) {
+Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimings* timings, Progress* progress) {
   INKMAT_CHECK(g.width() == scene.camera.width && g.height() == scene.camera.height,
                "G-buffer " << g.width() << "x" << g.height() << " is not of the scene's view");
   StageTimer watch(timings);
+  NullProgress no_progress;
+  // Tone, contrast, sharpness, roughness, intensity, orientations + feature lines.
+  ProgressCounter measures(progress ? *progress : no_progress, "analysing", 6);
   const Material& m = scene.material;
   const Image* normal_map = m.normal_map ? &*m.normal_map : nullptr;
 
@@ -72,12 +77,15 @@ Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimin
   a.normal = g.normal_geometric;
   a.uv = g.uv;
   watch.lap("tone maps");
+  measures.add(1);
 
   // The two longest measures (sharpness and the texture chain) are independent; each is
   // parallel inside, but only partly, so running them side by side keeps both cores busy.
   a.contrast = specular_contrast(m.brdf, in.diffuse_map_mean_luminance);
+  measures.add(1);
   const auto texture_chain = [&] {
     if (normal_map) a.roughness = measure_roughness(*normal_map);
+    measures.add(1);
     if (m.diffuse_map) {
       a.intensity_source = "diffuse map";
       a.intensity = intensity_from_diffuse(*m.diffuse_map);
@@ -87,13 +95,21 @@ Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimin
     } else {
       a.intensity_source = "none";
     }
+    measures.add(1);
     if (!a.intensity.empty()) {
       a.orientations = measure_orientations(a.intensity, p.orientation);
       a.feature_lines = extract_feature_lines(a.intensity, p.feature_lines);
     }
+    measures.add(1);
   };
-  parallel_invoke([&] { a.sharpness = specular_sharpness(m.brdf, normal_map, p.sharpness); }, texture_chain);
+  parallel_invoke(
+      [&] {
+        a.sharpness = specular_sharpness(m.brdf, normal_map, p.sharpness);
+        measures.add(1);
+      },
+      texture_chain);
   watch.lap("gloss and texture");
+  measures.done();
   return a;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/progress.h>
 #include <inkmat/core/timer.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/scene/scene.h>
@@ -16,7 +17,9 @@
 namespace inkmat {
 
 /// Computes every parameter from the scene's material and the G-buffer of its view. Uses both
-/// cores. Deterministic. `timings` (optional) gets the seconds of each measure.
-Abstraction compute_abstraction(const Scene& scene, const GBuffer& gbuffer, StageTimings* timings = nullptr);
+/// cores. Deterministic. `timings` (optional) gets the seconds of each measure; `progress`
+/// (optional) hears "analysing" rise as each of its six measures finishes.
+Abstraction compute_abstraction(const Scene& scene, const GBuffer& gbuffer, StageTimings* timings = nullptr,
+                                Progress* progress = nullptr);
 
 }  // namespace inkmat

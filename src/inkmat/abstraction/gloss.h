@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <inkmat/abstraction/measures.h>
 #include <inkmat/core/image.h>
 #include <inkmat/material/lafortune.h>
 #include <inkmat/scene/analysis_settings.h>
@@ -14,12 +15,6 @@
 namespace inkmat {
 
 /// Pellacini et al. 2000's contrast c = cbrt(rho_s + rho_d/2) - cbrt(rho_d/2), on luminance.
-struct SpecularContrast {
-  double rho_d = 0;     // diffuse albedo: luminance(rho_d) x mean diffuse-map luminance
-  double rho_s = 0;     // the lobes' peak directional albedo over incidence (peak_lobe_albedo)
-  double contrast = 0;
-  bool operator==(const SpecularContrast&) const = default;
-};
 double pellacini_contrast(double rho_s, double rho_d);
 SpecularContrast specular_contrast(const LafortuneBrdf& brdf, double diffuse_map_mean_luminance = 1.0);
 
@@ -38,25 +33,12 @@ struct LobeAlbedoPeak {
 };
 LobeAlbedoPeak peak_lobe_albedo(const LafortuneBrdf& brdf);
 
+// SpecularContrast and SpecularSharpness: abstraction/measures.h.
 // NormalDistribution and SharpnessOptions: scene/analysis_settings.h (the scene's `analysis`).
 std::string to_string(NormalDistribution d);
 /// Throws std::invalid_argument for anything but "normals" or "mirrored".
 NormalDistribution normal_distribution_from_string(const std::string& s);
 
-/// A BRDF without lobes (or whose lobes reflect nothing) gives the default object: zeros and
-/// empty spectra.
-struct SpecularSharpness {
-  double sharpness = 0;       // interpolated 99% band of (P (x) rho); 0 without lobes
-  double lobe_cutoff = 0;     // the same for a flat normal map: the lobe's own cutoff
-  int band_limit = 0;         // L used
-  bool band_capped = false;   // true when L hit band_cap (sharp lobes then read as capped)
-  double truncation_bound = 0;  // sum_{l>L} rho_l^2 / rho_0^2 (flat lobe): bounds (neglected energy) /
-                                // (total energy) of P (x) rho for every distribution P
-  std::vector<double> normal_band_energy;     // sum_m P_lm^2, l = 0..L (before convolution)
-  std::vector<double> lobe_zonal;             // rho_l of the lobe mixture, l = 0..L
-  std::vector<double> convolved_band_energy;  // sum_m (P (x) rho)_lm^2, l = 0..L
-  bool operator==(const SpecularSharpness&) const = default;
-};
 
 /// The lobe mixture rho(t) = sum_k w_k (n_k+1)/(2 pi) max(0,t)^n_k: each Lafortune lobe becomes
 /// a cosine power around its axis (the paper's assumption that rho depends only on the angle to

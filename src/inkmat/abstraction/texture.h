@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <inkmat/abstraction/measures.h>
 #include <inkmat/core/image.h>
 #include <inkmat/core/polyline.h>
 #include <inkmat/core/vec.h>
@@ -41,18 +42,7 @@ namespace inkmat {
 //
 // Measured on the ambientCG maps in ../shared/data (1024^2 JPGs): see tests/texture_test.cpp
 // (TextureReal*) and docs/ARCHITECTURE.md for the table.
-struct Roughness {
-  /// r = S / (2 omega_max); empty for a flat map (no gradient energy at omega >= 1).
-  std::optional<double> roughness_px;
-  double omega_max = 0;  // sub-bin peak of the spectrum for omega >= 1, cycles per S pixels
-  int side = 0;          // S: the side the frequency is counted along (max(width, height))
-  /// Radially averaged energy of the gradient of the normal map, bin omega = 0 .. omega_limit
-  /// (cycles per S pixels); each frequency's energy is split linearly between its two bins.
-  /// omega_limit = floor(S sqrt(0.5^2 + 0.5^2)) + 1: the spectrum's corner is kept (it holds
-  /// real energy of diagonal detail), plus the bin its upper share falls into.
-  std::vector<double> spectrum;
-  bool operator==(const Roughness&) const = default;
-};
+// Roughness: abstraction/measures.h.
 Roughness measure_roughness(const Image& normal_map);
 
 // ---------------------------------------------------------------------------------------------
@@ -90,15 +80,9 @@ Image intensity_from_normals(const Image& normal_map);
 //   The bark's peaks are broad (the histogram goes from 0.5 to 1.85 times uniform over 90
 //   degrees), hence the wide element: with 60 degrees it rises only 0.76 unsmoothed (0.61 with
 //   8 degrees of smoothing), less than the value noise.
-// OrientationOptions: scene/analysis_settings.h (the scene's `analysis`).
+// OrientationOptions: scene/analysis_settings.h (the scene's `analysis`); Orientations:
+// abstraction/measures.h.
 
-struct Orientations {
-  std::vector<double> histogram;  // gradient-magnitude-weighted, smoothed, sums to 1 (0s for a flat image)
-  std::vector<double> tophat;     // histogram minus its circular opening
-  std::vector<double> gradient_peaks_rad;      // peaks of the top-hat above threshold, [0, 2 pi)
-  std::vector<double> dominant_orientations_rad;  // stroke directions, [0, pi), peaks paired
-  bool operator==(const Orientations&) const = default;
-};
 
 /// The orientation image: gradient direction in [0, 2 pi) per pixel (channel "A"; 0 where the
 /// gradient vanishes) and gradient magnitude (channel "M", intensity per pixel); wrap-around

@@ -1,7 +1,6 @@
-// Gaussian blur through OpenCV, with the border rule stated by the caller.
+// Gaussian blur through OpenCV's separable filter, with the border rule stated by the caller.
 #include <inkmat/core/blur.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include <opencv2/core.hpp>
@@ -9,17 +8,30 @@
 
 namespace inkmat {
 
-Image gaussian_blur(const Image& image, double sigma_px) {
+namespace {
+
+int opencv_border(BlurBorder border) {
+  switch (border) {
+    case BlurBorder::replicate: return cv::BORDER_REPLICATE;
+    case BlurBorder::zero: return cv::BORDER_CONSTANT;
+    case BlurBorder::reflect: break;
+  }
+  return cv::BORDER_REFLECT;
+}
+
+}  // namespace
+
+void gaussian_blur_plane(float* plane, int width, int height, double sigma_px, const BlurOptions& options) {
+  if (plane == nullptr || width <= 0 || height <= 0 || !(sigma_px > 0)) return;
+  const int radius = options.radius_px > 0 ? options.radius_px : static_cast<int>(std::ceil(4 * sigma_px));
+  cv::Mat m(height, width, CV_32F, plane);
+  cv::GaussianBlur(m, m, cv::Size(2 * radius + 1, 2 * radius + 1), sigma_px, sigma_px, opencv_border(options.border));
+}
+
+Image gaussian_blur(const Image& image, double sigma_px, const BlurOptions& options) {
   if (image.empty() || !(sigma_px > 0)) return image;
   Image out = image;
-  const int ks = 2 * static_cast<int>(std::ceil(4 * sigma_px)) + 1;
-  for (int c = 0; c < image.channels(); ++c) {
-    const cv::Mat src(image.height(), image.width(), CV_32F, const_cast<float*>(image.plane(c)));
-    cv::Mat dst(image.height(), image.width(), CV_32F, out.plane(c));
-    // Kernels longer than the image would wrap the reflection: clamp the size.
-    const int kx = std::min(ks, 2 * ((image.width() - 1) / 2) + 1), ky = std::min(ks, 2 * ((image.height() - 1) / 2) + 1);
-    cv::GaussianBlur(src, dst, cv::Size(std::max(1, kx), std::max(1, ky)), sigma_px, sigma_px, cv::BORDER_REFLECT);
-  }
+  for (int c = 0; c < out.channels(); ++c) gaussian_blur_plane(out.plane(c), out.width(), out.height(), sigma_px, options);
   return out;
 }
 

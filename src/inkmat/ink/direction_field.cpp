@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <inkmat/core/blur.h>
 #include <inkmat/core/parallel.h>
 #include <inkmat/core/sampling.h>
 
@@ -29,11 +30,15 @@ cv::Mat shrink(const cv::Mat& m, int gw, int gh) {
 // A Gaussian blur; very wide ones (the crossing families' field) on a grid shrunk to keep sigma
 // at 4 cells (area averaging in, bilinear out): the same cost at any sigma, and nothing lost of
 // so smooth a result.
+// The field is held at the frame (replicate): a reflected one would bend lines at the border.
+constexpr BlurOptions kHoldTheEdge{BlurBorder::replicate};
+
 void blur(cv::Mat& m, double sigma) {
   if (!(sigma > 0.3)) return;
+  CV_Assert(m.isContinuous() && m.type() == CV_32F);
   const double shrink_by = sigma / 4;
   if (sigma < 12 || m.cols < 16 || m.rows < 16) {
-    cv::GaussianBlur(m, m, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+    gaussian_blur_plane(m.ptr<float>(), m.cols, m.rows, sigma, kHoldTheEdge);
     return;
   }
   const cv::Size full = m.size(), small(std::max(4, static_cast<int>(std::lround(full.width / shrink_by))),
@@ -41,7 +46,7 @@ void blur(cv::Mat& m, double sigma) {
   cv::Mat s;
   cv::resize(m, s, small, 0, 0, cv::INTER_AREA);
   const double ss = sigma * small.width / full.width;
-  cv::GaussianBlur(s, s, cv::Size(0, 0), ss, ss, cv::BORDER_REPLICATE);
+  gaussian_blur_plane(s.ptr<float>(), s.cols, s.rows, ss, kHoldTheEdge);
   cv::resize(s, m, full, 0, 0, cv::INTER_LINEAR);
 }
 

@@ -386,8 +386,8 @@ Image diffuse_tone(const Abstraction& a) {
     cv::resize(value_m, num, small, 0, 0, cv::INTER_AREA);
     cv::resize(known_m, den, small, 0, 0, cv::INTER_AREA);
     const double s = sigma / shrink;
-    cv::GaussianBlur(num, num, cv::Size(0, 0), s, s, cv::BORDER_REFLECT);
-    cv::GaussianBlur(den, den, cv::Size(0, 0), s, s, cv::BORDER_REFLECT);
+    gaussian_blur_plane(num.ptr<float>(), num.cols, num.rows, s);
+    gaussian_blur_plane(den.ptr<float>(), den.cols, den.rows, s);
     bool all = true;
     for (std::size_t k = 0; k < unknown.size(); ++k) {
       if (filled[k]) continue;
@@ -479,7 +479,8 @@ double measure_texture_scale(const Abstraction& a) {
   return v[v.size() / 2];
 }
 
-Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages) {
+Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages,
+                 Progress* progress, const std::string& progress_stage) {
   const int W = a.mask.width(), H = a.mask.height();
   Drawing d;
   d.width = W;
@@ -491,7 +492,14 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   DrawingLayer& highlight_layer = d.layers[3];
 
   InkStats stats;
-  StageTimer timer(&stats.timings);
+  StageTimer stage_timer(&stats.timings);
+  NullProgress no_progress;
+  constexpr int kStages = 6;  // the laps below
+  ProgressCounter stages_done(progress ? *progress : no_progress, progress_stage, kStages);
+  const auto lap = [&](const std::string& name) {
+    stage_timer.lap(name);
+    stages_done.add(1);
+  };
   const double R = std::max(W, H);
   const double pen = pen_width_px(d, style.page);
   const double mm_px = mm_per_pixel(d, style.page);
@@ -529,7 +537,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
       if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
-  timer.lap("target tone");
+  lap("target tone");
 
   // §5.1 and §5.2: prototype lines and the texture marks.
   std::vector<Polyline> prototypes, texture_lines;
@@ -560,7 +568,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     stats.texture_coverage = thin.coverage;
     stats.texture_dropped_prototypes = thin.dropped_prototypes;
   }
-  timer.lap("prototype lines + texture layout (§5.1, §5.2)");
+  lap("prototype lines + texture layout (§5.1, §5.2)");
   stats.texture_scale = scale;
   stats.prototype_lines = static_cast<int>(prototypes.size());
   const bool texture_as_dots = style.texture_marks == InkStyle::TextureMarks::dots;
@@ -616,7 +624,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     }
   }
   stats.initial_tone_marks = static_cast<int>(marks.size());
-  timer.lap(style.marks == InkStyle::Marks::stipple ? "tone marks: stipples (§5.3)" : "tone marks: hatching (§5.3)");
+  lap(style.marks == InkStyle::Marks::stipple ? "tone marks: stipples (§5.3)" : "tone marks: hatching (§5.3)");
 
   // Gloss: highlight labels from the untextured highlight's local contrast (ink/highlight.h),
   // a clear area round each small highlight's peak (one mark spacing, at most
@@ -661,7 +669,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
         }
     gloss.swapped = gloss.initial;
   }
-  timer.lap("gloss: labels, swap, removal (§5.3)");
+  lap("gloss: labels, swap, removal (§5.3)");
   stats.highlight_marks = gloss.highlight_count;
   stats.small_highlights = static_cast<int>(small.size());
   stats.swaps = gloss.swaps;
@@ -695,7 +703,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     stats.tone_marks = static_cast<int>(tone_layer.strokes.size());
   }
 
-  timer.lap("clearance from texture (§5.4)");
+  lap("clearance from texture (§5.4)");
 
   // Demarcation of the highlight (above p_sharp) and the contour, loose and sketchy.
   const SketchyOptions sketchy = sketchy_options(style, mm_px);
@@ -739,7 +747,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     contour_layer.strokes = to_strokes(sketchy_strokes(outline, sketchy, sub_seed(style.seed, SeedStream::contour)));
   }
   stats.contour_strokes = static_cast<int>(contour_layer.strokes.size());
-  timer.lap("demarcation + contour (§5.3)");
+  lap("demarcation + contour (§5.3)");
 
   if (stages) {
     stages->coverage_target = std::move(coverage);
@@ -756,6 +764,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
     stages->drawing = d;
   }
   if (stats_out) *stats_out = stats;
+  stages_done.done();
   return d;
 }
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/progress.h>
 #include <inkmat/core/timer.h>
 #include <inkmat/ink/drawing.h>
 #include <inkmat/ink/flow_hatch.h>
@@ -107,7 +108,10 @@ double measure_texture_scale(const Abstraction& a);
 nlohmann::json ink_stats_json(const InkStats& stats);
 
 /// Draws the abstraction. Deterministic for a style (seed included). Uses both cores.
-Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats = nullptr, InkStages* stages = nullptr);
+/// `progress` (optional) hears `progress_stage` ("drawing" by default) rise by one sixth as
+/// each of the engine's six stages (the laps of InkStats::timings) finishes.
+Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats = nullptr, InkStages* stages = nullptr,
+                 Progress* progress = nullptr, const std::string& progress_stage = "drawing");
 
 /// The tone of any image drawn alone (`inkmat tone`): `tone` (one channel, 0 black .. 1 white,
 /// values clamped) is the target over the whole image — no mask, no gloss, no texture, no

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <unordered_map>
 
-#include <opencv2/imgproc.hpp>
 
+#include <inkmat/core/blur.h>
 #include <inkmat/core/hash.h>
 
 namespace inkmat {
@@ -122,10 +122,10 @@ std::vector<Polyline> iso_lines(const Image& map, double level, double min_lengt
 
 std::vector<Polyline> object_contour(const Image& mask, double min_length_px) {
   if (mask.empty()) return {};
+  // Nothing outside the frame: an object cut by the frame is closed along it.
   Image soft = Image::gray(mask.width(), mask.height());
-  const cv::Mat src(mask.height(), mask.width(), CV_32F, const_cast<float*>(mask.plane(0)));
-  cv::Mat dst(mask.height(), mask.width(), CV_32F, soft.plane(0));
-  cv::GaussianBlur(src, dst, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_CONSTANT);
+  std::copy(mask.plane(0), mask.plane(0) + mask.pixel_count(), soft.plane(0));
+  gaussian_blur_plane(soft.plane(0), soft.width(), soft.height(), 1.0, {BlurBorder::zero});
   return iso_lines(soft, 0.5, min_length_px);
 }
 

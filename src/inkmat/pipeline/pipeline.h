@@ -32,7 +32,9 @@ struct PipelineOptions {
   std::vector<InkStyle> styles;
   /// Keep each drawing's intermediate stages (InkStages: `--debug-dir`, the highlight measure).
   bool record_stages = false;
-  Progress* progress = nullptr;  // optional
+  /// Optional: hears "rendering" (by rows), "analysing" (by measure) and "drawing" (by engine
+  /// stage), each rising to 1.
+  Progress* progress = nullptr;
 };
 
 struct PipelineDrawing {
@@ -57,8 +59,10 @@ InkStyle scene_style(const Scene& scene);
 PipelineResult run_pipeline(const Scene& scene, const PipelineOptions& options = {});
 
 /// The pipeline's last stage alone, for an abstraction loaded from disk (`inkmat draw`):
-/// one drawing per style, its stages appended to `timings` (optional) as "ink: …".
+/// one drawing per style, its stages appended to `timings` (optional) as "ink: …", its
+/// progress (optional) as "drawing" ("drawing k of n" for several styles).
 std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const std::vector<InkStyle>& styles,
-                                         StageTimings* timings = nullptr, bool record_stages = false);
+                                         StageTimings* timings = nullptr, bool record_stages = false,
+                                         Progress* progress = nullptr);
 
 }  // namespace inkmat

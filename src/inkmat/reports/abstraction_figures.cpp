@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <inkmat/abstraction/texture.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/reports/plot.h>
 

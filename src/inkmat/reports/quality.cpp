@@ -26,10 +26,10 @@ ToneFidelity tone_fidelity(const Image& drawn, const Image& target, double sigma
   const int w = drawn.width(), h = drawn.height();
   const Image bd = gaussian_blur(drawn, sigma_px), bt = gaussian_blur(target, sigma_px);
   const bool use_mask = !mask.empty() && mask.width() == w && mask.height() == h;
-  // SSIM statistics (11x11 Gaussian window, sigma 1.5).
+  // SSIM statistics (Wang et al.'s 11x11 Gaussian window, sigma 1.5).
   auto win = [&](const cv::Mat& m) {
-    cv::Mat o;
-    cv::GaussianBlur(m, o, cv::Size(11, 11), 1.5, 1.5, cv::BORDER_REFLECT);
+    cv::Mat o = m.clone();
+    gaussian_blur_plane(o.ptr<float>(), o.cols, o.rows, 1.5, {.radius_px = 5});
     return o;
   };
   const cv::Mat X(h, w, CV_32F, const_cast<float*>(bd.plane(0))), Y(h, w, CV_32F, const_cast<float*>(bt.plane(0)));
