@@ -237,8 +237,8 @@ if(INKMAT_BUILD_TESTS)
     INKMAT_CLI="$<TARGET_FILE:inkmat_cli>")
   add_dependencies(inkmat_tests inkmat_cli)
   inkmat_defaults(inkmat_tests)
-  include(GoogleTest)
-  gtest_discover_tests(inkmat_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  include(cmake/InkmatTestSuites.cmake)
+  inkmat_add_test_suites(inkmat_tests TIMEOUT 900)
   # The stage graph is enforced by the build: a stage that includes a later stage's header does
   # not compile. Probes, built only by these tests: two back-edges must fail, with the header
   # not found; a forward edge with the same set-up must build.
@@ -253,8 +253,9 @@ if(INKMAT_BUILD_TESTS)
   endforeach()
   set_tests_properties(StageGraph.ink_includes_output PROPERTIES PASS_REGULAR_EXPRESSION "inkmat/output/drawing_writer.h: No such file")
   set_tests_properties(StageGraph.abstraction_includes_ink PROPERTIES PASS_REGULAR_EXPRESSION "inkmat/ink/drawing.h: No such file")
+  # One build of the tree at a time; other tests run beside them.
   set_tests_properties(StageGraph.ink_includes_output StageGraph.abstraction_includes_ink StageGraph.ink_includes_abstraction
-                       PROPERTIES RUN_SERIAL TRUE)
+                       PROPERTIES RESOURCE_LOCK build_tree)
   # The gallery's pages in headless Chromium: every image loads.
   add_test(NAME GalleryInChromium.EveryImageLoads
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/gallery_browser_test.sh $<TARGET_FILE:inkmat_cli>)
