@@ -87,6 +87,7 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/parallel.cpp
     src/inkmat/core/progress.cpp
     src/inkmat/core/json_reader.cpp
+    src/inkmat/core/input_file.cpp
     src/inkmat/core/fft.cpp
     src/inkmat/core/settings_table.cpp
     src/inkmat/core/quadrature.cpp
@@ -203,6 +204,7 @@ if(INKMAT_BUILD_TESTS)
     tests/lafortune_test.cpp
     tests/scene_reader_test.cpp
     tests/bad_scene_test.cpp
+    tests/hostile_input_test.cpp
     tests/env_lighting_test.cpp
     tests/renderer_test.cpp
     tests/cli_test.cpp

@@ -93,7 +93,7 @@ const BadSceneCase kCases[] = {
   {.name = "NegativeSphereRadius", .edit = R"({"object": {"sphere": {"radius": -1}}})", .where = "object.sphere.radius", .fragments = {"expected a positive number", "got -1"}},
   {.name = "BothSphereAndMesh", .edit = R"({"object": {"mesh": "bunny.obj"}})", .where = "object", .fragments = {"exactly one of 'sphere' or 'mesh'", "got both"}},
   {.name = "NeitherSphereNorMesh", .edit = R"({"object": {"sphere": null}})", .where = "object", .fragments = {"expected one of 'sphere' or 'mesh'"}},
-  {.name = "MeshFileMissing", .edit = R"({"object": {"sphere": null, "mesh": "models/missing.obj"}})", .where = "object.mesh", .fragments = {"cannot load mesh '{dir}/models/missing.obj'", "missing or unreadable"}},
+  {.name = "MeshFileMissing", .edit = R"({"object": {"sphere": null, "mesh": "models/missing.obj"}})", .where = "object.mesh", .fragments = {"cannot load mesh '{dir}/models/missing.obj'", "does not exist"}},
   {.name = "MeshWithNoTriangles", .edit = R"({"object": {"sphere": null, "mesh": "points.obj"}})", .file = "points.obj", .where = "object.mesh", .fragments = {"cannot load mesh", "points.obj", "no triangles"}},
   {.name = "MeshWithGarbage", .edit = R"({"object": {"sphere": null, "mesh": "garbage.obj"}})", .file = "garbage.obj", .where = "object.mesh", .fragments = {"cannot load mesh", "garbage.obj", "line 3", "expected a number"}},
   // ---- material
@@ -303,7 +303,7 @@ TEST(BadSceneTable, SceneFileMissing) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.where(), "");
-    EXPECT_NE(std::string(e.what()).find("cannot open the file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the file does not exist"), std::string::npos) << e.what();
   }
 }
 

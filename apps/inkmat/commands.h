@@ -1,5 +1,6 @@
 #pragma once
 // The subcommands of the inkmat command line, each a thin layer over the library.
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -14,6 +15,38 @@
 namespace inkmat_cli {
 
 constexpr int kInputErrorExit = 2;
+
+/// A number option's check: a finite number in [lo, hi]. CLI::Range lets NaN through (every
+/// comparison with it is false).
+inline CLI::Validator finite_range(double lo, double hi) {
+  const std::string range = "[" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(v) || v < lo || v > hi)
+          return "expected a finite number in " + range + ", got '" + text + "'";
+        return {};
+      },
+      "NUMBER in " + range);
+}
+
+/// An unsigned integer option's check: digits only ("-1" would wrap to 2^64 - 1).
+inline CLI::Validator unsigned_digits() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+          return "expected a non-negative whole number (digits only), got '" + text + "'";
+        return {};
+      },
+      "UINT");
+}
+constexpr int kOutOfMemoryExit = 3;  // std::bad_alloc: the job is too large for this machine
 
 struct SceneArgs {
   std::string scene_path;

@@ -28,10 +28,10 @@ void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution, bool with_d
   cmd.add_option("--png", a.png, "also a PNG (black ink on white; the view's size in pixels, or --dpi)");
   cmd.add_option("--pdf", a.pdf, "also a PDF (the page in millimetres)");
   cmd.add_option("--dpi", a.dpi, "PNG resolution in dots per inch of the page (default: one pixel per view pixel)")
-      ->check(CLI::Range(1.0, 4800.0));
+      ->check(finite_range(1.0, 4800.0));
   cmd.add_option("--style", a.marks, "tone marks: stipple or hatch (overrides style.marks)")
       ->check(CLI::IsMember({"stipple", "hatch"}));
-  cmd.add_option("--seed", a.seed, "seed of the marks' randomness (overrides the scene's seed)");
+  cmd.add_option("--seed", a.seed, "seed of the marks' randomness (overrides the scene's seed)")->check(unsigned_digits());
   cmd.add_option("--settings", a.settings,
                  "a JSON file whose `style` (and `resolution`) are used: a scene, or the .settings.json written "
                  "beside an earlier drawing");

@@ -46,6 +46,7 @@ inkmat::Scene load_scene_args(const SceneArgs& a) {
 namespace {
 
 using inkmat_cli::kInputErrorExit;
+using inkmat_cli::kOutOfMemoryExit;
 using inkmat_cli::SceneArgs;
 using inkmat_cli::add_scene_args;
 
@@ -55,6 +56,24 @@ std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
+}
+
+/// "PATH: reason" (and the second path, for a copy or rename) of a refused filesystem call.
+std::string filesystem_error_text(const std::filesystem::filesystem_error& e) {
+  std::string text = e.path1().empty() ? std::string("<path>") : e.path1().string();
+  if (!e.path2().empty()) text += " -> " + e.path2().string();
+  return text + ": " + e.code().message();
+}
+
+/// The subcommand that ran ("render", "materials show"), for messages.
+std::string command_name(const CLI::App& app) {
+  std::string name;
+  for (const CLI::App* cmd = &app; cmd != nullptr;) {
+    const auto parsed = cmd->get_subcommands();
+    cmd = parsed.empty() ? nullptr : parsed.front();
+    if (cmd) name += (name.empty() ? "" : " ") + cmd->get_name();
+  }
+  return name.empty() ? "inkmat" : name;
 }
 
 }  // namespace
@@ -111,7 +130,7 @@ int main(int argc, char** argv) {
       "eval", "measure the engine's tone fidelity and blue-noise quality on reference targets (docs/BENCHMARKS.md)");
   eval->add_option("--size", eval_args.size, "target size in pixels")->check(CLI::Range(64, 4096));
   eval->add_option("--stipples", eval_args.stipples, "number of stipples on the shaded sphere")->check(CLI::Range(100, 1000000));
-  eval->add_option("--seed", eval_args.seed, "seed");
+  eval->add_option("--seed", eval_args.seed, "seed")->check(inkmat_cli::unsigned_digits());
   eval->add_option("--json", eval_args.json, "also write the figures to this JSON file");
   eval->add_flag("--highlights", eval_args.highlights,
                  "instead: the highlight series (lobes under a sun and a window probe, three built-in materials under "
@@ -244,6 +263,15 @@ int main(int argc, char** argv) {
   } catch (const inkmat::InputError& e) {
     std::cerr << "inkmat: error: " << e.what() << "\n";
     return kInputErrorExit;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user named that the system refuses (a parent that is a file, a name too long,
+    // no permission): the user's to fix, so exit 2 with the path and the system's reason.
+    std::cerr << "inkmat: error: " << filesystem_error_text(e) << "\n";
+    return kInputErrorExit;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "inkmat: error: out of memory while running '" << command_name(app) << "'"
+              << " (lower the resolution, the page's dpi or the map sizes)\n";
+    return kOutOfMemoryExit;
   } catch (const std::exception& e) {
     std::cerr << "inkmat: internal error: " << e.what() << "\n";
     return 1;

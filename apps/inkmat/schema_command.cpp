@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/input_file.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/settings_table.h>
 #include <inkmat/ink/style.h>
@@ -33,15 +34,12 @@ int run_schema(const SchemaArgs& a) {
       if (name == a.section) std::cout << table;
     return 0;
   }
-  std::ifstream in(a.update_docs, std::ios::binary);
-  if (!in) throw inkmat::InputError(a.update_docs, "--update-docs", "cannot open the file (missing or unreadable)");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string doc = text.str();
+  const std::string before = inkmat::read_input_file(a.update_docs, inkmat::kTextFileLimit);
+  std::string doc = before;
   for (const auto& [name, table] : settings_tables_markdown())
     doc = inkmat::replace_generated_block(doc, name, table, a.update_docs);
-  if (doc != text.str()) inkmat::write_text_atomically(a.update_docs, doc);
-  std::cerr << (doc != text.str() ? "updated " : "unchanged ") << a.update_docs << "\n";
+  if (doc != before) inkmat::write_text_atomically(a.update_docs, doc);
+  std::cerr << (doc != before ? "updated " : "unchanged ") << a.update_docs << "\n";
   return 0;
 }
 

@@ -1,6 +1,7 @@
 // Saving and loading the Abstraction: DIR/abstraction.json + 32-bit float EXR images.
 // Doubles go through JSON with the shortest representation that reads back to the same bits
 // (nlohmann-json), floats through EXR unchanged, so load(save(a)) == a exactly.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -23,6 +24,9 @@ struct ImageSlot {
   Image Abstraction::*member;
   int channels;  // expected channel count (0 = any)
 };
+// The largest view (render's --resolution) and map side a saved abstraction may claim.
+constexpr int kMaxViewSidePx = 8192, kMaxMapSidePx = 1 << 16;
+
 constexpr ImageSlot kImages[] = {
     {"tone", &Abstraction::tone, 1},
     {"specular_textured", &Abstraction::specular_textured, 1},
@@ -140,8 +144,8 @@ AbstractionInputs read_inputs(const JsonNode& n) {
   in.uv_scale_u = uv.element(0).as_number(NumberRange::positive());
   in.uv_scale_v = uv.element(1).as_number(NumberRange::positive());
   const JsonNode view = n.at("view");
-  in.view_width = view.at("width").as_int(1, 1 << 16);
-  in.view_height = view.at("height").as_int(1, 1 << 16);
+  in.view_width = view.at("width").as_int(1, kMaxViewSidePx);
+  in.view_height = view.at("height").as_int(1, kMaxViewSidePx);
   view.finish();
   n.finish();
   return in;
@@ -160,6 +164,12 @@ std::vector<Polyline> read_lines(const JsonNode& n) {
       const nlohmann::json& p = raw[i];
       if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
         pts.element(i).fail("expected a point [x, y]");
+      // Material-texture pixels: the bound is the largest map side; the image's own size is
+      // checked once the intensity image is read.
+      const double x = p[0].get<double>(), y = p[1].get<double>();
+      if (!(std::abs(x) <= kMaxMapSidePx && std::abs(y) <= kMaxMapSidePx))
+        pts.element(i).fail("expected a point inside the material's texture (coordinates within +-" +
+                            std::to_string(kMaxMapSidePx) + " px)");
       line.points.push_back({p[0].get<double>(), p[1].get<double>()});
     }
     l.finish();
@@ -287,7 +297,13 @@ Abstraction load_abstraction(const std::string& path) {
   images.require_object();
   for (const ImageSlot& slot : kImages) {
     const auto entry = images.get(slot.name);
-    if (!entry) continue;
+    // The view's maps are what any engine reads; the intensity image exists with its source.
+    const bool required = std::string(slot.name) != "intensity" || a.intensity_source != "none";
+    if (!entry) {
+      if (required) images.fail(std::string("expected the image \"") + slot.name + "\" (every view map" +
+                                (std::string(slot.name) == "intensity" ? ", and the intensity image unless its source is \"none\")" : ")"));
+      continue;
+    }
     const std::string name = entry->as_string();
     if (name.empty() || name.find('/') != std::string::npos || name.find("..") != std::string::npos)
       entry->fail("expected a file name beside abstraction.json");
@@ -295,10 +311,24 @@ Abstraction load_abstraction(const std::string& path) {
     if (slot.channels && img.channels() != slot.channels)
       entry->fail("expected an image with " + std::to_string(slot.channels) + " channel(s), " + name + " has " +
                   std::to_string(img.channels()));
+    for (float v : img.data())
+      if (!std::isfinite(v)) entry->fail("expected finite values; " + name + " holds NaN or infinity");
+    if (std::string(slot.name) == "mask")
+      for (float v : img.data())
+        if (v < 0 || v > 1) entry->fail("expected mask values in [0, 1]; " + name + " holds " + std::to_string(v));
     a.*slot.member = std::move(img);
   }
   images.finish();
   n.finish();
+
+  // Feature lines lie on the intensity image (material-texture pixels), give or take a pixel.
+  for (std::size_t l = 0; l < a.feature_lines.size(); ++l)
+    for (const Vec2& p : a.feature_lines[l].points)
+      if (a.intensity.empty() || p.x < -2 || p.y < -2 || p.x > a.intensity.width() + 2 || p.y > a.intensity.height() + 2)
+        n.at("feature_lines").element(l).fail(
+            a.intensity.empty() ? std::string("expected no feature lines without an intensity image")
+                                : "expected points on the " + std::to_string(a.intensity.width()) + "x" +
+                                      std::to_string(a.intensity.height()) + " intensity image");
 
   // The view's images must agree with the view size they claim.
   for (const ImageSlot& slot : kImages) {

@@ -23,6 +23,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/input_file.h>
 
 namespace inkmat {
 namespace {
@@ -36,9 +37,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kAccepted = "accepted formats: PNG, JPEG, OpenEXR (.exr) and Radiance (.hdr)";
 // Limits against absurd headers: 2^20 per side, 2^30 pixels, and 2^32 samples (16 GiB as float).
-constexpr std::int64_t kMaxSide = std::int64_t{1} << 20;
-constexpr std::int64_t kMaxPixels = std::int64_t{1} << 30;
-constexpr std::int64_t kMaxSamples = std::int64_t{1} << 32;
+constexpr std::int64_t kMaxChannels = 64;
 // write_exr records the channel order here: OpenEXR itself stores channels sorted by name.
 constexpr const char* kChannelOrderAttribute = "inkmatChannelOrder";
 
@@ -51,13 +50,11 @@ std::string lower(std::string s) {
   return s;
 }
 
-// The first bytes of the file (magic numbers, a Radiance header), after the checks whose
-// messages OpenImageIO would word less plainly: missing, a folder, unreadable, empty.
+// The first bytes of the file (magic numbers, a Radiance header), after the gate of
+// core/input_file.h (missing, a folder, a FIFO, too large) and the checks whose messages
+// OpenImageIO would word less plainly: unreadable, empty.
 std::string read_head(const std::string& path) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (st.type() == fs::file_type::not_found) fail(path, "the file does not exist");
-  if (st.type() == fs::file_type::directory) fail(path, "is a folder, not an image file");
+  check_input_file(path, kImageFileLimit);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) fail(path, "cannot open the file: " + errno_text(errno));
   std::string head(4096, '\0');
@@ -132,12 +129,19 @@ std::string describe_unknown(const std::string& b, const std::string& path) {
   return "unknown image format: the content is " + kind + claimed + "; " + kAccepted;
 }
 
-void check_size(const std::string& path, const char* format, std::int64_t w, std::int64_t h, std::int64_t channels) {
-  if (w <= 0 || h <= 0)
-    fail(path, std::string("the ") + format + " image has zero size (" + std::to_string(w) + "x" + std::to_string(h) + ")");
-  if (w > kMaxSide || h > kMaxSide || w * h > kMaxPixels || w * h * channels > kMaxSamples)
-    fail(path, std::string("the ") + format + " image is too large (" + std::to_string(w) + "x" + std::to_string(h) + ", " +
-                   std::to_string(channels) + " channels)");
+void check_size(const std::string& path, const char* format, std::int64_t w, std::int64_t h, std::int64_t channels,
+                const ImageSizeLimit& limit) {
+  const std::string size = std::to_string(w) + "x" + std::to_string(h);
+  if (w <= 0 || h <= 0) fail(path, std::string("the ") + format + " image has zero size (" + size + ")");
+  if (w > limit.max_side_px || h > limit.max_side_px)
+    fail(path, std::string("the ") + format + " image is " + size + ", larger than the " +
+                   std::to_string(limit.max_side_px) + " pixels per side accepted here");
+  if (w * h > limit.max_pixels)
+    fail(path, std::string("the ") + format + " image is " + size + ", more than the " +
+                   std::to_string(limit.max_pixels) + " pixels accepted here");
+  if (channels > kMaxChannels)
+    fail(path, std::string("the ") + format + " image has " + std::to_string(channels) + " channels (expected at most " +
+                   std::to_string(kMaxChannels) + ")");
 }
 
 // OpenImageIO's messages come as several lines, often one problem told twice: one line,
@@ -272,7 +276,7 @@ void apply_hdr_orientation(const std::string& path, int orientation, Image& imag
   }
 }
 
-Image read_with_oiio(const std::string& path, Format format) {
+Image read_with_oiio(const std::string& path, Format format, const ImageSizeLimit& limit) {
   std::unique_ptr<OIIO::ImageInput> input = OIIO::ImageInput::create(oiio_format(format));
   if (!input) fail(path, std::string("cannot read ") + format_name(format) + " files: " + one_line(OIIO::geterror()));
   OIIO::ImageSpec config;
@@ -284,7 +288,7 @@ Image read_with_oiio(const std::string& path, Format format) {
   if (spec.depth > 1) fail(path, std::string("unsupported ") + format_name(format) + " file: a volume (depth > 1)");
   const ChannelChoice choice = choose_channels(spec, format);
   if (choice.index.empty()) fail(path, "the OpenEXR file has no channels");
-  check_size(path, format_name(format), spec.width, spec.height, static_cast<std::int64_t>(choice.index.size()));
+  check_size(path, format_name(format), spec.width, spec.height, static_cast<std::int64_t>(choice.index.size()), limit);
 
   // One read of the channel range that holds the chosen ones; 8/16-bit data as stored.
   const int first = *std::min_element(choice.index.begin(), choice.index.end());
@@ -340,14 +344,14 @@ std::uint16_t quantise(float v, bool encode, double max) {
 
 }  // namespace
 
-Image read_image(const std::string& path) {
+Image read_image(const std::string& path, const ImageSizeLimit& limit) {
   const std::string head = read_head(path);
   const Format format = detect_format(head);
   if (format == Format::unknown) fail(path, describe_unknown(head, path));
   if (format == Format::hdr && head.find("FORMAT=32-bit_rle_xyze") != std::string::npos)
     fail(path, "unsupported Radiance .hdr file: XYZE data (only RGBE is read)");
   try {
-    return read_with_oiio(path, format);
+    return read_with_oiio(path, format, limit);
   } catch (const InputError&) {
     throw;
   } catch (const std::bad_alloc&) {

@@ -12,15 +12,23 @@
 // except in EXR files written by write_exr, which record their channel order (attribute
 // `inkmatChannelOrder`) and read back with exactly the channels and names they were written with.
 #include <functional>
+#include <cstdint>
 #include <string>
 
 #include <inkmat/core/image.h>
 
 namespace inkmat {
 
+/// The largest image a reader accepts, checked against the file's header before a pixel is
+/// decoded (a small file may claim a huge image).
+struct ImageSizeLimit {
+  int max_side_px = 16384;                          // e.g. an 16384 x 8192 light probe
+  std::int64_t max_pixels = std::int64_t{1} << 27;  // 16384 x 8192: 1.5 GiB as 3 floats
+};
+
 /// Reads an image; any problem (missing, unreadable, unknown format, corrupt or truncated
-/// data, zero size) throws InputError naming `path` and what went wrong.
-Image read_image(const std::string& path);
+/// data, zero size, larger than `limit`) throws InputError naming `path` and what went wrong.
+Image read_image(const std::string& path, const ImageSizeLimit& limit = {});
 
 struct PngWriteOptions {
   int bit_depth = 8;         // 8 or 16

@@ -4,9 +4,13 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <functional>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/input_file.h>
 
 namespace inkmat {
 
@@ -45,11 +49,75 @@ struct ErrorLocator : nlohmann::json::json_sax_t {
   }
 };
 
+// What JSON allows and a hostile document exploits, refused while parsing: nesting deeper than
+// kMaxJsonDepth (every later walk of the document recurses) and a key given twice in one object
+// (nlohmann keeps the last silently, so a bad first value would go unseen). Tracks the path of
+// the value being parsed for the message.
+class StrictJsonCheck {
+ public:
+  explicit StrictJsonCheck(const std::string& file_label) : file_(file_label) {}
+
+  bool operator()(int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        if (depth >= kMaxJsonDepth)
+          throw InputError(file_, path(), "the document nests deeper than " + std::to_string(kMaxJsonDepth) +
+                                              " levels (expected at most " + std::to_string(kMaxJsonDepth) + ")");
+        frames_.push_back({event == Event::object_start, {}, {}, 0});
+        break;
+      case Event::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          throw InputError(file_, path(), "the key \"" + f.key + "\" appears twice in one object (expected each key once)");
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        next_element();
+        break;
+      case Event::value: next_element(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;  // objects: the keys so far
+    std::string key;             // objects: the current key
+    std::size_t index;           // arrays: the current element
+  };
+  void next_element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.object) {
+        if (f.key.empty()) continue;
+        if (!p.empty()) p += '.';
+        p += f.key;
+      } else {
+        p += "[" + std::to_string(f.index) + "]";
+      }
+      if (p.size() > 200) return p + "...";
+    }
+    return p;
+  }
+  std::string file_;
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& file_label) {
   try {
-    return nlohmann::json::parse(text);
+    StrictJsonCheck check(file_label);
+    return nlohmann::json::parse(text, std::ref(check));
   } catch (const nlohmann::json::parse_error& e) {
     // Turn the byte offset into a line and column a person can find.
     const std::size_t offset = e.byte == 0 ? 0 : e.byte - 1;
@@ -68,12 +136,7 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file_
 }
 
 nlohmann::json parse_json_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file (missing or unreadable)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, "", "cannot read the file");
-  return parse_json_text(ss.str(), path);
+  return parse_json_text(read_input_file(path, kJsonFileLimit), path);
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {

@@ -18,7 +18,12 @@
 
 namespace inkmat {
 
-/// Parses a JSON file; malformed JSON gives InputError with line and column.
+/// The deepest nesting a document may have (inkmat's own files need 6).
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Parses a JSON file (through core/input_file.h's gate: a regular file of at most 64 MiB).
+/// Malformed JSON gives InputError with line and column; nesting deeper than kMaxJsonDepth and
+/// a key twice in one object give InputError with the JSON path.
 nlohmann::json parse_json_file(const std::string& path);
 nlohmann::json parse_json_text(const std::string& text, const std::string& file_label);
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/input_file.h>
 
 namespace inkmat {
 
@@ -17,6 +18,7 @@ struct CsvRow {
 };
 
 std::vector<CsvRow> read_csv(const std::string& path) {
+  check_input_file(path, kTextFileLimit);
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the CSV file");
   std::string text;

@@ -15,6 +15,7 @@
 #include <tiny_obj_loader.h>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/input_file.h>
 
 namespace inkmat {
 
@@ -30,16 +31,7 @@ namespace {
 // that passes is handed to tinyobj for triangulation and grouping.
 // ---------------------------------------------------------------------------------------------
 
-std::string read_whole_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a directory, not an OBJ file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file (missing or unreadable)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, "", "cannot read the file");
-  return ss.str();
-}
+std::string read_whole_file(const std::string& path) { return read_input_file(path, kMeshFileLimit); }
 
 std::string line_where(std::size_t line) { return "line " + std::to_string(line); }
 

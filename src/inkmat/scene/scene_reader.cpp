@@ -1,6 +1,7 @@
 // Scene file → Scene. Every field is documented in docs/SCENE.md; keep the two in step.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 
 #include <inkmat/core/error.h>
@@ -28,16 +29,16 @@ struct Reader {
     return (std::filesystem::path(base_dir) / p).lexically_normal().string();
   }
 
-  // Reads an image a field names; a failure becomes an error at that field.
-  Image read_named_image(const JsonNode& node, std::string& resolved) const {
+  // Reads an image a field names (its size checked against `limit` before it is decoded); a
+  // failure, or a value that is not finite, becomes an error at that field.
+  Image read_named_image(const JsonNode& node, std::string& resolved, const ImageSizeLimit& limit) const {
     const std::string name = node.as_string();
     if (name.empty()) node.fail("expected a file name, got an empty string");
     resolved = resolve(name);
     try {
-      Image img = read_image(resolved);
-      if (img.width() > kMaxMapSize || img.height() > kMaxMapSize)
-        node.fail("image '" + resolved + "' is " + std::to_string(img.width()) + "x" + std::to_string(img.height()) +
-                  ", larger than the " + std::to_string(kMaxMapSize) + " pixels per side inkmat accepts");
+      Image img = read_image(resolved, limit);
+      for (float v : img.data())
+        if (!std::isfinite(v)) node.fail("image '" + resolved + "' holds NaN or infinite values (expected finite ones)");
       return img;
     } catch (const InputError& e) {
       if (e.file() == file) throw;
@@ -144,7 +145,7 @@ struct Reader {
   // Either a file name or {"procedural": kind, ...} (SCENE.md lists the kinds).
   Image map_image(const JsonNode& n, bool normal_map, std::string& source) const {
     if (n.raw().is_string()) {
-      Image img = read_named_image(n, source);
+      Image img = read_named_image(n, source, {kMaxMapSize, std::int64_t{kMaxMapSize} * kMaxMapSize});
       if (normal_map && img.channels() < 3) n.fail("a normal map needs 3 channels (RGB); '" + source + "' has 1");
       return img;
     }
@@ -299,7 +300,7 @@ struct Reader {
       Image img;
       if (has_file) {
         if (n.has("to_sun")) n.at("to_sun").fail("'to_sun' applies only to the built-in sky (\"builtin\": \"sky\"), not to an image");
-        img = read_named_image(n.at("file"), e.source);
+        img = read_named_image(n.at("file"), e.source, ImageSizeLimit{});
         if (mapping == "latlong" && img.width() != 2 * img.height())
           n.at("file").fail("a lat-long map must be twice as wide as it is high; '" + e.source + "' is " +
                             std::to_string(img.width()) + "x" + std::to_string(img.height()) + " (is it an angular map? say \"mapping\": \"angular\")");

@@ -1,0 +1,355 @@
+// Hostile input to the CLI (issue 15): files that are not files, documents built to exhaust the
+// parser, images whose header lies about their size, saved abstractions taken apart, flags at
+// and past their bounds, outputs the system refuses. One table (kCases): each case prepares its
+// inputs in a fresh folder, runs one command, and must get its exit code, a fragment of its
+// message, and leave nothing new behind — no output, no temporary — in the folder.
+//
+// In `args`, "{dir}" is the case's folder and "{ab}" its copy of a saved abstraction.
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <ostream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <sys/stat.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/image_io.h>
+#include <inkmat/pipeline/pipeline.h>
+#include <inkmat/scene/scene.h>
+
+#include "test_support.h"
+
+namespace inkmat {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::run_cli;
+using testing::TempDir;
+using testing::write_text;
+
+// A small valid scene, quick to render.
+const char* kScene = R"({"camera": {"projection": "orthographic", "extent": 2.4, "resolution": [40, 40]},
+  "object": {"sphere": {"radius": 1}},
+  "material": {"brdf": {"model": "lafortune", "form": "ngan", "rho_d": 0.4,
+                        "lobes": [{"cxy": -1, "cz": 1, "n": 50, "rho_s": 0.2}]},
+               "normal_map": {"procedural": "fbm", "size": 64, "frequency": 4, "amplitude": 10, "seed": 2}},
+  "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": 1}]})";
+
+std::string nested(const std::string& open, const std::string& close, int depth) {
+  std::string s;
+  for (int i = 0; i < depth; ++i) s += open;
+  for (int i = 0; i < depth; ++i) s += close;
+  return s;
+}
+
+std::string scene_with(const std::string& key_path_json) {
+  // key_path_json is merged over kScene (RFC 7386).
+  json scene = json::parse(kScene);
+  scene.merge_patch(json::parse(key_path_json));
+  return scene.dump();
+}
+
+std::uint32_t crc32(const std::string& bytes) {
+  std::uint32_t c = 0xffffffffu;
+  for (unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+
+std::string be32(std::uint32_t v) {
+  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
+}
+
+// A PNG of a few dozen bytes whose header claims width x height: a valid IHDR, then one IDAT
+// chunk of 16 zero bytes (a reader learns the size before it reaches the data).
+std::string png_claiming(std::uint32_t width, std::uint32_t height) {
+  const std::string ihdr = "IHDR" + be32(width) + be32(height) + std::string("\x08\x02\x00\x00\x00", 5);
+  const std::string idat = "IDAT" + std::string(16, '\0');
+  return std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + ihdr + be32(crc32(ihdr)) + be32(16) + idat +
+         be32(crc32(idat)) + be32(0) + "IEND" + be32(crc32("IEND"));
+}
+
+// The files a case works on, all in its own folder.
+struct Fixture {
+  TempDir dir;
+  std::string path(const std::string& name) const { return dir.file(name); }
+  void text(const std::string& name, const std::string& content) const { write_text(path(name), content); }
+  void fifo(const std::string& name) const { ASSERT_EQ(mkfifo(path(name).c_str(), 0600), 0) << name; }
+  void folder(const std::string& name) const { fs::create_directories(path(name)); }
+  void exr(const std::string& name, const Image& image) const { write_exr(image, path(name)); }
+  // A copy of one saved abstraction (made once) in DIR/ab, and its JSON to edit.
+  json abstraction() const;
+  void save_abstraction_json(const json& j) const { text("ab/abstraction.json", j.dump()); }
+};
+
+const std::string& saved_abstraction_dir() {
+  static TempDir* dir = new TempDir();  // lives for the process: the cases copy from it
+  static const std::string path = [] {
+    const Scene s = load_scene_json(kScene, "hostile.json", "");
+    PipelineOptions options;
+    options.until = PipelineStop::abstraction;
+    save_abstraction(run_pipeline(s, options).abstraction, dir->file("ab"));
+    return dir->file("ab");
+  }();
+  return path;
+}
+
+json Fixture::abstraction() const {
+  fs::copy(saved_abstraction_dir(), path("ab"), fs::copy_options::recursive);
+  std::ifstream in(path("ab/abstraction.json"));
+  return json::parse(in);
+}
+
+Image gray(int w, int h, float v) {
+  Image img = Image::gray(w, h);
+  for (float& p : img.data()) p = v;
+  return img;
+}
+
+struct HostileCase {
+  std::string name;
+  std::function<void(const Fixture&)> prepare;
+  std::string args;
+  int exit_code;
+  std::string fragment;  // in the message
+};
+
+const std::string kRender = "render -q ";
+const std::string kOut = " -o {dir}/out.svg --png {dir}/out.png";
+
+std::vector<HostileCase> cases() {
+  std::vector<HostileCase> c;
+  auto scene_case = [&](std::string name, std::function<void(const Fixture&)> prepare, std::string fragment) {
+    c.push_back({std::move(name), std::move(prepare), kRender + "{dir}/scene.json" + kOut, 2, std::move(fragment)});
+  };
+  auto scene_text = [&](std::string name, std::string text, std::string fragment) {
+    scene_case(std::move(name), [text](const Fixture& f) { f.text("scene.json", text); }, std::move(fragment));
+  };
+
+  // ---- documents built against the parser
+  scene_text("NestedArraysAtTheTop", nested("[", "]", 100000), "nests deeper than 64 levels");
+  scene_text("NestedObjectsAtTheTop", nested("{\"a\":", "}", 100000), "nests deeper than 64 levels");
+  scene_text("NestedInsideAPresetMaterial",
+             R"({"camera": {"resolution": [40, 40]}, "object": {"sphere": {}}, "material": {"preset": "oak", "x": )" +
+                 nested("[", "]", 100000) + "}}",
+             "material.x");
+  scene_text("NestedInsideTheStyle",
+             R"({"camera": {"resolution": [40, 40]}, "object": {"sphere": {}}, "style": {"x": )" + nested("{\"y\":", "}", 5000) + "}}",
+             "style.x.y");
+  scene_text("SixtyFiveLevels", R"({"style": )" + nested("[", "]", 64) + "}", "nests deeper than 64 levels");
+  scene_text("DuplicateTopLevelKey",
+             R"({"camera": {"resolution": [40, 40]}, "camera": {"resolution": [40, 40]}, "object": {"sphere": {}}})",
+             "the key \"camera\" appears twice");
+  scene_text("DuplicateKeyWithABadFirstValue",
+             R"({"camera": {"resolution": [0, 0], "resolution": [40, 40]}, "object": {"sphere": {}}})",
+             "camera.resolution: the key \"resolution\" appears twice");
+  scene_text("DuplicateKeyInALobe", scene_with("{}").replace(scene_with("{}").find("\"n\":"), 4, "\"n\":5,\"n\":"),
+             "material.brdf.lobes[0].n: the key \"n\" appears twice");
+  scene_text("EmptyFile", "", "malformed JSON");
+  scene_text("BinaryGarbage", std::string("\x00\xff\xfe\x01{", 5), "malformed JSON");
+  scene_text("NumberTooLarge", R"({"camera": {"extent": 1e999}})", "does not fit in a double");
+  scene_text("NotAnObject", "[1, 2, 3]", "expected");
+
+  // ---- paths that are not regular files
+  scene_case("SceneIsAFifo", [](const Fixture& f) { f.fifo("scene.json"); }, "is a FIFO");
+  scene_case("SceneIsAFolder", [](const Fixture& f) { f.folder("scene.json"); }, "is a folder; expected a JSON file");
+  scene_case("SceneIsMissing", [](const Fixture&) {}, "does not exist");
+  scene_case("SceneIsLargerThanTheLimit", [](const Fixture& f) {
+    f.text("scene.json", "{}");
+    fs::resize_file(f.path("scene.json"), (std::uintmax_t{64} << 20) + 1);  // sparse: no disk used
+  }, "larger than the 64 MiB accepted for a JSON file");
+  c.push_back({"SceneIsADevice", [](const Fixture&) {}, kRender + "/dev/zero" + kOut, 2, "is a device"});
+  scene_case("NormalMapIsAFifo", [](const Fixture& f) {
+    f.fifo("n.png");
+    f.text("scene.json", scene_with(R"({"material": {"normal_map": "n.png"}})"));
+  }, "is a FIFO");
+  scene_case("NormalMapIsAFolder", [](const Fixture& f) {
+    f.folder("n.png");
+    f.text("scene.json", scene_with(R"({"material": {"normal_map": "n.png"}})"));
+  }, "is a folder");
+  scene_case("DiffuseMapIsADevice", [](const Fixture& f) {
+    f.text("scene.json", scene_with(R"({"material": {"diffuse_map": "/dev/null"}})"));
+  }, "is a device");
+  scene_case("MeshIsAFifo", [](const Fixture& f) {
+    f.fifo("m.obj");
+    f.text("scene.json", scene_with(R"({"object": {"sphere": null, "mesh": "m.obj"}})"));
+  }, "is a FIFO");
+  scene_case("MeshIsAFolder", [](const Fixture& f) {
+    f.folder("m.obj");
+    f.text("scene.json", scene_with(R"({"object": {"sphere": null, "mesh": "m.obj"}})"));
+  }, "is a folder");
+  scene_case("ProbeIsAFifo", [](const Fixture& f) {
+    f.fifo("p.hdr");
+    f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.hdr"}]})"));
+  }, "is a FIFO");
+
+  // ---- images that lie about their size, or hold no numbers
+  scene_case("NormalMapPngClaims20000Square", [](const Fixture& f) {
+    f.text("n.png", png_claiming(20000, 20000));
+    f.text("scene.json", scene_with(R"({"material": {"normal_map": "n.png"}})"));
+  }, "20000x20000, larger than the 8192 pixels per side");
+  scene_case("NormalMapPngClaims4GigapixelsOfOneRow", [](const Fixture& f) {
+    f.text("n.png", png_claiming(0x7fffffffu, 1));
+    f.text("scene.json", scene_with(R"({"material": {"normal_map": "n.png"}})"));
+  }, "its header (IHDR chunk) is invalid");  // libpng's own limit: a million pixels a row
+  scene_case("ProbeHdrClaims32768By16384", [](const Fixture& f) {
+    f.text("p.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 16384 +X 32768\n" + std::string(64, '\x01'));
+    f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.hdr"}]})"));
+  }, "larger than the 16384 pixels per side");
+  scene_case("NormalMapHoldsNaN", [](const Fixture& f) {
+    Image n(8, 8, {"R", "G", "B"});
+    for (float& v : n.data()) v = 0.5f;
+    n.at(3, 3, 2) = std::numeric_limits<float>::quiet_NaN();
+    f.exr("n.exr", n);
+    f.text("scene.json", scene_with(R"({"material": {"normal_map": "n.exr"}})"));
+  }, "holds NaN or infinite values");
+  scene_case("DiffuseMapHoldsInfinity", [](const Fixture& f) {
+    f.exr("d.exr", gray(8, 8, std::numeric_limits<float>::infinity()));
+    f.text("scene.json", scene_with(R"({"material": {"diffuse_map": "d.exr"}})"));
+  }, "holds NaN or infinite values");
+
+  // ---- outputs the system refuses
+  c.push_back({"OutputUnderAFile", [](const Fixture& f) { f.text("afile", "x"); },
+               kRender + "--default --resolution 32 -o {dir}/afile/out.svg", 2, "does not exist"});
+  c.push_back({"OutputNameTooLong", [](const Fixture&) {},
+               kRender + "--default --resolution 32 -o {dir}/" + std::string(300, 'a') + ".svg", 2, "too long"});
+  c.push_back({"AnalyzeOutUnderAFile", [](const Fixture& f) { f.text("afile", "x"); f.text("scene.json", kScene); },
+               "analyze -q {dir}/scene.json --out {dir}/afile/ab", 2, "Not a directory"});
+  c.push_back({"PngInAMissingFolder", [](const Fixture&) {},
+               kRender + "--default --resolution 32 -o {dir}/out.svg --png {dir}/no/out.png", 2, "does not exist"});
+
+  // ---- --settings files
+  auto settings_case = [&](std::string name, std::function<void(const Fixture&)> prepare, std::string fragment) {
+    c.push_back({std::move(name), std::move(prepare),
+                 kRender + "--default --resolution 32 --settings {dir}/s.json -o {dir}/out.svg", 2, std::move(fragment)});
+  };
+  settings_case("SettingsIsAFifo", [](const Fixture& f) { f.fifo("s.json"); }, "is a FIFO");
+  settings_case("SettingsIsAFolder", [](const Fixture& f) { f.folder("s.json"); }, "is a folder");
+  settings_case("SettingsNestTooDeep", [](const Fixture& f) { f.text("s.json", R"({"style": )" + nested("[", "]", 1000) + "}"); },
+                "nests deeper than 64 levels");
+  settings_case("SettingsDuplicateStyle", [](const Fixture& f) { f.text("s.json", R"({"style": {}, "style": {}})"); },
+                "the key \"style\" appears twice");
+
+  // ---- saved abstractions taken apart
+  auto abstraction_case = [&](std::string name, std::function<void(const Fixture&)> prepare, std::string fragment) {
+    c.push_back({std::move(name), std::move(prepare), "draw -q {ab}/abstraction.json -o {dir}/out.svg", 2, std::move(fragment)});
+  };
+  auto edit_abstraction = [&](std::string name, std::function<void(json&)> edit, std::string fragment) {
+    abstraction_case(std::move(name), [edit](const Fixture& f) {
+      json j = f.abstraction();
+      edit(j);
+      f.save_abstraction_json(j);
+    }, std::move(fragment));
+  };
+  edit_abstraction("AbstractionWithoutTone", [](json& j) { j["images"].erase("tone"); }, "expected the image \"tone\"");
+  edit_abstraction("AbstractionWithoutMask", [](json& j) { j["images"].erase("mask"); }, "expected the image \"mask\"");
+  edit_abstraction("AbstractionWithNoImages", [](json& j) { j["images"] = json::object(); }, "images: expected the image");
+  edit_abstraction("AbstractionFeaturePointAt1e300", [](json& j) {
+    j["feature_lines"] = json::array({{{"closed", false}, {"points", {{1e300, 1e300}, {1, 1}}}}});
+  }, "feature_lines[0].points[0]");
+  edit_abstraction("AbstractionFeaturePointOffTheTexture", [](json& j) {
+    j["feature_lines"] = json::array({{{"closed", false}, {"points", {{5000, 5}, {1, 1}}}}});
+  }, "expected points on the");
+  edit_abstraction("AbstractionViewOf100000Pixels", [](json& j) { j["inputs"]["view"]["width"] = 100000; }, "inputs.view.width");
+  edit_abstraction("AbstractionImageNameClimbsOut", [](json& j) { j["images"]["tone"] = "../tone.exr"; },
+                   "expected a file name beside abstraction.json");
+  abstraction_case("AbstractionImageIsAFifo", [](const Fixture& f) {
+    json j = f.abstraction();
+    j["images"]["tone"] = "fifo.exr";
+    f.fifo("ab/fifo.exr");
+    f.save_abstraction_json(j);
+  }, "is a FIFO");
+  abstraction_case("AbstractionToneHoldsNaN", [](const Fixture& f) {
+    f.abstraction();
+    const Image tone = read_image(f.path("ab/tone.exr"));
+    f.exr("ab/tone.exr", gray(tone.width(), tone.height(), std::numeric_limits<float>::quiet_NaN()));
+  }, "holds NaN or infinity");
+  abstraction_case("AbstractionMaskAboveOne", [](const Fixture& f) {
+    f.abstraction();
+    const Image mask = read_image(f.path("ab/mask.exr"));
+    f.exr("ab/mask.exr", gray(mask.width(), mask.height(), 3.0f));
+  }, "expected mask values in [0, 1]");
+  abstraction_case("AbstractionIsAFifo", [](const Fixture& f) { f.folder("ab"); f.fifo("ab/abstraction.json"); }, "is a FIFO");
+  abstraction_case("AbstractionNestsTooDeep", [](const Fixture& f) {
+    f.abstraction();
+    f.text("ab/abstraction.json", nested("[", "]", 100000));
+  }, "nests deeper than 64 levels");
+  abstraction_case("AbstractionDuplicateKey", [](const Fixture& f) {
+    std::string text = f.abstraction().dump();
+    text.insert(1, R"("exposure": -1, )");
+    f.text("ab/abstraction.json", text);
+  }, "the key \"exposure\" appears twice");
+
+  // ---- flags at and past their bounds
+  auto flag_case = [&](std::string name, std::string flags, std::string fragment) {
+    c.push_back({std::move(name), [](const Fixture&) {}, kRender + "--default --resolution 32 -o {dir}/out.svg " + flags, 2,
+                 std::move(fragment)});
+  };
+  flag_case("SeedMinusOne", "--seed -1", "digits only");
+  flag_case("SeedWithLetters", "--seed 12abc", "digits only");
+  flag_case("DpiNaN", "--png {dir}/out.png --dpi nan", "expected a finite number in");
+  flag_case("DpiInfinity", "--png {dir}/out.png --dpi inf", "expected a finite number in");
+  flag_case("DpiAboveTheMaximum", "--png {dir}/out.png --dpi 4801", "expected a finite number in");
+  flag_case("ResolutionZero", "--resolution 0", "resolution");
+  flag_case("ResolutionAboveTheMaximum", "--resolution 99999", "resolution");
+  flag_case("UnknownStyle", "--style crayon", "crayon");
+  return c;
+}
+
+// Every path under dir, relative, files and folders.
+std::set<std::string> entries(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) out.insert(fs::relative(e.path(), dir).string());
+  return out;
+}
+
+std::string expand(std::string args, const Fixture& f) {
+  for (const auto& [key, value] : {std::pair<std::string, std::string>{"{dir}", f.dir.path().string()},
+                                   std::pair<std::string, std::string>{"{ab}", f.path("ab")}})
+    for (std::size_t at; (at = args.find(key)) != std::string::npos;) args.replace(at, key.size(), value);
+  return args;
+}
+
+// Printed by name, not as gtest's byte dump.
+void PrintTo(const HostileCase& hc, std::ostream* os) { *os << hc.name; }
+
+class Hostile : public ::testing::TestWithParam<HostileCase> {};
+
+TEST_P(Hostile, ExitsWithItsCodeAndMessageAndLeavesNothing) {
+  const HostileCase& hc = GetParam();
+  Fixture f;
+  hc.prepare(f);
+  if (::testing::Test::HasFatalFailure()) return;
+  const std::set<std::string> before = entries(f.dir.path());
+  // stdin from /dev/null: nothing may wait for a terminal (a FIFO read would hang the case until
+  // ctest's timeout).
+  const testing::CommandResult r = run_cli(expand(hc.args, f) + " < /dev/null");
+  EXPECT_EQ(r.exit_code, hc.exit_code) << r.output;
+  EXPECT_NE(r.output.find(hc.fragment), std::string::npos) << "expected \"" << hc.fragment << "\" in:\n" << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  EXPECT_EQ(entries(f.dir.path()), before) << "the command left files behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, Hostile, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<HostileCase>& param) { return param.param.name; });
+
+TEST(HostileTable, HasAtLeastFiftyCasesWithUniqueNames) {
+  std::set<std::string> names;
+  for (const HostileCase& hc : cases()) EXPECT_TRUE(names.insert(hc.name).second) << hc.name;
+  EXPECT_GE(names.size(), 50u);
+}
+
+}  // namespace
+}  // namespace inkmat
