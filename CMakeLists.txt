@@ -88,6 +88,7 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/progress.cpp
     src/inkmat/core/json_reader.cpp
     src/inkmat/core/input_file.cpp
+    src/inkmat/core/interrupt.cpp
     src/inkmat/core/fft.cpp
     src/inkmat/core/settings_table.cpp
     src/inkmat/core/quadrature.cpp

@@ -7,6 +7,8 @@
 // In `args`, "{dir}" is the case's folder and "{ab}" its copy of a saved abstraction.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -227,6 +229,9 @@ std::vector<HostileCase> cases() {
                kRender + "--default --resolution 32 -o {dir}/" + std::string(300, 'a') + ".svg", 2, "too long"});
   c.push_back({"AnalyzeOutUnderAFile", [](const Fixture& f) { f.text("afile", "x"); f.text("scene.json", kScene); },
                "analyze -q {dir}/scene.json --out {dir}/afile/ab", 2, "Not a directory"});
+  c.push_back({"OutputAndDebugDirOnOnePath", [](const Fixture&) {},
+               kRender + "--default --resolution 32 -o {dir}/x.svg --png {dir}/x.png --debug-dir {dir}/x.svg", 2,
+               "Is a directory"});
   c.push_back({"PngInAMissingFolder", [](const Fixture&) {},
                kRender + "--default --resolution 32 -o {dir}/out.svg --png {dir}/no/out.png", 2, "does not exist"});
 
@@ -344,6 +349,37 @@ TEST_P(Hostile, ExitsWithItsCodeAndMessageAndLeavesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(Table, Hostile, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<HostileCase>& param) { return param.param.name; });
+
+// SIGTERM and SIGINT at several moments of a render (the pipeline, the writing): exit 143 or
+// 130 and nothing in the folder, no output and no temporary.
+TEST(Interrupted, RenderKilledMidwayLeavesNothing) {
+  const std::vector<double> delays_s = testing::sanitized() ? std::vector<double>{1.0, 3.0} : std::vector<double>{0.3, 0.9, 1.6};
+  for (const char* signal_name : {"TERM", "INT"}) {
+    for (double delay : delays_s) {
+      TempDir dir;
+      const std::string out = dir.file("out");
+      const std::string command = std::string("sh -c '\"") + INKMAT_CLI + "\" render -q --default --resolution 1024 --style hatch -o " +
+                                  out + ".svg --png " + out + ".png --pdf " + out + ".pdf --debug-dir " + out +
+                                  "-stages </dev/null >/dev/null 2>&1 & pid=$!; sleep " + std::to_string(delay) +
+                                  "; kill -" + signal_name + " $pid; wait $pid; echo $?'";
+      FILE* pipe = popen(command.c_str(), "r");
+      ASSERT_NE(pipe, nullptr);
+      char buffer[64] = {0};
+      const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, pipe);
+      pclose(pipe);
+      const int code = std::atoi(std::string(buffer, n).c_str());
+      const std::set<std::string> left = entries(dir.path());
+      if (code == 0) {
+        // The render finished before the signal: then every output is there.
+        EXPECT_EQ(left.count("out.svg") + left.count("out.png") + left.count("out.pdf"), 3u);
+        continue;
+      }
+      EXPECT_EQ(code, std::string(signal_name) == "TERM" ? 143 : 130) << signal_name << " after " << delay << " s";
+      EXPECT_TRUE(left.empty()) << signal_name << " after " << delay << " s left " << left.size() << " entries, e.g. "
+                                << (left.empty() ? "" : *left.begin());
+    }
+  }
+}
 
 TEST(HostileTable, HasAtLeastFiftyCasesWithUniqueNames) {
   std::set<std::string> names;

@@ -3,6 +3,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
+#include <inkmat/core/interrupt.h>
 #include <inkmat/core/timer.h>
 #include <inkmat/pipeline/pipeline.h>
 #include <inkmat/render/gbuffer.h>
@@ -178,7 +180,12 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kInputErrorExit;
   }
 
-  try {
+  // Every command runs inside one OutputTransaction where its outputs are a set (a drawing's
+  // SVG, PNG, PDF, settings and debug pictures; analyze's folder; a G-buffer): all of them are
+  // renamed into place when the command succeeds, none when it fails or is interrupted. The
+  // gallery, eval, materials and sheet read back what they wrote, so they write directly.
+  inkmat::install_interrupt_cleanup();
+  const auto run_command = [&]() -> int {
     if (*scene_cmd) {
       std::cout << inkmat::default_scene_json();
       return 0;
@@ -260,6 +267,15 @@ int main(int argc, char** argv) {
     if (args.timings)
       for (const auto& [stage, seconds] : timings) std::fprintf(stderr, "%-36s %8.1f ms\n", stage.c_str(), seconds * 1e3);
     return 0;
+  };
+
+  try {
+    const bool transactional = *render || *draw || *tone || *photoreal || *gbuffer || *analyze;
+    std::optional<inkmat::OutputTransaction> outputs;
+    if (transactional) outputs.emplace();
+    const int code = run_command();
+    if (code == 0 && outputs) outputs->commit();
+    return code;
   } catch (const inkmat::InputError& e) {
     std::cerr << "inkmat: error: " << e.what() << "\n";
     return kInputErrorExit;

@@ -223,8 +223,13 @@ void save_abstraction(const Abstraction& a, const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const bool existed = fs::exists(dir, ec);
-  if (!existed && !fs::create_directories(dir, ec))
-    throw InputError(dir, "", "cannot create the output folder: " + ec.message());
+  if (!existed) {
+    try {
+      create_output_folder(dir);  // removed again if the command's OutputTransaction fails
+    } catch (const fs::filesystem_error& e) {
+      throw InputError(dir, "", "cannot create the output folder: " + e.code().message());
+    }
+  }
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "expected a folder, but a file of that name exists");
   // The JSON goes last, so a folder without it is never mistaken for a saved abstraction; on a
   // failure what was written is removed again.

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <sstream>
 #include <string>
@@ -24,6 +25,7 @@
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/input_file.h>
+#include <inkmat/core/interrupt.h>
 
 namespace inkmat {
 namespace {
@@ -423,6 +425,71 @@ void write_exr(const Image& image, const std::string& path) {
   write_atomically(path, [&](const std::string& temp) { write_with_oiio("openexr", "OpenEXR", temp, path, spec, fill); });
 }
 
+namespace {
+
+// The transaction in force (OutputTransaction), shared by all threads of the process.
+struct PendingOutputs {
+  std::mutex mutex;
+  bool active = false;
+  struct Pending {
+    std::string temp, target;
+    std::unique_ptr<RemoveOnInterrupt> guard;
+  };
+  std::vector<Pending> files;
+  std::vector<std::string> created_folders;  // outermost first
+};
+PendingOutputs& pending_outputs() {
+  static PendingOutputs p;
+  return p;
+}
+
+}  // namespace
+
+OutputTransaction::OutputTransaction() {
+  PendingOutputs& p = pending_outputs();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  INKMAT_CHECK(!p.active, "one OutputTransaction at a time");
+  p.active = true;
+}
+
+OutputTransaction::~OutputTransaction() {
+  PendingOutputs& p = pending_outputs();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  std::error_code ec;
+  for (const PendingOutputs::Pending& f : p.files) fs::remove(f.temp, ec);
+  for (auto it = p.created_folders.rbegin(); it != p.created_folders.rend(); ++it) fs::remove_all(*it, ec);
+  p.files.clear();
+  p.created_folders.clear();
+  p.active = false;
+}
+
+void create_output_folder(const std::string& folder) {
+  PendingOutputs& p = pending_outputs();
+  std::error_code ec;
+  // The outermost missing ancestor is what must go again.
+  fs::path missing;
+  for (fs::path f = fs::absolute(folder); !f.empty() && !fs::exists(f, ec); f = f.parent_path()) {
+    missing = f;
+    if (f == f.parent_path()) break;
+  }
+  fs::create_directories(folder);  // throws filesystem_error naming the path
+  std::lock_guard<std::mutex> lock(p.mutex);
+  if (!missing.empty() && p.active) p.created_folders.push_back(missing.string());
+}
+
+void OutputTransaction::commit() {
+  PendingOutputs& p = pending_outputs();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  for (PendingOutputs::Pending& f : p.files) {
+    std::error_code ec;
+    fs::rename(f.temp, f.target, ec);
+    if (ec) fail(f.target, "cannot write: renaming the temporary " + fs::path(f.temp).filename().string() + " failed: " + ec.message());
+    f.temp.clear();
+  }
+  p.files.clear();
+  p.created_folders.clear();  // kept: they hold the outputs now
+}
+
 void write_atomically(const std::string& path, const std::function<void(const std::string& temp_path)>& write) {
   // The temporary lives beside the target so that the rename stays within one file system and is
   // atomic: readers see the old file or the new one, never a partial one. pid + counter keep
@@ -435,8 +502,20 @@ void write_atomically(const std::string& path, const std::function<void(const st
     fail(path, "cannot write: the folder " + folder.string() + " does not exist");
   const fs::path temp = folder / ("." + target.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
                                   std::to_string(counter.fetch_add(1)) + target.extension().string());
+  auto guard = std::make_unique<RemoveOnInterrupt>(temp.string());
   try {
     write(temp.string());
+    PendingOutputs& pending = pending_outputs();
+    {
+      std::lock_guard<std::mutex> lock(pending.mutex);
+      if (pending.active) {
+        const std::string absolute_target = fs::absolute(target).lexically_normal().string();
+        for (const PendingOutputs::Pending& f : pending.files)
+          if (f.target == absolute_target) fail(path, "this command writes the file twice (two outputs name the same path)");
+        pending.files.push_back({temp.string(), absolute_target, std::move(guard)});
+        return;
+      }
+    }
     fs::rename(temp, target, ec);
     if (ec) fail(path, "cannot write: renaming the temporary " + temp.filename().string() + " failed: " + ec.message());
   } catch (...) {

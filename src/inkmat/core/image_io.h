@@ -47,6 +47,25 @@ void write_atomically(const std::string& path, const std::function<void(const st
 /// Writes `text` to `path` atomically (write_atomically); failure throws InputError naming it.
 void write_text_atomically(const std::string& path, const std::string& text);
 
+/// All of a command's outputs, or none. While one lives, every write_atomically in the process
+/// keeps its finished temporary instead of renaming it; commit() renames them all onto their
+/// targets once every write has succeeded. Destroyed without commit (an error, out of memory)
+/// it removes the temporaries and the folders it created, so a failed command leaves nothing
+/// new at any output path; SIGINT and SIGTERM remove them too (core/interrupt.h). One at a
+/// time; writing one path twice in it is an error.
+class OutputTransaction {
+ public:
+  OutputTransaction();
+  ~OutputTransaction();
+  OutputTransaction(const OutputTransaction&) = delete;
+  OutputTransaction& operator=(const OutputTransaction&) = delete;
+  void commit();
+};
+
+/// Creates `folder` and its parents if missing; inside an OutputTransaction the folders it
+/// created are removed again unless the transaction commits.
+void create_output_folder(const std::string& folder);
+
 double srgb_to_linear(double encoded);
 double linear_to_srgb(double linear);
 /// Applies srgb_to_linear to channels 0..2 in place.

@@ -251,7 +251,7 @@ void save(const Image& img, const std::string& path, std::vector<std::string>& w
 }  // namespace
 
 std::vector<std::string> write_abstraction_figures(const Abstraction& a, const std::string& dir) {
-  std::filesystem::create_directories(dir);
+  create_output_folder(dir);
   std::vector<std::string> written;
   const double spec_scale = specular_display_scale(a);
   const Image tone = tone_display(a.tone);

@@ -166,7 +166,7 @@ std::vector<std::pair<std::string, Image>> ink_stage_pictures(const Abstraction&
 
 std::vector<std::string> write_ink_stages(const Abstraction& a, const InkStages& stages, double pen_px,
                                           const std::string& dir) {
-  std::filesystem::create_directories(dir);
+  create_output_folder(dir);
   std::vector<std::string> paths;
   for (const auto& [name, image] : ink_stage_pictures(a, stages, pen_px)) {
     const std::string path = (std::filesystem::path(dir) / name).string();
