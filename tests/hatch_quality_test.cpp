@@ -131,6 +131,22 @@ TEST(HatchQuality, EndsOnOneToneLevelAreFlagged) {
   EXPECT_LT(q.worst_end_band_ratio, 50.0);  // 1 / 0.025 = 40, up to the band's whole columns
 }
 
+// Ends are counted more than 2 pens inside the object, so a band's area share is taken over
+// that same interior: a tone found only along the edge holds no end and dilutes no band.
+TEST(HatchQuality, EndBandsShareTheInteriorWhereEndsAreCounted) {
+  const int size = 256;
+  const double pen = 1.5;
+  Image target = Image::gray(size, size, 0.5f);  // tone 0.5 inside
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+      if (std::min({x, y, size - 1 - x, size - 1 - y}) < 3) target.at(x, y) = 0.1f;  // tone 0.9 within 2 pens of the edge
+  std::vector<Polyline> lines;
+  for (double y = 20; y < size - 20; y += 8) lines.push_back(segment({20, y}, {size - 20.0, y}));
+  const HatchToneQuality q = measure_hatch_tone(lines, target, Image{}, pen);
+  EXPECT_EQ(q.interior_ends, 2 * static_cast<int>(lines.size()));
+  EXPECT_NEAR(q.worst_end_band_ratio, 1.0, 1e-9);  // the whole object's area would give 1.05
+}
+
 TEST(HatchQuality, EndsSpreadOverTheRampAreNot) {
   const int size = 256;
   const double pen = 1.5;

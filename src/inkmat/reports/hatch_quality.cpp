@@ -216,14 +216,19 @@ HatchToneQuality measure_hatch_tone(const std::vector<Polyline>& lines, const Im
         std::array<std::size_t, kToneBands> r{};
         for (int x = 0; x < w; ++x) {
           const std::size_t i = static_cast<std::size_t>(y) * w + x;
-          if (object[i]) ++r[static_cast<std::size_t>(tone_band(target.plane(0)[i]))];
+          // The area where ends are counted (below): a band's share of the object's interior.
+          if (static_cast<double>(dist[i]) > 2 * pen_px) ++r[static_cast<std::size_t>(tone_band(target.plane(0)[i]))];
         }
         rows[static_cast<std::size_t>(y)] = r;
       }
     });
     std::array<double, kToneBands> area_in{}, ends_in{};
+    double interior = 0;
     for (const auto& r : rows)
-      for (int b = 0; b < kToneBands; ++b) area_in[static_cast<std::size_t>(b)] += static_cast<double>(r[static_cast<std::size_t>(b)]);
+      for (int b = 0; b < kToneBands; ++b) {
+        area_in[static_cast<std::size_t>(b)] += static_cast<double>(r[static_cast<std::size_t>(b)]);
+        interior += static_cast<double>(r[static_cast<std::size_t>(b)]);
+      }
     int ends = 0;
     auto end_at = [&](const Vec2& p) {
       int x = 0, y = 0;
@@ -242,10 +247,10 @@ HatchToneQuality measure_hatch_tone(const std::vector<Polyline>& lines, const Im
       end_at(*last);
     }
     q.interior_ends = ends;
-    if (ends > 0) {
+    if (ends > 0 && interior > 0) {
       double worst = 0;
       for (int b = 0; b < kToneBands; ++b) {
-        const double area_share = area_in[static_cast<std::size_t>(b)] / area;
+        const double area_share = area_in[static_cast<std::size_t>(b)] / interior;
         if (area_share < 0.01) continue;
         worst = std::max(worst, ends_in[static_cast<std::size_t>(b)] / ends / area_share);
       }

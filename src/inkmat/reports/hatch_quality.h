@@ -37,8 +37,10 @@ struct HatchToneQuality {
   /// differences. 0 when the denominator is 0 (a flat target: the ratio is then undefined).
   double staircase_energy_ratio = 0;
   /// Interior line ends (ends farther than 2 pens from the mask's edge) binned by the target
-  /// tone under them into bands 0.02 wide; per band, (share of ends) / (share of the object's
-  /// area). The worst band among those holding at least 1% of the object's area; 0 with no
+  /// tone under them into bands 0.02 wide; per band, (share of ends) / (share of the area
+  /// where ends are counted: the object's pixels farther than 2 pens from its edge; a tone
+  /// found only along the edge can hold no end). The worst band among those holding at least
+  /// 1% of that area; 0 with no
   /// interior end. The ends of an open line are its first and last finite points (a one-point
   /// line: two ends at that point); closed lines have none. Tone = 1 − target coverage of the
   /// pixel under the end (unblurred), clamped to [0, 1], 50 bands, tone 1 in the last one.
