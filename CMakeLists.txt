@@ -96,8 +96,21 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/raster.cpp
     src/inkmat/core/blur.cpp
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE TBB::tbb OpenImageIO::OpenImageIO opencv::imgproc opencv::core fftw3::fftw3)
+  PRIVATE TBB::tbb opencv::imgproc opencv::core fftw3::fftw3 ${CMAKE_DL_LIBS})
 target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
+
+# The image codec (core/image_codec.h): OpenImageIO behind dlopen, loaded by core/image_io.cpp
+# on the first image read or written, so that only programs that touch an image file load its
+# ~260 shared libraries (~0.35 s and ~75 MB a process). It uses no inkmat symbol.
+add_library(inkmat_image_codec MODULE src/inkmat/core/image_codec_oiio.cpp)
+target_include_directories(inkmat_image_codec PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include/inkmat_core)
+target_link_libraries(inkmat_image_codec PRIVATE OpenImageIO::OpenImageIO)
+target_link_options(inkmat_image_codec PRIVATE -Wl,--no-undefined)
+set_target_properties(inkmat_image_codec PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                                                    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+inkmat_defaults(inkmat_image_codec)
+add_dependencies(inkmat_core inkmat_image_codec)
+target_compile_definitions(inkmat_core PRIVATE INKMAT_CODEC_DIR="$<TARGET_FILE_DIR:inkmat_image_codec>")
 
 # 1. scene: the JSON scene and what it names; materials: BRDF, normal maps, procedural maps, presets
 inkmat_stage(inkmat_scene FOLDERS scene material
@@ -197,7 +210,6 @@ if(INKMAT_BUILD_TESTS)
     tests/fft_test.cpp
     tests/sampling_test.cpp
     tests/settings_table_test.cpp
-    tests/image_io_test.cpp
     tests/geometry_test.cpp
     tests/mesh_test.cpp
     tests/builtin_meshes_test.cpp
@@ -232,7 +244,7 @@ if(INKMAT_BUILD_TESTS)
     tests/gallery_test.cpp
     tests/regression_test.cpp
   )
-  target_link_libraries(inkmat_tests PRIVATE inkmat_reports TBB::tbb GTest::gtest GTest::gtest_main opencv::imgproc opencv::core OpenImageIO::OpenImageIO)
+  target_link_libraries(inkmat_tests PRIVATE inkmat_reports TBB::tbb GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
     INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
@@ -242,6 +254,17 @@ if(INKMAT_BUILD_TESTS)
   inkmat_defaults(inkmat_tests)
   include(cmake/InkmatTestSuites.cmake)
   inkmat_add_test_suites(inkmat_tests TIMEOUT 900)
+  # The image IO tests write their fixtures with OpenImageIO itself (tiled, mip-mapped files):
+  # a program of their own, so that the others do not load it.
+  add_executable(inkmat_image_tests tests/test_support.cpp tests/image_io_test.cpp)
+  target_link_libraries(inkmat_image_tests PRIVATE inkmat_reports GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO)
+  target_compile_definitions(inkmat_image_tests PRIVATE
+    INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
+    INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
+    INKMAT_REGRESSION_CASES="${CMAKE_CURRENT_SOURCE_DIR}/tests/regression"
+    INKMAT_CLI="$<TARGET_FILE:inkmat_cli>")
+  inkmat_defaults(inkmat_image_tests)
+  inkmat_add_test_suites(inkmat_image_tests TIMEOUT 900)
   # The stage graph is enforced by the build: a stage that includes a later stage's header does
   # not compile. Probes, built only by these tests: two back-edges must fail, with the header
   # not found; a forward edge with the same set-up must build.

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -16,32 +17,50 @@
 #include <mutex>
 #include <new>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <unistd.h>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/image_codec.h>
 #include <inkmat/core/input_file.h>
 #include <inkmat/core/interrupt.h>
+
+// Sanitizer builds (here, in the object every program that reads or writes an image links):
+// fontconfig (behind cairo's toy font API) keeps a few hundred bytes of its
+// configuration and resolved patterns for the life of the process where LeakSanitizer cannot
+// see them, and reports them at exit from every program that drew text (the CLI included,
+// whose exit code LSan would then change). They are allocated once, not per call. PLplot's
+// cairo driver draws its text with pango, which caches fonts the same way.
+#if defined(__SANITIZE_ADDRESS__)
+#define INKMAT_LSAN_HOOK 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define INKMAT_LSAN_HOOK 1
+#endif
+#endif
+#ifdef INKMAT_LSAN_HOOK
+extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
+  // OpenImageIO 2.4 keeps the error string of a failed ImageInput read in storage it never
+  // frees (seen reading a truncated PNG); the leak is the library's, once per failed read.
+  return "leak:libfontconfig.so\nleak:libpango-1.0.so\nleak:libpangoft2-1.0.so\nleak:libOpenImageIO.so\n";
+}
+#endif
 
 namespace inkmat {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Decoding and encoding is OpenImageIO's. What stays here: the file checks and the format
-// detection that give the errors their wording, the size limits checked before any pixel is
-// allocated, the truncation checks OpenImageIO leaves to the caller (see read_with_oiio), and the
-// conversion to and from Image's planar floats.
+// Decoding and encoding is OpenImageIO's, in the codec module (core/image_codec.h) loaded on
+// first use. What stays here: the file checks and the format detection that give the errors
+// their wording, the conversion to and from Image's planar floats, and atomic writing.
 
 constexpr const char* kAccepted = "accepted formats: PNG, JPEG, OpenEXR (.exr) and Radiance (.hdr)";
-// Limits against absurd headers: 2^20 per side, 2^30 pixels, and 2^32 samples (16 GiB as float).
-constexpr std::int64_t kMaxChannels = 64;
-// write_exr records the channel order here: OpenEXR itself stores channels sorted by name.
-constexpr const char* kChannelOrderAttribute = "inkmatChannelOrder";
 
 std::string errno_text(int err) { return std::error_code(err, std::generic_category()).message(); }
 
@@ -73,7 +92,7 @@ bool starts_with(const std::string& b, const char* magic, std::size_t n) {
   return b.size() >= n && std::memcmp(b.data(), magic, n) == 0;
 }
 
-enum class Format { png, jpeg, exr, hdr, unknown };
+using Format = ImageFormat;
 
 Format detect_format(const std::string& b) {
   if (starts_with(b, "\x89PNG\r\n\x1a\n", 8)) return Format::png;
@@ -90,17 +109,6 @@ const char* format_name(Format f) {
     case Format::exr: return "OpenEXR";
     case Format::hdr: return "Radiance .hdr";
     default: return "image";
-  }
-}
-
-// OpenImageIO's plugin for each format: chosen from the content, never from the file name.
-const char* oiio_format(Format f) {
-  switch (f) {
-    case Format::png: return "png";
-    case Format::jpeg: return "jpeg";
-    case Format::exr: return "openexr";
-    case Format::hdr: return "hdr";
-    default: return "";
   }
 }
 
@@ -131,217 +139,51 @@ std::string describe_unknown(const std::string& b, const std::string& path) {
   return "unknown image format: the content is " + kind + claimed + "; " + kAccepted;
 }
 
-void check_size(const std::string& path, const char* format, std::int64_t w, std::int64_t h, std::int64_t channels,
-                const ImageSizeLimit& limit) {
-  const std::string size = std::to_string(w) + "x" + std::to_string(h);
-  if (w <= 0 || h <= 0) fail(path, std::string("the ") + format + " image has zero size (" + size + ")");
-  if (w > limit.max_side_px || h > limit.max_side_px)
-    fail(path, std::string("the ") + format + " image is " + size + ", larger than the " +
-                   std::to_string(limit.max_side_px) + " pixels per side accepted here");
-  if (w * h > limit.max_pixels)
-    fail(path, std::string("the ") + format + " image is " + size + ", more than the " +
-                   std::to_string(limit.max_pixels) + " pixels accepted here");
-  if (channels > kMaxChannels)
-    fail(path, std::string("the ") + format + " image has " + std::to_string(channels) + " channels (expected at most " +
-                   std::to_string(kMaxChannels) + ")");
-}
-
-// OpenImageIO's messages come as several lines, often one problem told twice: one line,
-// each distinct part once.
-std::string one_line(const std::string& message) {
-  std::vector<std::string> parts;
-  std::istringstream lines(message);
-  for (std::string line; std::getline(lines, line);) {
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    if (line.empty() || line == "PNG library error") continue;  // says nothing beyond the line before
-    if (std::none_of(parts.begin(), parts.end(), [&](const std::string& p) { return p.find(line) != std::string::npos; }))
-      parts.push_back(line);
-  }
-  std::string joined;
-  for (const std::string& p : parts) joined += (joined.empty() ? "" : "; ") + p;
-  return joined.empty() ? "no reason given" : joined;
-}
-
-bool mentions(const std::string& message, std::initializer_list<const char*> words) {
-  const std::string m = lower(message);
-  return std::any_of(words.begin(), words.end(), [&](const char* w) { return m.find(w) != std::string::npos; });
-}
-
-// What the decoders say when the data stops early (libpng, libjpeg, OpenEXR, OpenImageIO's RGBE).
-bool says_truncated(const std::string& message) {
-  return mentions(message, {"end of file", "premature end", "unexpected end", "early end"});
-}
-
-// Turns a decoder's complaint into what is wrong with the file, followed by its own words.
-[[noreturn]] void fail_decoding(const std::string& path, Format format, const std::string& message) {
-  const std::string said = one_line(message);
-  const std::string name = format_name(format);
-  std::string what;
-  if (says_truncated(said)) what = "truncated " + name + " file: it ends before its image data does";
-  else if (mentions(said, {"crc error"})) what = "corrupt " + name + " file: CRC mismatch in one of its chunks";
-  else if (format == Format::png && mentions(said, {"data check", "invalid distance", "invalid block", "invalid code",
-                                                     "invalid stored", "too many length"}))
-    what = "corrupt PNG file: its compressed image data is damaged (zlib: bad checksum or deflate stream)";
-  else if (format == Format::png && mentions(said, {"ihdr"}))
-    what = "corrupt PNG file: its header (IHDR chunk) is invalid: zero size, too large, or an unknown bit depth or colour type";
-  else if (format == Format::exr && mentions(said, {"subsampled"}))
-    what = "unsupported OpenEXR file: subsampled channels (luminance/chroma files among them)";
-  else if (format == Format::hdr && mentions(said, {"image size specifier"}))
-    what = "corrupt Radiance .hdr file: missing or unreadable resolution line (expected \"-Y H +X W\" after the blank line "
-           "that ends the header)";
-  else if (format == Format::hdr && mentions(said, {"format specifier"}))
-    what = "corrupt Radiance .hdr file: no FORMAT=32-bit_rle_rgbe line in its header";
-  else what = "corrupt or truncated " + name + " file";
-  fail(path, what + " (OpenImageIO: " + said + ")");
-}
-
-// Which of the file's channels to read, under which names. EXR: the order write_exr recorded;
-// else R,G,B; else Y; else every channel, sorted by name as OpenEXR stores them. Other formats:
-// R,G,B or one gray Y; alpha is dropped.
-struct ChannelChoice {
-  std::vector<int> index;
-  std::vector<std::string> names;
-};
-
-ChannelChoice choose_channels(const OIIO::ImageSpec& spec, Format format) {
-  ChannelChoice choice;
-  auto add = [&](const std::string& name, const std::string& as) {
-    choice.index.push_back(spec.channelindex(name));
-    choice.names.push_back(as);
-  };
-  if (format != Format::exr) {
-    if (spec.nchannels >= 3) {
-      choice.index = {0, 1, 2};
-      choice.names = {"R", "G", "B"};
-    } else {
-      choice.index = {0};
-      choice.names = {"Y"};
-    }
-    return choice;
-  }
-  std::vector<std::string> all(spec.channelnames.begin(), spec.channelnames.end());
-  std::sort(all.begin(), all.end());
-  if (const OIIO::ParamValue* order = spec.find_attribute(kChannelOrderAttribute);
-      order && order->type().basetype == OIIO::TypeDesc::STRING) {
-    std::vector<std::string> recorded;
-    for (int i = 0; i < static_cast<int>(order->type().basevalues()); ++i)
-      recorded.emplace_back(order->get_ustring_indexed(i).string());
-    std::vector<std::string> sorted = recorded;
-    std::sort(sorted.begin(), sorted.end());
-    if (sorted == all) {  // else the file was edited since: fall through
-      for (const std::string& name : recorded) add(name, name);
-      return choice;
-    }
-  }
-  auto has = [&](const char* name) { return spec.channelindex(name) >= 0; };
-  if (has("R") && has("G") && has("B")) {
-    for (const char* name : {"R", "G", "B"}) add(name, name);
-  } else if (has("Y")) {
-    add("Y", "Y");
-  } else {
-    for (const std::string& name : all) add(name, name);
-  }
-  return choice;
-}
-
-// Reads channels [first, end) of level 0 as T, in one call, and copies the chosen ones into
-// planes. Integer samples are divided (not multiplied by 1/255) so that k/255 is the float nearest to it.
-template <typename T>
-bool read_planes(OIIO::ImageInput& input, OIIO::TypeDesc type, int first, int end, const ChannelChoice& choice,
-                 float divisor, Image& image) {
-  const std::size_t n = image.pixel_count(), stride = static_cast<std::size_t>(end - first);
-  const std::unique_ptr<T[]> samples(new T[n * stride]);  // not zeroed: the read fills it all
-  if (!input.read_image(0, 0, first, end, type, samples.get())) return false;
-  for (std::size_t c = 0; c < choice.index.size(); ++c) {
-    float* plane = image.plane(static_cast<int>(c));
-    const T* s = samples.get() + (choice.index[c] - first);
-    for (std::size_t i = 0; i < n; ++i) plane[i] = static_cast<float>(s[i * stride]) / divisor;
-  }
-  return true;
-}
-
-// Radiance files may store rows bottom-up or pixels right-to-left; OpenImageIO reports that as
-// the TIFF/Exif "Orientation" instead of turning the pixels round.
-void apply_hdr_orientation(const std::string& path, int orientation, Image& image) {
-  if (orientation == 1) return;
-  if (orientation < 1 || orientation > 4)
-    fail(path, "unsupported Radiance .hdr orientation (rows stored as columns); expected -Y/+Y then +X/-X");
-  const bool flip_x = orientation == 2 || orientation == 3, flip_y = orientation == 3 || orientation == 4;
-  const int w = image.width(), h = image.height();
-  for (int c = 0; c < image.channels(); ++c) {
-    float* p = image.plane(c);
-    for (int y = 0; y < h; ++y) {
-      float* row = p + static_cast<std::ptrdiff_t>(y) * w;
-      if (flip_x) std::reverse(row, row + w);
-      if (flip_y && y < h / 2) std::swap_ranges(row, row + w, p + static_cast<std::ptrdiff_t>(h - 1 - y) * w);
-    }
-  }
-}
-
-Image read_with_oiio(const std::string& path, Format format, const ImageSizeLimit& limit) {
-  std::unique_ptr<OIIO::ImageInput> input = OIIO::ImageInput::create(oiio_format(format));
-  if (!input) fail(path, std::string("cannot read ") + format_name(format) + " files: " + one_line(OIIO::geterror()));
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);  // PNG: keep colour as stored, not multiplied by alpha
-  OIIO::ImageSpec spec;
-  if (!input->open(path, spec, config)) fail_decoding(path, format, input->geterror());
-
-  if (spec.deep) fail(path, "unsupported OpenEXR file: deep data");
-  if (spec.depth > 1) fail(path, std::string("unsupported ") + format_name(format) + " file: a volume (depth > 1)");
-  const ChannelChoice choice = choose_channels(spec, format);
-  if (choice.index.empty()) fail(path, "the OpenEXR file has no channels");
-  check_size(path, format_name(format), spec.width, spec.height, static_cast<std::int64_t>(choice.index.size()), limit);
-
-  // One read of the channel range that holds the chosen ones; 8/16-bit data as stored.
-  const int first = *std::min_element(choice.index.begin(), choice.index.end());
-  const int end = *std::max_element(choice.index.begin(), choice.index.end()) + 1;
-  Image image(spec.width, spec.height, choice.names);
-  const bool integer = format == Format::png || format == Format::jpeg;
-  bool ok;
-  if (integer && spec.format.size() == 2) ok = read_planes<std::uint16_t>(*input, OIIO::TypeDesc::UINT16, first, end, choice, 65535.0f, image);
-  else if (integer) ok = read_planes<unsigned char>(*input, OIIO::TypeDesc::UINT8, first, end, choice, 255.0f, image);
-  else ok = read_planes<float>(*input, OIIO::TypeDesc::FLOAT, first, end, choice, 1.0f, image);
-  // A JPEG cut short decodes "successfully" (the rest grey) with only a warning; other warnings
-  // (stray bytes between markers, say) leave the image whole, as libjpeg's callers usually allow.
-  if (const std::string message = input->geterror(); !ok || says_truncated(message)) fail_decoding(path, format, message);
-
-  if (format == Format::exr) {
-    // OpenEXR reads level 0 without looking at the smaller mip-map levels, so a file cut inside
-    // them would pass: reading them all (a third of level 0's pixels) notices.
-    std::vector<unsigned char> level_buffer;
-    for (int level = 1;; ++level) {
-      const OIIO::ImageSpec dims = input->spec_dimensions(0, level);
-      if (dims.format == OIIO::TypeDesc::UNKNOWN) break;
-      level_buffer.resize(dims.image_bytes());
-      if (!input->read_image(0, level, 0, dims.nchannels, OIIO::TypeDesc::UNKNOWN, level_buffer.data()))
-        fail_decoding(path, format, "mip-map level " + std::to_string(level) + ": " + input->geterror());
-    }
-  }
-
-  if (format == Format::hdr) apply_hdr_orientation(path, spec.get_int_attribute("Orientation", 1), image);
-  return image;
-}
-
-// Encodes the rows that strip(y0, y1) interleaves (in spec.format) and returns, with `plugin`
-// whatever the file name. Errors name `path` (the target, not the temporary).
-void write_with_oiio(const char* plugin, const char* format, const std::string& temp, const std::string& path,
-                     const OIIO::ImageSpec& spec, const std::function<const void*(int y0, int y1)>& strip) {
-  std::unique_ptr<OIIO::ImageOutput> output = OIIO::ImageOutput::create(plugin);
-  if (!output) fail(path, std::string("cannot write the ") + format + " file: " + one_line(OIIO::geterror()));
-  auto failed = [&] { fail(path, std::string("cannot write the ") + format + " file: " + one_line(output->geterror())); };
-  if (!output->open(temp, spec)) failed();
-  constexpr int kStrip = 64;  // rows per call: a multiple of every OpenEXR chunk height
-  for (int y0 = 0; y0 < spec.height; y0 += kStrip) {
-    const int y1 = std::min(spec.height, y0 + kStrip);
-    if (!output->write_scanlines(y0, y1, 0, spec.format, strip(y0, y1))) failed();
-  }
-  if (!output->close()) failed();
-}
 
 std::uint16_t quantise(float v, bool encode, double max) {
   double d = std::isnan(v) ? 0.0 : std::clamp(static_cast<double>(v), 0.0, 1.0);
   if (encode) d = linear_to_srgb(d);
   return static_cast<std::uint16_t>(std::lround(d * max));
+}
+
+#ifndef INKMAT_CODEC_DIR
+#define INKMAT_CODEC_DIR ""
+#endif
+constexpr const char* kCodecFile = "libinkmat_image_codec.so";
+
+// The codec module, loaded once: from $INKMAT_IMAGE_CODEC if set, else beside the running
+// program, else from where the build put it. An installation problem, not the user's input:
+// a failure is an internal error naming every place looked at.
+const ImageCodec& codec() {
+  static const ImageCodec* loaded = [] {
+    std::vector<std::string> candidates;
+    if (const char* env = std::getenv("INKMAT_IMAGE_CODEC"); env && *env) candidates.emplace_back(env);
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      candidates.push_back((exe.parent_path() / kCodecFile).string());
+      candidates.push_back((exe.parent_path() / ".." / "lib" / "inkmat" / kCodecFile).string());
+    }
+    if (*INKMAT_CODEC_DIR) candidates.push_back((fs::path(INKMAT_CODEC_DIR) / kCodecFile).string());
+    std::string tried;
+    for (const std::string& path : candidates) {
+      if (!fs::exists(path, ec)) {
+        tried += "\n  " + path + ": not there";
+        continue;
+      }
+      void* module = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!module) {
+        tried += "\n  " + path + ": " + ::dlerror();
+        continue;
+      }
+      using Entry = const ImageCodec* (*)();
+      if (auto entry = reinterpret_cast<Entry>(::dlsym(module, "inkmat_image_codec"))) return entry();
+      tried += "\n  " + path + ": no inkmat_image_codec symbol";
+    }
+    throw std::runtime_error(std::string("cannot load the image codec module ") + kCodecFile +
+                             " (set INKMAT_IMAGE_CODEC to its path); looked at:" + tried);
+  }();
+  return *loaded;
 }
 
 }  // namespace
@@ -353,7 +195,10 @@ Image read_image(const std::string& path, const ImageSizeLimit& limit) {
   if (format == Format::hdr && head.find("FORMAT=32-bit_rle_xyze") != std::string::npos)
     fail(path, "unsupported Radiance .hdr file: XYZE data (only RGBE is read)");
   try {
-    return read_with_oiio(path, format, limit);
+    DecodedImage decoded = codec().read(path, format, limit.max_side_px, limit.max_pixels);
+    Image image(decoded.width, decoded.height, std::move(decoded.channel_names));
+    image.data() = std::move(decoded.data);
+    return image;
   } catch (const InputError&) {
     throw;
   } catch (const std::bad_alloc&) {
@@ -370,11 +215,11 @@ void write_png(const Image& image, const std::string& path, const PngWriteOption
   const int out = image.channels() == 1 ? 1 : 3;
   const bool deep = options.bit_depth == 16;
   const double max = deep ? 65535.0 : 255.0;
-  OIIO::ImageSpec spec(image.width(), image.height(), out, deep ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
-  // zlib level 1 and the "sub" filter, as the OpenCV encoder used before: 4x faster than
-  // OpenImageIO's default (level 6) at 1024², for files about as large.
-  spec.attribute("png:compressionLevel", 1);
-  spec.attribute("png:filter", 0x10);  // PNG_FILTER_SUB
+  EncodeSpec spec;
+  spec.width = image.width();
+  spec.height = image.height();
+  spec.channels = out;
+  spec.sample = deep ? EncodeSpec::Sample::u16 : EncodeSpec::Sample::u8;
   std::vector<std::uint16_t> deep_strip;
   std::vector<unsigned char> strip;
   auto fill = [&](int y0, int y1) -> const void* {
@@ -391,7 +236,7 @@ void write_png(const Image& image, const std::string& path, const PngWriteOption
         }
     return deep ? static_cast<const void*>(deep_strip.data()) : strip.data();
   };
-  write_atomically(path, [&](const std::string& temp) { write_with_oiio("png", "PNG", temp, path, spec, fill); });
+  write_atomically(path, [&](const std::string& temp) { codec().write(Format::png, temp, path, spec, fill); });
 }
 
 void write_exr(const Image& image, const std::string& path) {
@@ -405,12 +250,12 @@ void write_exr(const Image& image, const std::string& path) {
                  "channel name \"" << names[i] << "\" repeats");
   }
   const int channels = image.channels();
-  OIIO::ImageSpec spec(image.width(), image.height(), channels, OIIO::TypeDesc::FLOAT);
-  spec.channelnames = names;
-  spec.attribute("compression", "zip");
-  std::vector<OIIO::ustring> order(names.begin(), names.end());
-  spec.attribute(kChannelOrderAttribute, OIIO::TypeDesc(OIIO::TypeDesc::STRING, channels), order.data());
-  spec.attribute("DateTime", "");  // else OpenImageIO stamps the time of writing: same image, same bytes
+  EncodeSpec spec;
+  spec.width = image.width();
+  spec.height = image.height();
+  spec.channels = channels;
+  spec.sample = EncodeSpec::Sample::f32;
+  spec.channel_names = names;
   std::vector<float> strip;
   auto fill = [&](int y0, int y1) -> const void* {
     const std::size_t row = static_cast<std::size_t>(image.width()), n = static_cast<std::size_t>(y1 - y0) * row;
@@ -422,7 +267,7 @@ void write_exr(const Image& image, const std::string& path) {
     }
     return strip.data();
   };
-  write_atomically(path, [&](const std::string& temp) { write_with_oiio("openexr", "OpenEXR", temp, path, spec, fill); });
+  write_atomically(path, [&](const std::string& temp) { codec().write(Format::exr, temp, path, spec, fill); });
 }
 
 namespace {

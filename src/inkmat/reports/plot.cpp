@@ -27,25 +27,6 @@
 #include <utility>
 #include <vector>
 
-// Sanitizer builds: fontconfig (behind cairo's toy font API) keeps a few hundred bytes of its
-// configuration and resolved patterns for the life of the process where LeakSanitizer cannot
-// see them, and reports them at exit from every program that drew text (the CLI included,
-// whose exit code LSan would then change). They are allocated once, not per call. PLplot's
-// cairo driver draws its text with pango, which caches fonts the same way.
-#if defined(__SANITIZE_ADDRESS__)
-#define INKMAT_PLOT_LSAN_HOOK 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define INKMAT_PLOT_LSAN_HOOK 1
-#endif
-#endif
-#ifdef INKMAT_PLOT_LSAN_HOOK
-extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
-  // OpenImageIO 2.4 keeps the error string of a failed ImageInput read in storage it never
-  // frees (seen reading a truncated PNG); the leak is the library's, once per failed read.
-  return "leak:libfontconfig.so\nleak:libpango-1.0.so\nleak:libpangoft2-1.0.so\nleak:libOpenImageIO.so\n";
-}
-#endif
 
 namespace inkmat {
 namespace {
