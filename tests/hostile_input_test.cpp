@@ -222,6 +222,24 @@ std::vector<HostileCase> cases() {
     f.text("scene.json", scene_with(R"({"material": {"diffuse_map": "d.exr"}})"));
   }, "holds NaN or infinite values");
 
+  // ---- numbers that would overflow downstream
+  scene_text("ClassicLobeCoefficientAt1e300",
+             scene_with(R"({"material": {"brdf": {"form": "classic", "rho_d": 0.3, "lobes": [{"cxy": -1e300, "cz": 1e300, "n": 10}]}}})"),
+             "material.brdf.lobes[0].cxy");
+  scene_text("ClassicLobePeakOverflows",
+             scene_with(R"({"material": {"brdf": {"form": "classic", "rho_d": 0.3, "lobes": [{"cxy": -2, "cz": 2, "n": 1000}]}}})"),
+             "peak value");
+  scene_text("NganLobeCoefficientTooLarge",
+             scene_with(R"({"material": {"brdf": {"lobes": [{"cxy": -1e7, "cz": 1, "n": 10, "rho_s": 0.1}]}}})"),
+             "material.brdf.lobes[0].cxy");
+  scene_text("LobeExponentTooLarge",
+             scene_with(R"({"material": {"brdf": {"lobes": [{"cxy": -1, "cz": 1, "n": 1e9, "rho_s": 0.1}]}}})"),
+             "material.brdf.lobes[0].n");
+  scene_text("NegativeSeed", scene_with(R"({"seed": -1})"), "seed");
+  scene_text("FractionalSeed", scene_with(R"({"seed": 1.5})"), "seed");
+  scene_text("ResolutionBeyondTheMaximum", scene_with(R"({"camera": {"resolution": [100000, 40]}})"), "camera.resolution");
+  scene_text("NaNIsNotJson", R"({"camera": {"extent": NaN}})", "malformed JSON");
+
   // ---- outputs the system refuses
   c.push_back({"OutputUnderAFile", [](const Fixture& f) { f.text("afile", "x"); },
                kRender + "--default --resolution 32 -o {dir}/afile/out.svg", 2, "does not exist"});
@@ -235,6 +253,24 @@ std::vector<HostileCase> cases() {
   c.push_back({"PngInAMissingFolder", [](const Fixture&) {},
                kRender + "--default --resolution 32 -o {dir}/out.svg --png {dir}/no/out.png", 2, "does not exist"});
 
+  c.push_back({"PhotorealToAJpeg", [](const Fixture&) {}, "photoreal -q --default -o {dir}/p.jpg", 2, "expected a .png or .exr"});
+  c.push_back({"GbufferOutIsAFile", [](const Fixture& f) { f.text("g", "x"); }, "gbuffer -q --default --out {dir}/g", 2,
+               "expected a folder"});
+  c.push_back({"SvgNamedPng", [](const Fixture&) {}, kRender + "--default --resolution 32 -o {dir}/out.png", 2,
+               "expected a file name ending in .svg"});
+  c.push_back({"EmptySceneName", [](const Fixture&) {}, kRender + "'' -o {dir}/out.svg", 2, "expected a scene file"});
+
+  // ---- inkmat tone on hostile images
+  auto tone_case = [&](std::string name, std::function<void(const Fixture&)> prepare, std::string extra, std::string fragment) {
+    c.push_back({std::move(name), std::move(prepare), "tone -q {dir}/in.png -o {dir}/out.svg " + extra, 2, std::move(fragment)});
+  };
+  tone_case("ToneImageIsAFifo", [](const Fixture& f) { f.fifo("in.png"); }, "", "is a FIFO");
+  tone_case("ToneImageIsAFolder", [](const Fixture& f) { f.folder("in.png"); }, "", "is a folder");
+  tone_case("ToneImageClaims20000Square", [](const Fixture& f) { f.text("in.png", png_claiming(20000, 20000)); }, "",
+            "pixels per side");
+  tone_case("ToneImageIsText", [](const Fixture& f) { f.text("in.png", "hello"); }, "", "unknown image format");
+  tone_case("ToneWidthZero", [](const Fixture& f) { f.text("in.png", "hello"); }, "--width-px 0", "width-px");
+
   // ---- --settings files
   auto settings_case = [&](std::string name, std::function<void(const Fixture&)> prepare, std::string fragment) {
     c.push_back({std::move(name), std::move(prepare),
@@ -244,6 +280,11 @@ std::vector<HostileCase> cases() {
   settings_case("SettingsIsAFolder", [](const Fixture& f) { f.folder("s.json"); }, "is a folder");
   settings_case("SettingsNestTooDeep", [](const Fixture& f) { f.text("s.json", R"({"style": )" + nested("[", "]", 1000) + "}"); },
                 "nests deeper than 64 levels");
+  settings_case("SettingsIsEmpty", [](const Fixture& f) { f.text("s.json", ""); }, "malformed JSON");
+  settings_case("SettingsIsAnArray", [](const Fixture& f) { f.text("s.json", "[]"); }, "expected");
+  settings_case("SettingsStyleUnknownKey", [](const Fixture& f) { f.text("s.json", R"({"style": {"markz": "hatch"}})"); },
+                "markz");
+  settings_case("SettingsIsADevice", [](const Fixture& f) { fs::create_symlink("/dev/zero", f.path("s.json")); }, "is a device");
   settings_case("SettingsDuplicateStyle", [](const Fixture& f) { f.text("s.json", R"({"style": {}, "style": {}})"); },
                 "the key \"style\" appears twice");
 
@@ -276,6 +317,25 @@ std::vector<HostileCase> cases() {
     f.fifo("ab/fifo.exr");
     f.save_abstraction_json(j);
   }, "is a FIFO");
+  edit_abstraction("AbstractionWrongFormat", [](json& j) { j["format"] = "something-else"; }, "format");
+  edit_abstraction("AbstractionFutureVersion", [](json& j) { j["version"] = 999; }, "version");
+  edit_abstraction("AbstractionNegativeExposure", [](json& j) { j["exposure"] = -1; }, "exposure");
+  edit_abstraction("AbstractionUnknownIntensitySource", [](json& j) { j["texture"]["intensity_source"] = "magic"; },
+                   "texture.intensity_source");
+  edit_abstraction("AbstractionPointIsNotAPair", [](json& j) {
+    j["feature_lines"] = json::array({{{"closed", false}, {"points", {{1, 2, 3}}}}});
+  }, "feature_lines[0].points[0]");
+  edit_abstraction("AbstractionUnknownKey", [](json& j) { j["extra"] = 1; }, "extra");
+  abstraction_case("AbstractionToneHasThreeChannels", [](const Fixture& f) {
+    f.abstraction();
+    const Image tone = read_image(f.path("ab/tone.exr"));
+    f.exr("ab/tone.exr", Image(tone.width(), tone.height(), {"R", "G", "B"}, 0.5f));
+  }, "channel");
+  abstraction_case("AbstractionToneOfTheWrongSize", [](const Fixture& f) {
+    f.abstraction();
+    f.exr("ab/tone.exr", gray(7, 5, 0.5f));
+  }, "inputs.view");
+  abstraction_case("AbstractionFolderWithoutJson", [](const Fixture& f) { f.folder("ab"); }, "does not exist");
   abstraction_case("AbstractionToneHoldsNaN", [](const Fixture& f) {
     f.abstraction();
     const Image tone = read_image(f.path("ab/tone.exr"));
@@ -381,10 +441,29 @@ TEST(Interrupted, RenderKilledMidwayLeavesNothing) {
   }
 }
 
-TEST(HostileTable, HasAtLeastFiftyCasesWithUniqueNames) {
+// std::bad_alloc anywhere becomes exit code 3 and a message, with nothing written: an 8192²
+// render under a 1.2 GB address-space limit. (The sanitizers reserve terabytes of address
+// space, so there the limit cannot be set.)
+TEST(OutOfMemory, RenderBeyondTheAddressSpaceLimitExitsWith3AndWritesNothing) {
+  if (testing::sanitized()) GTEST_SKIP() << "ulimit -v is not usable under AddressSanitizer";
+  TempDir dir;
+  const std::string command = std::string("sh -c 'ulimit -v 1200000; \"") + INKMAT_CLI + "\" render -q --default --resolution 8192 -o " +
+                              dir.file("out.svg") + " --png " + dir.file("out.png") + " </dev/null 2>&1; echo exit=$?'";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+  pclose(pipe);
+  EXPECT_NE(output.find("out of memory while running 'render'"), std::string::npos) << output;
+  EXPECT_NE(output.find("exit=3"), std::string::npos) << output;
+  EXPECT_TRUE(entries(dir.path()).empty()) << output;
+}
+
+TEST(HostileTable, HasAtLeastEightyCasesWithUniqueNames) {
   std::set<std::string> names;
   for (const HostileCase& hc : cases()) EXPECT_TRUE(names.insert(hc.name).second) << hc.name;
-  EXPECT_GE(names.size(), 50u);
+  EXPECT_GE(names.size(), 80u);
 }
 
 }  // namespace

@@ -18,6 +18,9 @@ namespace {
 
 constexpr int kMaxResolution = 16384;
 constexpr int kMaxMapSize = 8192;
+// The largest peak a classic Lafortune lobe may reach (max|C|^n): far above any fit of a real
+// material, far below what overflows once multiplied by the lighting.
+constexpr int kMaxLobePeakExponent = 30;
 
 struct Reader {
   std::string file;
@@ -121,12 +124,19 @@ struct Reader {
       for (const JsonNode& l : lobes->elements()) {
         l.require_object();
         LafortuneLobeParams lp;
-        const NumberRange coefficient = NumberRange::any();
+        // Coefficients bounded so that nothing downstream squares them past a double.
+        const NumberRange coefficient = NumberRange::closed(-1e6, 1e6);
         lp.n = l.at("n").as_number({0, 1e6, false, false});
         if (p.form == LafortuneForm::classic) {
           lp.cxy = l.at("cxy").as_color(coefficient);
           lp.cz = l.at("cz").as_color(coefficient);
           if (l.has("rho_s")) l.at("rho_s").fail("'rho_s' belongs to the \"ngan\" form; a \"classic\" lobe's strength is in its coefficients");
+          // A classic lobe peaks at max|C|^n: validate the product, not only each value.
+          double c = 0;
+          for (int k = 0; k < 3; ++k) c = std::max({c, std::abs(lp.cxy[k]), std::abs(lp.cz[k])});
+          if (c > 1 && lp.n * std::log10(c) > kMaxLobePeakExponent)
+            l.fail("the lobe's peak value max(|cxy|, |cz|)^n is 10^" + std::to_string(static_cast<long long>(lp.n * std::log10(c))) +
+                   " (expected at most 10^" + std::to_string(kMaxLobePeakExponent) + ": lower n or the coefficients)");
         } else {
           const double cxy = l.at("cxy").as_number(coefficient), cz = l.at("cz").as_number(coefficient);
           if (std::max(std::abs(cxy), std::abs(cz)) == 0) l.at("cz").fail("expected 'cxy' and 'cz' not both zero (the lobe has no direction)");
