@@ -238,6 +238,8 @@ std::vector<HostileCase> cases() {
   scene_text("NegativeSeed", scene_with(R"({"seed": -1})"), "seed");
   scene_text("FractionalSeed", scene_with(R"({"seed": 1.5})"), "seed");
   scene_text("ResolutionBeyondTheMaximum", scene_with(R"({"camera": {"resolution": [100000, 40]}})"), "camera.resolution");
+  scene_text("ExtentBeyondTheImplicitBound", scene_with(R"({"camera": {"extent": 1e308}})"),
+             "camera.extent: expected a positive number (of magnitude at most 1e+300), got 1e+308");
   scene_text("NaNIsNotJson", R"({"camera": {"extent": NaN}})", "malformed JSON");
 
   // ---- outputs the system refuses

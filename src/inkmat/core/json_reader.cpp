@@ -251,7 +251,11 @@ void JsonNode::finish() const {
 double JsonNode::as_number(const NumberRange& range) const {
   if (!value_->is_number()) fail("expected " + range.describe() + ", got " + describe_json(*value_));
   const double v = value_->get<double>();
-  if (!range.contains(v)) fail("expected " + range.describe() + ", got " + describe_json(*value_));
+  if (!range.contains(v)) {
+    // Beyond the implicit bound of an open-ended range: say the bound, not only the kind.
+    const bool implicit = std::isfinite(v) && ((v > range.max && range.max >= 1e299) || (v < range.min && range.min <= -1e299));
+    fail("expected " + range.describe() + (implicit ? " (of magnitude at most 1e+300)" : "") + ", got " + describe_json(*value_));
+  }
   return v;
 }
 
