@@ -462,6 +462,25 @@ TEST(OutOfMemory, RenderBeyondTheAddressSpaceLimitExitsWith3AndWritesNothing) {
   EXPECT_TRUE(entries(dir.path()).empty()) << output;
 }
 
+// INKMAT_THREADS is input too: anything but a thread count from 1 to 1024 stops with exit 2.
+TEST(HostileEnvironment, BadThreadCountIsAnInputError) {
+  for (const char* value : {"abc", "-2", "0", "99999", "4x"}) {
+    TempDir dir;
+    const std::string command = std::string("INKMAT_THREADS='") + value + "' '" + INKMAT_CLI +
+                                "' render -q --default --resolution 32 -o " + dir.file("out.svg") + " </dev/null 2>&1; echo exit=$?";
+    FILE* pipe = popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string output;
+    char buffer[4096];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+    pclose(pipe);
+    EXPECT_NE(output.find("INKMAT_THREADS: expected a whole number of threads from 1 to 1024"), std::string::npos)
+        << value << ":\n" << output;
+    EXPECT_NE(output.find("exit=2"), std::string::npos) << value << ":\n" << output;
+    EXPECT_TRUE(entries(dir.path()).empty()) << value;
+  }
+}
+
 TEST(HostileTable, HasAtLeastEightyCasesWithUniqueNames) {
   std::set<std::string> names;
   for (const HostileCase& hc : cases()) EXPECT_TRUE(names.insert(hc.name).second) << hc.name;

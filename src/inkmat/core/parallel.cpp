@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
@@ -9,6 +10,8 @@
 #include <tbb/parallel_invoke.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
+
+#include <inkmat/core/error.h>
 
 namespace inkmat {
 
@@ -19,8 +22,16 @@ namespace {
 void apply_thread_limit() {
   static const tbb::global_control* const limit = []() -> const tbb::global_control* {
     const char* env = std::getenv("INKMAT_THREADS");
-    const int n = env ? std::atoi(env) : 0;
-    if (n <= 0) return nullptr;
+    if (env == nullptr || *env == '\0') return nullptr;
+    // Digits only, 1 .. kMaxThreads: "abc" or "-2" is the user's mistake, not "no limit".
+    constexpr int kMaxThreads = 1024;
+    const std::string text(env);
+    int n = 0;
+    const bool digits = text.size() <= 4 && text.find_first_not_of("0123456789") == std::string::npos;
+    if (digits) n = std::stoi(text);
+    if (!digits || n < 1 || n > kMaxThreads)
+      throw InputError("INKMAT_THREADS", "", "expected a whole number of threads from 1 to " + std::to_string(kMaxThreads) +
+                                                 " (the environment variable), got '" + text + "'");
     return new tbb::global_control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
   }();
   static_cast<void>(limit);
