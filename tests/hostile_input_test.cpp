@@ -375,6 +375,17 @@ std::vector<HostileCase> cases() {
   return c;
 }
 
+// What a shell command prints on stdout.
+std::string shell_output(const std::string& command) {
+  std::string output;
+  if (FILE* pipe = popen(command.c_str(), "r")) {
+    char buffer[4096];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+    pclose(pipe);
+  }
+  return output;
+}
+
 // Every path under dir, relative, files and folders.
 std::set<std::string> entries(const fs::path& dir) {
   std::set<std::string> out;
@@ -424,12 +435,7 @@ TEST(Interrupted, RenderKilledMidwayLeavesNothing) {
                                   out + ".svg --png " + out + ".png --pdf " + out + ".pdf --debug-dir " + out +
                                   "-stages </dev/null >/dev/null 2>&1 & pid=$!; sleep " + std::to_string(delay) +
                                   "; kill -" + signal_name + " $pid; wait $pid; echo $?'";
-      FILE* pipe = popen(command.c_str(), "r");
-      ASSERT_NE(pipe, nullptr);
-      char buffer[64] = {0};
-      const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, pipe);
-      pclose(pipe);
-      const int code = std::atoi(std::string(buffer, n).c_str());
+      const int code = std::atoi(shell_output(command).c_str());
       const std::set<std::string> left = entries(dir.path());
       if (code == 0) {
         // The render finished before the signal: then every output is there.
@@ -451,12 +457,7 @@ TEST(OutOfMemory, RenderBeyondTheAddressSpaceLimitExitsWith3AndWritesNothing) {
   TempDir dir;
   const std::string command = std::string("sh -c 'ulimit -v 1200000; \"") + INKMAT_CLI + "\" render -q --default --resolution 8192 -o " +
                               dir.file("out.svg") + " --png " + dir.file("out.png") + " </dev/null 2>&1; echo exit=$?'";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
-  pclose(pipe);
+  const std::string output = shell_output(command);
   EXPECT_NE(output.find("out of memory while running 'render'"), std::string::npos) << output;
   EXPECT_NE(output.find("exit=3"), std::string::npos) << output;
   EXPECT_TRUE(entries(dir.path()).empty()) << output;
@@ -468,12 +469,7 @@ TEST(HostileEnvironment, BadThreadCountIsAnInputError) {
     TempDir dir;
     const std::string command = std::string("INKMAT_THREADS='") + value + "' '" + INKMAT_CLI +
                                 "' render -q --default --resolution 32 -o " + dir.file("out.svg") + " </dev/null 2>&1; echo exit=$?";
-    FILE* pipe = popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::string output;
-    char buffer[4096];
-    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
-    pclose(pipe);
+    const std::string output = shell_output(command);
     EXPECT_NE(output.find("INKMAT_THREADS: expected a whole number of threads from 1 to 1024"), std::string::npos)
         << value << ":\n" << output;
     EXPECT_NE(output.find("exit=2"), std::string::npos) << value << ":\n" << output;

@@ -16,6 +16,17 @@ namespace inkmat {
 
 enum class ImageFormat { png, jpeg, exr, hdr, unknown };
 
+/// The format's name in messages ("PNG", "Radiance .hdr"); inline, so the module needs no symbol.
+inline const char* format_name(ImageFormat f) {
+  switch (f) {
+    case ImageFormat::png: return "PNG";
+    case ImageFormat::jpeg: return "JPEG";
+    case ImageFormat::exr: return "OpenEXR";
+    case ImageFormat::hdr: return "Radiance .hdr";
+    default: return "image";
+  }
+}
+
 /// A decoded image: planar floats, channel c of (x, y) at data[(c * height + y) * width + x].
 struct DecodedImage {
   int width = 0, height = 0;

@@ -32,16 +32,6 @@ std::string lower(std::string s) {
   return s;
 }
 
-const char* format_name(Format f) {
-  switch (f) {
-    case Format::png: return "PNG";
-    case Format::jpeg: return "JPEG";
-    case Format::exr: return "OpenEXR";
-    case Format::hdr: return "Radiance .hdr";
-    default: return "image";
-  }
-}
-
 // OpenImageIO's plugin for each format: chosen from the content, never from the file name.
 const char* oiio_format(Format f) {
   switch (f) {

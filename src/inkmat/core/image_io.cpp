@@ -102,16 +102,6 @@ Format detect_format(const std::string& b) {
   return Format::unknown;
 }
 
-const char* format_name(Format f) {
-  switch (f) {
-    case Format::png: return "PNG";
-    case Format::jpeg: return "JPEG";
-    case Format::exr: return "OpenEXR";
-    case Format::hdr: return "Radiance .hdr";
-    default: return "image";
-  }
-}
-
 // Names what an unaccepted file looks like, so the message says more than "unknown".
 std::string describe_unknown(const std::string& b, const std::string& path) {
   std::string kind;
