@@ -12,6 +12,13 @@ endif()
 option(INKMAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (test configuration)" OFF)
 option(INKMAT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(INKMAT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(INKMAT_FUZZ "Build the libFuzzer targets of tests/fuzz with clang, everything instrumented (make fuzz)" OFF)
+if(INKMAT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "INKMAT_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(INKMAT_SANITIZE ON)
+endif()
 
 # Warnings and sanitizers: PRIVATE to each of our targets (inkmat_defaults below), so that a
 # project linking inkmat does not inherit them.
@@ -22,6 +29,9 @@ function(inkmat_defaults target)
   if(INKMAT_SANITIZE)
     target_compile_options(${target} PRIVATE ${INKMAT_SANITIZER_FLAGS})
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  if(INKMAT_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)  # coverage for libFuzzer
   endif()
 endfunction()
 
@@ -95,6 +105,7 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/polyline.cpp
     src/inkmat/core/raster.cpp
     src/inkmat/core/blur.cpp
+    src/inkmat/core/budget.cpp
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb opencv::imgproc opencv::core fftw3::fftw3 ${CMAKE_DL_LIBS})
 target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
@@ -105,7 +116,9 @@ target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}
 add_library(inkmat_image_codec MODULE src/inkmat/core/image_codec_oiio.cpp)
 target_include_directories(inkmat_image_codec PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include/inkmat_core)
 target_link_libraries(inkmat_image_codec PRIVATE OpenImageIO::OpenImageIO)
-target_link_options(inkmat_image_codec PRIVATE -Wl,--no-undefined)
+if(NOT INKMAT_FUZZ)  # clang leaves the sanitizer runtime to the executable
+  target_link_options(inkmat_image_codec PRIVATE -Wl,--no-undefined)
+endif()
 set_target_properties(inkmat_image_codec PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                                     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 inkmat_defaults(inkmat_image_codec)
@@ -286,6 +299,33 @@ if(INKMAT_BUILD_TESTS)
   add_test(NAME GalleryInChromium.EveryImageLoads
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/gallery_browser_test.sh $<TARGET_FILE:inkmat_cli>)
   set_tests_properties(GalleryInChromium.EveryImageLoads PROPERTIES TIMEOUT 900)
+endif()
+
+# libFuzzer targets (tests/fuzz/README.md; `make fuzz` builds them, `make fuzz-run` runs each
+# over its corpus).
+if(INKMAT_FUZZ)
+  add_library(inkmat_fuzz_support STATIC tests/fuzz/fuzz_support.cpp)
+  target_link_libraries(inkmat_fuzz_support PUBLIC inkmat_core)
+  inkmat_defaults(inkmat_fuzz_support)
+  set(fuzz_targets)
+  foreach(spec scene:fuzz_scene:inkmat abstraction:fuzz_abstraction:inkmat settings:fuzz_settings:inkmat_ink
+               mesh:fuzz_mesh:inkmat_scene png:fuzz_image:inkmat_core jpeg:fuzz_image:inkmat_core
+               exr:fuzz_image:inkmat_core hdr:fuzz_image:inkmat_core)
+    string(REPLACE ":" ";" spec ${spec})
+    list(GET spec 0 name)
+    list(GET spec 1 source)
+    list(GET spec 2 stage)
+    add_executable(fuzz_${name} tests/fuzz/${source}.cpp)
+    target_link_libraries(fuzz_${name} PRIVATE inkmat_fuzz_support ${stage})
+    inkmat_defaults(fuzz_${name})
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    list(APPEND fuzz_targets fuzz_${name})
+  endforeach()
+  target_compile_definitions(fuzz_png PRIVATE INKMAT_FUZZ_EXTENSION="png")
+  target_compile_definitions(fuzz_jpeg PRIVATE INKMAT_FUZZ_EXTENSION="jpg")
+  target_compile_definitions(fuzz_exr PRIVATE INKMAT_FUZZ_EXTENSION="exr")
+  target_compile_definitions(fuzz_hdr PRIVATE INKMAT_FUZZ_EXTENSION="hdr")
+  add_custom_target(fuzz_targets DEPENDS ${fuzz_targets} inkmat_image_codec)
 endif()
 
 if(INKMAT_BUILD_BENCH)

@@ -1,10 +1,12 @@
 # inkmat — the two commands of a fresh machine are `make demo` and `make test`.
 BUILD      ?= build
 BUILD_ASAN ?= build-asan
+BUILD_FUZZ ?= build-fuzz
+FUZZ_SECONDS ?= 30
 JOBS       ?= $(shell nproc)
 DEMO_OUT   ?= out/demo
 
-.PHONY: deps build demo test test-asan bench gallery clean
+.PHONY: deps build demo test test-asan fuzz fuzz-run bench gallery clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -30,6 +32,7 @@ demo: build
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	@$(MAKE) --no-print-directory test-asan
+	@$(MAKE) --no-print-directory fuzz-run
 
 # The same suite under AddressSanitizer + UndefinedBehaviorSanitizer. -O1 -g1 (line tables:
 # reports keep file and line) compiles in half the time of -O2 -g, which with both sanitizers
@@ -39,6 +42,16 @@ test-asan: deps
 	       -DINKMAT_SANITIZE=ON -DINKMAT_BUILD_BENCH=OFF >/dev/null
 	@cmake --build $(BUILD_ASAN) -j $(JOBS) -- --no-print-directory
 	@cd $(BUILD_ASAN) && INKMAT_SANITIZED=1 ctest --output-on-failure -j $(JOBS)
+
+# The libFuzzer targets (tests/fuzz/README.md), built with clang and instrumented throughout;
+# fuzz-run runs each for FUZZ_SECONDS over its seed corpus (make test: 30 s each).
+fuzz: deps
+	@cmake -S . -B $(BUILD_FUZZ) -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DINKMAT_FUZZ=ON -DINKMAT_BUILD_TESTS=OFF -DINKMAT_BUILD_BENCH=OFF >/dev/null
+	@cmake --build $(BUILD_FUZZ) -j $(JOBS) --target fuzz_targets -- --no-print-directory
+
+fuzz-run: fuzz
+	@bash tests/fuzz/run.sh $(BUILD_FUZZ) $(FUZZ_SECONDS)
 
 bench: build
 	@./$(BUILD)/inkmat_bench --benchmark_min_time=1
@@ -59,4 +72,4 @@ gallery: build
 	@./$(BUILD)/inkmat gallery --out $(GALLERY_OUT) $(if $(wildcard $(ENVMAPS)),--envmaps $(ENVMAPS))
 
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN) out
+	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_FUZZ) out

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs the Debian packages inkmat needs to build, test and benchmark (chromium: the
+# Installs the Debian packages inkmat needs to build, test, fuzz (clang and its libFuzzer
+# runtime, libclang-rt-14-dev) and benchmark (chromium: the
 # gallery's browser test opens its pages headless). Idempotent: only
 # missing packages are installed. Needs root (or sudo) on Debian 12.
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config clang libclang-rt-14-dev
   nlohmann-json3-dev libcli11-dev
   libopencv-core-dev libopencv-imgproc-dev
   libopenimageio-dev

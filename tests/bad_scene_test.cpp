@@ -78,8 +78,8 @@ const BadSceneCase kCases[] = {
   {.name = "UnknownNestedKeyWithSuggestion", .edit = R"([{"op": "move", "from": "/camera/resolution", "path": "/camera/resolutoin"}])", .where = "camera", .fragments = {"unknown key 'resolutoin'", "did you mean 'resolution'?"}},
   // ---- camera
   {.name = "CameraEyeWrongType", .edit = R"({"camera": {"eye": "0 0 5"}})", .where = "camera.eye", .fragments = {"expected an array of 3 numbers", "\"0 0 5\""}},
-  {.name = "ResolutionZero", .edit = R"({"camera": {"resolution": [0, 48]}})", .where = "camera.resolution[0]", .fragments = {"expected an integer in [1, 16384]", "got 0"}},
-  {.name = "ResolutionTooLarge", .edit = R"({"camera": {"resolution": [64, 16385]}})", .where = "camera.resolution[1]", .fragments = {"expected an integer in [1, 16384]", "got 16385"}},
+  {.name = "ResolutionZero", .edit = R"({"camera": {"resolution": [0, 48]}})", .where = "camera.resolution[0]", .fragments = {"expected an integer in [1, 8192]", "got 0"}},
+  {.name = "ResolutionTooLarge", .edit = R"({"camera": {"resolution": [64, 8193]}})", .where = "camera.resolution[1]", .fragments = {"expected an integer in [1, 8192]", "got 8193"}},
   {.name = "ResolutionNotAnInteger", .edit = R"({"camera": {"resolution": [10.5, 48]}})", .where = "camera.resolution[0]", .fragments = {"integer", "got 10.5"}},
   {.name = "ResolutionWrongLength", .edit = R"({"camera": {"resolution": [64]}})", .where = "camera.resolution", .fragments = {"expected [width, height]", "an array of 1"}},
   {.name = "NegativeExtent", .edit = R"({"camera": {"extent": -2}})", .where = "camera.extent", .fragments = {"expected a positive number", "got -2"}},

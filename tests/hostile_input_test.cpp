@@ -372,6 +372,69 @@ std::vector<HostileCase> cases() {
   flag_case("ResolutionZero", "--resolution 0", "resolution");
   flag_case("ResolutionAboveTheMaximum", "--resolution 99999", "resolution");
   flag_case("UnknownStyle", "--style crayon", "crayon");
+  flag_case("MaxMemoryNotASize", "--max-memory 4x", "--max-memory: expected a memory size from 64M to 1024T");
+  flag_case("MaxMemoryTwoPoints", "--max-memory 1.5.2G", "--max-memory: expected a memory size");
+  flag_case("MaxMemoryBelowTheMinimum", "--max-memory 1M", "--max-memory: expected a memory size from 64M");
+  flag_case("MaxMemoryNegative", "--max-memory -4G", "--max-memory");
+
+  // ---- jobs beyond the resource budget (core/budget.h): refused before they allocate
+  scene_text("ViewBeyondTheDefaultBudget", scene_with(R"({"camera": {"resolution": [8192, 8192]}})"),
+             "more than the budget of 4.0 GiB (--max-memory): the 8192x8192 view");
+  c.push_back({"ViewBeyondASmallerBudget", [](const Fixture&) {}, kRender + "--default --resolution 2048 --max-memory 128M" + kOut, 2,
+               "more than the budget of 128 MiB (--max-memory)"});
+  scene_text("TinyPenOnAHugePage", scene_with(R"({"style": {"page": {"width_mm": 10000, "pen_width_mm": 0.01}}})"),
+             "stipples of a");
+  scene_text("TinyPenOnAHugePageHatched",
+             scene_with(R"({"style": {"marks": "hatch", "page": {"width_mm": 10000, "pen_width_mm": 0.01}}})"),
+             "px of hatching line");
+  scene_text("SixtyFiveLobes", [] {
+    json j = json::parse(kScene);
+    for (int i = 0; i < 64; ++i) j["material"]["brdf"]["lobes"].push_back(j["material"]["brdf"]["lobes"][0]);
+    return j.dump();
+  }(), "material.brdf.lobes: expected at most 64 lobes");
+  scene_text("BumpsCountTimesRadius",
+             scene_with(R"({"material": {"normal_map": {"procedural": "bumps", "size": 8192, "count": 1000000, "radius_px": 200}}})"),
+             "texel visits");
+  scene_text("BumpsWiderThanTheirMap",
+             scene_with(R"({"material": {"normal_map": {"procedural": "bumps", "size": 64, "radius_px": 1000}}})"),
+             "material.normal_map.radius_px");
+  scene_text("ScratchesDensityTimesSize",
+             scene_with(R"({"material": {"normal_map": {"procedural": "scratches", "size": 8192, "density": 1000000}}})"),
+             "lower 'density' or 'size'");
+  c.push_back({"ProceduralMapBeyondTheBudget",
+               [](const Fixture& f) { f.text("scene.json", scene_with(R"({"material": {"normal_map": {"procedural": "fbm", "size": 8192}}})")); },
+               kRender + "{dir}/scene.json --max-memory 512M" + kOut, 2, "the 8192x8192 procedural fbm map"});
+  c.push_back({"ImageHeaderBeyondTheBudget",
+               [](const Fixture& f) {
+                 f.text("n.png", png_claiming(8000, 8000));
+                 f.text("scene.json", scene_with(R"({"material": {"normal_map": "n.png"}})"));
+               },
+               kRender + "{dir}/scene.json --max-memory 256M" + kOut, 2, "more than the memory budget of 256 MiB"});
+  c.push_back({"PngPageTooLargeRefusedBeforeTheRender",
+               [](const Fixture& f) { f.text("scene.json", scene_with(R"({"style": {"page": {"width_mm": 2000}}})")); },
+               kRender + "{dir}/scene.json -o {dir}/out.svg --png {dir}/out.png --dpi 4800", 2, "lower --dpi or page.width_mm"});
+  c.push_back({"PngRasterBeyondASmallerBudget", [](const Fixture&) {},
+               kRender + "--default --resolution 64 --max-memory 256M -o {dir}/out.svg --png {dir}/out.png --dpi 2400", 2,
+               "PNG raster"});
+  abstraction_case("AbstractionViewBeyondTheBudget", [](const Fixture& f) {
+    json j = f.abstraction();
+    j["inputs"]["view"]["width"] = j["inputs"]["view"]["height"] = 8192;
+    f.save_abstraction_json(j);
+  }, "");
+  c.back().args += " --max-memory 1G";
+  c.back().fragment = "the maps of the 8192x8192 view";
+  c.push_back({"DrawTinyPenFromASettingsFile",
+               [](const Fixture& f) {
+                 (void)f.abstraction();
+                 f.text("s.json", R"({"style": {"page": {"width_mm": 10000, "pen_width_mm": 0.01}}})");
+               },
+               "draw -q {ab}/abstraction.json --settings {dir}/s.json -o {dir}/out.svg", 2, "Raise page.pen_width_mm"});
+  c.push_back({"ToneImageWithATinyPen",
+               [](const Fixture& f) {
+                 write_png(gray(64, 64, 0.3f), f.path("in.png"));
+                 f.text("s.json", R"({"style": {"page": {"width_mm": 10000, "pen_width_mm": 0.01}}})");
+               },
+               "tone -q {dir}/in.png --settings {dir}/s.json -o {dir}/out.svg", 2, "stipples of a"});
   return c;
 }
 
@@ -455,7 +518,9 @@ TEST(Interrupted, RenderKilledMidwayLeavesNothing) {
 TEST(OutOfMemory, RenderBeyondTheAddressSpaceLimitExitsWith3AndWritesNothing) {
   if (testing::sanitized()) GTEST_SKIP() << "ulimit -v is not usable under AddressSanitizer";
   TempDir dir;
-  const std::string command = std::string("sh -c 'ulimit -v 1200000; \"") + INKMAT_CLI + "\" render -q --default --resolution 8192 -o " +
+  // --max-memory above the job's estimate: the budget lets it through, the system does not.
+  const std::string command = std::string("sh -c 'ulimit -v 1200000; \"") + INKMAT_CLI +
+                              "\" render -q --max-memory 64G --default --resolution 8192 -o " +
                               dir.file("out.svg") + " --png " + dir.file("out.png") + " </dev/null 2>&1; echo exit=$?'";
   const std::string output = shell_output(command);
   EXPECT_NE(output.find("out of memory while running 'render'"), std::string::npos) << output;
@@ -477,10 +542,10 @@ TEST(HostileEnvironment, BadThreadCountIsAnInputError) {
   }
 }
 
-TEST(HostileTable, HasAtLeastEightyCasesWithUniqueNames) {
+TEST(HostileTable, HasAtLeastAHundredCasesWithUniqueNames) {
   std::set<std::string> names;
   for (const HostileCase& hc : cases()) EXPECT_TRUE(names.insert(hc.name).second) << hc.name;
-  EXPECT_GE(names.size(), 80u);
+  EXPECT_GE(names.size(), 100u);
 }
 
 }  // namespace

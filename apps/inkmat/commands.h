@@ -74,12 +74,16 @@ void check_outputs(const DrawArgs& a);
 /// An output file's checks before any work: its extension (lower case, with the dot), its
 /// folder exists, it is not a folder. InputError naming the path and the flag otherwise.
 void check_output(const std::string& path, const char* flag, const char* ext);
-/// The --settings file (a JSON object whose `style`, if any, is an object), or nothing.
-std::optional<nlohmann::json> read_settings(const DrawArgs& a);
+/// The --settings file, read and checked (ink/style.h: DrawSettings), or nothing.
+std::optional<inkmat::DrawSettings> read_settings(const DrawArgs& a);
 /// The style: the defaults, then `base_style` (a scene's, from `base_file`) or, when given, the
 /// --settings file's `style`, then --style and --seed.
 inkmat::InkStyle effective_style(const nlohmann::json& base_style, const std::string& base_file,
-                                 std::uint64_t base_seed, const DrawArgs& a, const nlohmann::json* settings);
+                                 std::uint64_t base_seed, const DrawArgs& a, const inkmat::DrawSettings* settings);
+/// Refuses the command's job — `job` (the pipeline's or the drawing's) plus the --png raster —
+/// when it is over the budget (core/budget.h) or the PNG is too large, before any work.
+void enforce_job(inkmat::JobEstimate job, int width, int height, const inkmat::InkStyle& style, const DrawArgs& a,
+                 const std::string& file);
 /// Writes the SVG, the --png and --pdf, and beside the SVG NAME.settings.json: `settings` plus
 /// the effective style, the drawing's size, the page and the statistics. Every file is written
 /// atomically. Adds the ink stages' times and the writing's to `timings`; returns the paths.

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <tuple>
 
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/error.h>
@@ -129,26 +130,18 @@ void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings) {
 }
 
 inkmat::InkStyle effective_style(const nlohmann::json& scene_style, const std::string& scene_file,
-                                 std::uint64_t scene_seed, const DrawArgs& a, const nlohmann::json* settings) {
-  nlohmann::json style = scene_style;
-  std::string file = scene_file;
-  if (settings && settings->contains("style")) {
-    style = settings->at("style");
-    file = a.settings;
-  }
-  inkmat::InkStyle s = inkmat::parse_style(style, file, "style", scene_seed);
+                                 std::uint64_t scene_seed, const DrawArgs& a, const inkmat::DrawSettings* settings) {
+  const bool from_settings = settings && settings->style;
+  inkmat::InkStyle s = inkmat::parse_style(from_settings ? *settings->style : scene_style,
+                                           from_settings ? a.settings : scene_file, "style", scene_seed);
   if (!a.marks.empty()) s.marks = a.marks == "hatch" ? inkmat::InkStyle::Marks::hatch : inkmat::InkStyle::Marks::stipple;
   if (a.seed) s.seed = *a.seed;
   return s;
 }
 
-std::optional<nlohmann::json> read_settings(const DrawArgs& a) {
+std::optional<inkmat::DrawSettings> read_settings(const DrawArgs& a) {
   if (a.settings.empty()) return std::nullopt;
-  nlohmann::json j = inkmat::parse_json_file(a.settings);
-  if (!j.is_object()) throw inkmat::InputError(a.settings, "", "expected a JSON object");
-  if (j.contains("style") && !j.at("style").is_object())
-    throw inkmat::InputError(a.settings, "style", "expected an object, got " + inkmat::describe_json(j.at("style")));
-  return j;
+  return inkmat::parse_draw_settings(inkmat::parse_json_file(a.settings), a.settings);
 }
 
 void report_drawing(const inkmat::InkStats& s, const inkmat::InkStyle& style, const DrawArgs& a,
@@ -200,24 +193,29 @@ std::vector<std::string> write_drawing_files(const inkmat::Drawing& d, const ink
   return written;
 }
 
+void enforce_job(inkmat::JobEstimate job, int width, int height, const inkmat::InkStyle& style, const DrawArgs& a,
+                 const std::string& file) {
+  if (!a.png.empty()) {
+    inkmat::check_png_size(width, height, style.page, a.dpi, a.png);
+    inkmat::add_png_estimate(job, width, height, style.page, a.dpi);
+  }
+  inkmat::enforce_budget(job, file, "");
+}
+
 // --- the commands -----------------------------------------------------------------------
 
 int run_render(const SceneArgs& scene_args, const DrawArgs& a) {
   check_outputs(a);
   inkmat::StageTimings timings;
   inkmat::StageTimer timer(&timings);
-  const std::optional<nlohmann::json> settings = read_settings(a);
+  const std::optional<inkmat::DrawSettings> settings = read_settings(a);
   inkmat::Scene scene = load_scene_args(scene_args);
   // Resolution: the flag, else the settings file's, else the scene's.
   if (!a.resolution.empty()) {
     const auto [w, h] = parse_resolution(a.resolution, scene.camera.width, scene.camera.height);
     scene.camera.width = w, scene.camera.height = h;
-  } else if (settings && settings->contains("resolution")) {
-    const inkmat::JsonNode r(*settings, a.settings, "");
-    const inkmat::JsonNode res = r.at("resolution");
-    if (res.size() != 2) res.fail("expected [width, height]");
-    scene.camera.width = res.element(0).as_int(16, 8192);
-    scene.camera.height = res.element(1).as_int(16, 8192);
+  } else if (settings && settings->resolution) {
+    std::tie(scene.camera.width, scene.camera.height) = *settings->resolution;
   }
   // The style is read before the render, so that a bad one fails at once.
   const inkmat::InkStyle style = effective_style(scene.style, scene.file, scene.seed, a, settings ? &*settings : nullptr);
@@ -229,6 +227,7 @@ int run_render(const SceneArgs& scene_args, const DrawArgs& a) {
   options.styles = {style};
   options.record_stages = !a.debug_dir.empty();
   options.progress = &progress;
+  enforce_job(inkmat::estimate_pipeline(scene, options), scene.camera.width, scene.camera.height, style, a, scene.file);
   inkmat::PipelineResult run = inkmat::run_pipeline(scene, options);
   inkmat::append_timings(timings, "", run.timings);
 
@@ -244,9 +243,12 @@ int run_draw(const std::string& abstraction_path, const DrawArgs& a) {
   check_outputs(a);
   inkmat::StageTimings timings;
   inkmat::StageTimer timer(&timings);
-  const std::optional<nlohmann::json> settings = read_settings(a);
+  const std::optional<inkmat::DrawSettings> settings = read_settings(a);
   const inkmat::Abstraction abstraction = inkmat::load_abstraction(abstraction_path);
   const inkmat::InkStyle style = effective_style(nlohmann::json::object(), "", 1, a, settings ? &*settings : nullptr);
+  inkmat::JobEstimate job;
+  inkmat::add_drawing_estimate(job, abstraction.inputs.view_width, abstraction.inputs.view_height, style);
+  enforce_job(job, abstraction.inputs.view_width, abstraction.inputs.view_height, style, a, abstraction_path);
   timer.lap("abstraction: load");
   inkmat::StderrProgress progress(a.quiet ? inkmat::StderrProgress::Mode::quiet : inkmat::StderrProgress::Mode::automatic);
   const std::vector<inkmat::PipelineDrawing> drawn =

@@ -89,6 +89,14 @@ int main(int argc, char** argv) {
   CLI::App app{"inkmat — pen-and-ink drawings of physically described materials"};
   app.set_version_flag("--version", std::string("inkmat ") + INKMAT_VERSION);
   app.require_subcommand(1);
+  // The resource budget (core/budget.h): a job estimated to need more is refused before it
+  // allocates. A global option; after the command's name it is still understood (fallthrough).
+  std::string max_memory = "4G";
+  app.add_option("--max-memory", max_memory,
+                 "the most memory a job may take (default 4G; K, M, G or T; a plain number is megabytes): a job "
+                 "estimated to need more stops at once with exit 2, saying what to lower")
+      ->type_name("SIZE");
+  app.fallthrough();
 
   SceneArgs photo_args;
   std::string photo_out;
@@ -186,6 +194,7 @@ int main(int argc, char** argv) {
   // gallery, eval, materials and sheet read back what they wrote, so they write directly.
   inkmat::install_interrupt_cleanup();
   const auto run_command = [&]() -> int {
+    inkmat::set_resource_budget({inkmat::parse_memory_size(max_memory, "--max-memory"), 0});
     if (*scene_cmd) {
       std::cout << inkmat::default_scene_json();
       return 0;

@@ -173,15 +173,6 @@ inkmat::Image resample(const inkmat::Image& src, int width, int height) {
   return out;
 }
 
-/// The --settings file's `width_px` (written beside every tone drawing; null: the image's own
-/// width), or 0.
-int settings_width_px(const nlohmann::json& settings, const std::string& file) {
-  const inkmat::JsonNode root(settings, file, "");
-  const std::optional<inkmat::JsonNode> w = root.get("width_px");
-  if (!w || w->raw().is_null()) return 0;
-  return w->as_int(kMinWidthPx, kMaxWidthPx);
-}
-
 /// The style as draw_tone_image draws with it (tone marks only), so that the settings file
 /// records what was drawn.
 inkmat::InkStyle tone_only(inkmat::InkStyle s) {
@@ -224,10 +215,10 @@ int run_tone(const ToneArgs& args) {
   const DrawArgs& a = args.draw;
   check_outputs(a);
   const auto t0 = Clock::now();
-  const std::optional<nlohmann::json> settings = read_settings(a);
+  const std::optional<inkmat::DrawSettings> settings = read_settings(a);
   const inkmat::InkStyle style =
       tone_only(effective_style(nlohmann::json::object(), "", 1, a, settings ? &*settings : nullptr));
-  const int width_px = args.width_px != 0 ? args.width_px : settings ? settings_width_px(*settings, a.settings) : 0;
+  const int width_px = args.width_px != 0 ? args.width_px : settings && settings->width_px ? *settings->width_px : 0;
   inkmat::StageTimings timings;
   auto t = t0;
   const auto lap = [&](const std::string& name) {
@@ -247,6 +238,9 @@ int run_tone(const ToneArgs& args) {
     lap("image: resample");
   }
 
+  inkmat::JobEstimate job;
+  inkmat::add_drawing_estimate(job, tone.width(), tone.height(), style);
+  enforce_job(job, tone.width(), tone.height(), style, a, args.image);
   inkmat::InkStats stats;
   const inkmat::Drawing d = inkmat::draw_tone_image(tone, style, &stats);
   nlohmann::json record;

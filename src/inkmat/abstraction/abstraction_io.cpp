@@ -7,6 +7,7 @@
 
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/abstraction/gloss.h>
+#include <inkmat/core/budget.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/json_reader.h>
@@ -300,6 +301,14 @@ Abstraction load_abstraction(const std::string& path) {
 
   const JsonNode images = n.at("images");
   images.require_object();
+  {
+    // The view's maps as read (core/budget.h): 9 floats a view pixel, each decoded once more.
+    const double px = static_cast<double>(a.inputs.view_width) * a.inputs.view_height;
+    JobEstimate job;
+    job.add("the maps of the " + std::to_string(a.inputs.view_width) + "x" + std::to_string(a.inputs.view_height) + " view",
+            px * 9 * 2 * sizeof(float), 0, "analyse a smaller view");
+    enforce_budget(job, file, "inputs.view");
+  }
   for (const ImageSlot& slot : kImages) {
     const auto entry = images.get(slot.name);
     // The view's maps are what any engine reads; the intensity image exists with its source.

@@ -21,9 +21,10 @@ class InputError : public std::runtime_error {
 
  private:
   static std::string compose(const std::string& file, const std::string& where, const std::string& what) {
-    std::string s = file.empty() ? std::string("<input>") : file;
-    if (!where.empty()) s += ": " + where;
-    return s + ": " + what;
+    // A message without a file (a flag, a budget) starts at its place.
+    std::string s = file;
+    if (!where.empty()) s += (s.empty() ? "" : ": ") + where;
+    return s.empty() ? what : s + ": " + what;
   }
   std::string file_, where_, what_;
 };

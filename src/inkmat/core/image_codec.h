@@ -44,8 +44,10 @@ struct EncodeSpec {
 
 struct ImageCodec {
   /// Reads the file at `path` (its format told from the content); a header larger than
-  /// max_side_px / max_pixels is refused before any pixel is decoded.
-  DecodedImage (*read)(const std::string& path, ImageFormat format, int max_side_px, std::int64_t max_pixels);
+  /// max_side_px / max_pixels, or whose decoding would take more than max_bytes, is refused
+  /// before any pixel is decoded.
+  DecodedImage (*read)(const std::string& path, ImageFormat format, int max_side_px, std::int64_t max_pixels,
+                       std::int64_t max_bytes);
   /// Encodes into `temp_path` as `format` (png or exr); errors name `path`, the target.
   void (*write)(ImageFormat format, const std::string& temp_path, const std::string& path, const EncodeSpec& spec,
                 const std::function<const void*(int y0, int y1)>& strip);

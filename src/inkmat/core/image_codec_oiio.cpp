@@ -46,6 +46,7 @@ const char* oiio_format(Format f) {
 struct ImageSizeLimit {
   int max_side_px;
   std::int64_t max_pixels;
+  std::int64_t max_bytes;  // the memory budget (core/budget.h)
 };
 
 // Planar floats under construction (DecodedImage with the accessors the readers use).
@@ -71,6 +72,13 @@ void check_size(const std::string& path, const char* format, std::int64_t w, std
   if (channels > kMaxChannels)
     fail(path, std::string("the ") + format + " image has " + std::to_string(channels) + " channels (expected at most " +
                    std::to_string(kMaxChannels) + ")");
+  // The decoded planes and the decoder's own float buffer: 8 bytes a sample.
+  const double bytes = 8.0 * static_cast<double>(w) * static_cast<double>(h) * static_cast<double>(channels);
+  if (bytes > static_cast<double>(limit.max_bytes))
+    fail(path, std::string("the ") + format + " image is " + size + " with " + std::to_string(channels) +
+                   " channel(s): decoding it takes about " + std::to_string(static_cast<long long>(bytes / (1 << 20))) +
+                   " MiB, more than the memory budget of " + std::to_string(limit.max_bytes >> 20) +
+                   " MiB (--max-memory)");
 }
 
 // OpenImageIO's messages come as several lines, often one problem told twice: one line,
@@ -270,8 +278,9 @@ void write_with_oiio(const char* plugin, const char* format, const std::string& 
   if (!output->close()) failed();
 }
 
-DecodedImage read_file(const std::string& path, Format format, int max_side_px, std::int64_t max_pixels) {
-  return read_with_oiio(path, format, ImageSizeLimit{max_side_px, max_pixels});
+DecodedImage read_file(const std::string& path, Format format, int max_side_px, std::int64_t max_pixels,
+                       std::int64_t max_bytes) {
+  return read_with_oiio(path, format, ImageSizeLimit{max_side_px, max_pixels, max_bytes});
 }
 
 void write_file(Format format, const std::string& temp, const std::string& path, const EncodeSpec& e,

@@ -25,6 +25,7 @@
 
 #include <dlfcn.h>
 
+#include <inkmat/core/budget.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_codec.h>
 #include <inkmat/core/input_file.h>
@@ -185,7 +186,7 @@ Image read_image(const std::string& path, const ImageSizeLimit& limit) {
   if (format == Format::hdr && head.find("FORMAT=32-bit_rle_xyze") != std::string::npos)
     fail(path, "unsupported Radiance .hdr file: XYZE data (only RGBE is read)");
   try {
-    DecodedImage decoded = codec().read(path, format, limit.max_side_px, limit.max_pixels);
+    DecodedImage decoded = codec().read(path, format, limit.max_side_px, limit.max_pixels, resource_budget().memory_bytes);
     Image image(decoded.width, decoded.height, std::move(decoded.channel_names));
     image.data() = std::move(decoded.data);
     return image;

@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <inkmat/core/budget.h>
 #include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
 #include <inkmat/core/sampling.h>
@@ -479,6 +482,70 @@ double measure_texture_scale(const Abstraction& a) {
   return v[v.size() / 2];
 }
 
+// Costs of the tone marks on the reference machine (docs/BENCHMARKS.md "Resource estimates"):
+// a stipple with its share of the relaxation's grids; a drawing px of hatching line with its
+// points and occupancy. Measured as peak memory and time over mark counts from 1e4 to 5e6.
+constexpr double kBytesPerStipple = 140, kSecondsPerStipple = 5e-6;
+constexpr double kBytesPerHatchPoint = 85, kSecondsPerHatchPoint = 4e-6;
+// The engine's rasters and maps per view pixel, beside those of the abstraction it reads; the
+// flow layout's direction field and streamline grids take the hatching's extra time.
+constexpr double kDrawingBytesPerPixel = 45, kStippleSecondsPerPixel = 1e-6, kHatchSecondsPerPixel = 2e-6;
+
+ToneMarkEstimate estimate_tone_marks(const Image& coverage, const InkStyle& style, double pen_width_px) {
+  ToneMarkEstimate e;
+  const double pen = std::max(pen_width_px, 1e-9);
+  if (style.marks == InkStyle::Marks::stipple) {
+    // stipple_total_ink_area inverts the calibration per pixel (a bisection); a table of it,
+    // interpolated, is as good for an estimate and a hundred times faster.
+    static const std::vector<double> ink_of = [] {
+      std::vector<double> t(1025);
+      for (std::size_t i = 0; i < t.size(); ++i) t[i] = stipple_ink_for_coverage(static_cast<double>(i) / 1024);
+      return t;
+    }();
+    double ink = 0;
+    for (float c : coverage.data()) {
+      const double x = std::isfinite(c) ? std::clamp(static_cast<double>(c), 0.0, 1.0) * 1024 : 0;
+      const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(x), 1023);
+      ink += c > 0 ? ink_of[i] + (ink_of[i + 1] - ink_of[i]) * (x - static_cast<double>(i)) : 0;
+    }
+    e.marks = ink / (kPi * 0.25 * pen * pen);
+    e.bytes = e.marks * kBytesPerStipple;
+    e.seconds = e.marks * kSecondsPerStipple;
+  } else {
+    double ink = 0;  // lines of the pen's width that cover the coverage
+    for (float c : coverage.data()) ink += std::isfinite(c) ? std::clamp(static_cast<double>(c), 0.0, 1.0) : 0;
+    e.marks = ink / pen;
+    // Lines keep a point every pixel, and every pen width where the pen is thinner.
+    const double points = e.marks / std::min(pen, 1.0);
+    e.bytes = points * kBytesPerHatchPoint;
+    e.seconds = points * kSecondsPerHatchPoint;
+  }
+  return e;
+}
+
+void add_drawing_estimate(JobEstimate& job, int width, int height, const InkStyle& style) {
+  const double px = static_cast<double>(width) * height;
+  job.add("the drawing's rasters", px * kDrawingBytesPerPixel,
+          px * (style.marks == InkStyle::Marks::hatch ? kHatchSecondsPerPixel : kStippleSecondsPerPixel), "lower the resolution");
+}
+
+namespace {
+// Refuses a drawing whose tone marks would not fit the budget, before any is placed.
+void enforce_tone_mark_budget(const Image& coverage, const InkStyle& style, double pen, const Drawing& d) {
+  const ToneMarkEstimate e = estimate_tone_marks(coverage, style, pen);
+  JobEstimate job;
+  add_drawing_estimate(job, d.width, d.height, style);
+  char what[160], lower[200];
+  std::snprintf(what, sizeof what, "about %.3g %s of a %.3g px pen", e.marks,
+                style.marks == InkStyle::Marks::stipple ? "stipples" : "px of hatching line", pen);
+  std::snprintf(lower, sizeof lower,
+                "raise page.pen_width_mm or lower page.width_mm (the %.2f mm pen is %.3g drawing px on a %.0f mm page)",
+                style.page.pen_width_mm, pen, d.width * mm_per_pixel(d, style.page));
+  job.add(what, e.bytes, e.seconds, lower);
+  enforce_budget(job, "", "style.page");
+}
+}  // namespace
+
 Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages,
                  Progress* progress, const std::string& progress_stage) {
   const int W = a.mask.width(), H = a.mask.height();
@@ -537,6 +604,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
       if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
+  enforce_tone_mark_budget(coverage, style, pen, d);
   lap("target tone");
 
   // §5.1 and §5.2: prototype lines and the texture marks.

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/budget.h>
 #include <inkmat/core/progress.h>
 #include <inkmat/core/timer.h>
 #include <inkmat/ink/drawing.h>
@@ -107,7 +108,23 @@ double measure_texture_scale(const Abstraction& a);
 /// file beside a drawing and the gallery's parameters.
 nlohmann::json ink_stats_json(const InkStats& stats);
 
-/// Draws the abstraction. Deterministic for a style (seed included). Uses both cores.
+/// What the tone marks of `coverage` (1 - tone on the object, 0 elsewhere) take with this pen,
+/// estimated from the coverage before a mark is placed (core/budget.h): stipples, or pixels of
+/// hatching line (the ink's area over the pen's width), and their memory and time.
+struct ToneMarkEstimate {
+  double marks = 0;  // stipples, or hatching line length in drawing px
+  double bytes = 0;
+  double seconds = 0;
+};
+ToneMarkEstimate estimate_tone_marks(const Image& coverage, const InkStyle& style, double pen_width_px);
+
+/// What draw_ink needs for a width x height view apart from its tone marks (its rasters), for a
+/// job's estimate before anything is rendered.
+void add_drawing_estimate(JobEstimate& job, int width, int height, const InkStyle& style);
+
+/// Draws the abstraction. Deterministic for a style (seed included). Uses both cores. Once the
+/// tone is known, and before any mark is placed, its marks are checked against the budget
+/// (estimate_tone_marks; BudgetError names the pen and the page to change).
 /// `progress` (optional) hears `progress_stage` ("drawing" by default) rise by one sixth as
 /// each of the engine's six stages (the laps of InkStats::timings) finishes.
 Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats = nullptr, InkStages* stages = nullptr,

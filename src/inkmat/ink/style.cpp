@@ -156,4 +156,22 @@ InkStyle parse_style(const nlohmann::json& style, const std::string& file, const
 
 nlohmann::json style_to_json(const InkStyle& s) { return style_table().write(s); }
 
+DrawSettings parse_draw_settings(const nlohmann::json& root, const std::string& file) {
+  constexpr int kMinSide = 16, kMaxSide = 8192;  // as render's --resolution and tone's --width-px
+  const JsonNode n(root, file, "");
+  n.require_object();
+  DrawSettings out;
+  if (const std::optional<JsonNode> style = n.get("style")) {
+    style->require_object();
+    parse_style(style->raw(), file, "style", 1);
+    out.style = style->raw();
+  }
+  if (const std::optional<JsonNode> res = n.get("resolution")) {
+    if (!res->raw().is_array() || res->size() != 2) res->fail("expected [width, height], got " + describe_json(res->raw()));
+    out.resolution = std::pair{res->element(0).as_int(kMinSide, kMaxSide), res->element(1).as_int(kMinSide, kMaxSide)};
+  }
+  if (const std::optional<JsonNode> w = n.get("width_px"); w && !w->raw().is_null()) out.width_px = w->as_int(kMinSide, kMaxSide);
+  return out;
+}
+
 }  // namespace inkmat

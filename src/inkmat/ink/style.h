@@ -10,7 +10,9 @@
 // InkStyle, so a drawing can be made again exactly. Both go through style_table(), the one
 // list of the section's keys.
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -89,6 +91,18 @@ InkStyle parse_style(const nlohmann::json& style, const std::string& file, const
                      std::uint64_t seed);
 /// Every field, in the form parse_style reads: parse_style(style_to_json(s)) == s.
 nlohmann::json style_to_json(const InkStyle& style);
+
+/// A settings file: the NAME.settings.json written beside every drawing, read back by
+/// `--settings FILE`. Of its keys only these are read; the others (stats, page_mm, command, ...)
+/// are a record of the run.
+struct DrawSettings {
+  std::optional<nlohmann::json> style;            // `style`: an object that parse_style accepts
+  std::optional<std::pair<int, int>> resolution;  // `resolution`: [width, height], 16..8192 each
+  std::optional<int> width_px;                    // `width_px` (inkmat tone): 16..8192; null = absent
+};
+/// Checks a settings file's document (any JSON value); throws InputError naming `file` and the
+/// key. Its style is validated in full here, so that a bad one fails before any work.
+DrawSettings parse_draw_settings(const nlohmann::json& root, const std::string& file);
 
 const char* to_string(InkStyle::Marks m);
 const char* to_string(InkStyle::Direction d);

@@ -160,11 +160,42 @@ void write_pdf(const Drawing& d, const PageSettings& page, const std::string& pa
   });
 }
 
-void write_drawing_png(const Drawing& d, const PageSettings& page, const std::string& path, double dpi) {
+namespace {
+constexpr double kMaxPngPixels = 4e8, kMaxPngSide = 32767;  // cairo's image surfaces stop at 32767
+// cairo's RGB24 raster, and its time to fill and encode (reference machine, BENCHMARKS).
+constexpr double kPngBytesPerPixel = 4, kPngSecondsPerPixel = 25e-9;
+
+std::pair<double, double> png_size(int width, int height, const PageSettings& page, double dpi) {
+  Drawing d;
+  d.width = width;
+  d.height = height;
   const double scale = dpi > 0 ? mm_per_pixel(d, page) / 25.4 * dpi : 1.0;
-  const int w = std::max(1, static_cast<int>(std::lround(d.width * scale)));
-  const int h = std::max(1, static_cast<int>(std::lround(d.height * scale)));
-  if (static_cast<double>(w) * h > 4e8) throw InputError(path, "--dpi", "expected a resolution under 400 megapixels");
+  return {std::max(1.0, std::round(width * scale)), std::max(1.0, std::round(height * scale))};
+}
+}  // namespace
+
+void add_png_estimate(JobEstimate& job, int width, int height, const PageSettings& page, double dpi) {
+  const auto [w, h] = png_size(width, height, page, dpi);
+  char what[96];
+  std::snprintf(what, sizeof what, "the %.0fx%.0f PNG raster", w, h);
+  job.add(what, w * h * kPngBytesPerPixel, w * h * kPngSecondsPerPixel, "lower --dpi or page.width_mm");
+}
+
+void check_png_size(int width, int height, const PageSettings& page, double dpi, const std::string& path) {
+  const auto [w, h] = png_size(width, height, page, dpi);
+  if (w * h > kMaxPngPixels || std::max(w, h) > kMaxPngSide) {
+    char got[160];
+    std::snprintf(got, sizeof got, "; the %.0f mm page at %g dpi is %.0f x %.0f px: lower --dpi or page.width_mm",
+                  width * mm_per_pixel(Drawing{width, height, {}}, page), dpi, w, h);
+    throw InputError(path, "--dpi", "expected a PNG of at most 400 megapixels and 32767 px a side" + std::string(got));
+  }
+}
+
+void write_drawing_png(const Drawing& d, const PageSettings& page, const std::string& path, double dpi) {
+  check_png_size(d.width, d.height, page, dpi, path);
+  const auto [wd, hd] = png_size(d.width, d.height, page, dpi);
+  const int w = static_cast<int>(wd), h = static_cast<int>(hd);
+  const double scale = dpi > 0 ? mm_per_pixel(d, page) / 25.4 * dpi : 1.0;
   SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
   check(cairo_surface_status(surface.get()), path);
   {

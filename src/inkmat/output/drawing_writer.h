@@ -11,6 +11,7 @@
 // to 0.001 px, so a drawing gives byte-identical files. PDF and PNG are drawn with cairo.
 #include <string>
 
+#include <inkmat/core/budget.h>
 #include <inkmat/ink/drawing.h>
 
 namespace inkmat {
@@ -24,5 +25,11 @@ void write_pdf(const Drawing& d, const PageSettings& page, const std::string& pa
 /// PNG, black ink on white, anti-aliased. dpi = 0: one image pixel per drawing pixel;
 /// otherwise the page at that resolution.
 void write_drawing_png(const Drawing& d, const PageSettings& page, const std::string& path, double dpi = 0);
+/// Throws InputError(path, "--dpi") unless cairo can rasterise the page at this dpi (at most
+/// 400 megapixels, 32767 px a side); write_drawing_png checks it too, callers check it early.
+void check_png_size(int width, int height, const PageSettings& page, double dpi, const std::string& path);
+/// The PNG's raster for a width x height drawing at this dpi, added to a job's estimate
+/// (core/budget.h), so that a page too large to rasterise is refused before any work.
+void add_png_estimate(JobEstimate& job, int width, int height, const PageSettings& page, double dpi);
 
 }  // namespace inkmat

@@ -1,6 +1,9 @@
 #include <inkmat/pipeline/pipeline.h>
 
+#include <algorithm>
+#include <optional>
 #include <string>
+#include <variant>
 
 #include <inkmat/abstraction/analyze.h>
 
@@ -24,7 +27,57 @@ std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const s
   return drawings;
 }
 
+namespace {
+// Costs on the reference machine (docs/BENCHMARKS.md "Resource estimates"), from peak memory
+// and stage times at 1024² and 2048²: per view pixel, the G-buffer with the photoreal image,
+// then the abstraction's maps and measures; per lobe, the lighting's precomputation and the
+// gloss analysis (independent of the view); per map float, the scene's maps with what the
+// lighting and the texture analysis derive from them (pyramids, FFT planes).
+constexpr double kRenderBytesPerPixel = 75, kRenderSecondsPerPixel = 0.8e-6;
+constexpr double kAnalysisBytesPerPixel = 25, kAnalysisSecondsPerPixel = 0.3e-6;
+constexpr double kSecondsPerLobe = 0.3;
+constexpr double kMapBytesPerFloat = 4 * 3, kMapSecondsPerPixel = 0.1e-6;
+constexpr double kProcessBytes = 120e6;  // the program, its libraries and the image codec
+
+double image_floats(const Image& img) { return static_cast<double>(img.pixel_count()) * img.channels(); }
+}  // namespace
+
+JobEstimate estimate_pipeline(const Scene& scene, const PipelineOptions& options) {
+  JobEstimate job;
+  const double px = static_cast<double>(scene.camera.width) * scene.camera.height;
+  const int k = options.supersample > 0 ? options.supersample : scene.render.supersample;
+  const std::string view = "the " + std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height) + " view";
+  const std::string lower_view = "lower the resolution (camera.resolution or --resolution)";
+  job.add("the program", kProcessBytes, 0, lower_view);
+  job.add(view, px * kRenderBytesPerPixel, px * k * k * kRenderSecondsPerPixel, lower_view);
+  const std::size_t lobes = scene.material.brdf.params().lobes.size();
+  if (lobes > 0)
+    job.add(std::to_string(lobes) + " lobe(s)", 0, static_cast<double>(lobes) * kSecondsPerLobe,
+            "use fewer lobes (material.brdf.lobes)");
+  double map_floats = 0, map_px = 0;
+  for (const std::optional<Image>* m : {&scene.material.normal_map, &scene.material.diffuse_map})
+    if (m->has_value()) map_floats += image_floats(**m), map_px += static_cast<double>((*m)->pixel_count());
+  for (const Light& light : scene.lights)
+    if (const auto* env = std::get_if<EnvironmentLight>(&light); env && env->map)
+      map_floats += image_floats(env->map->level(0)), map_px += static_cast<double>(env->map->level(0).pixel_count());
+  if (map_floats > 0)
+    job.add("the scene's maps and light probes", map_floats * kMapBytesPerFloat, map_px * kMapSecondsPerPixel,
+            "use smaller maps or light probes");
+  if (options.until == PipelineStop::gbuffer) return job;
+  job.add("the analysis of " + view, px * kAnalysisBytesPerPixel, px * kAnalysisSecondsPerPixel, lower_view);
+  if (options.until == PipelineStop::abstraction) return job;
+  // The drawings are made one after another: the costliest one counts for memory, all for time.
+  JobEstimate drawings;
+  for (const InkStyle& style : options.styles.empty() ? std::vector<InkStyle>{scene_style(scene)} : options.styles)
+    add_drawing_estimate(drawings, scene.camera.width, scene.camera.height, style);
+  double bytes = 0, seconds = 0;
+  for (const JobEstimate::Part& p : drawings.parts()) bytes = std::max(bytes, p.bytes), seconds += p.seconds;
+  job.add("the drawing's rasters", bytes, seconds, lower_view);
+  return job;
+}
+
 PipelineResult run_pipeline(const Scene& scene, const PipelineOptions& options) {
+  enforce_budget(estimate_pipeline(scene, options), scene.file, "");
   PipelineResult r;
   RenderOptions render;
   render.supersample = options.supersample;

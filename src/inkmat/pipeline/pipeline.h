@@ -55,7 +55,14 @@ struct PipelineResult {
 /// The scene's own style (its `style` section over the defaults, its seed).
 InkStyle scene_style(const Scene& scene);
 
-/// Runs the stages up to options.until. Deterministic for the same scene and styles.
+/// What run_pipeline will need for this scene and these options, estimated from the scene
+/// before anything is rendered (core/budget.h): the view's G-buffer, maps and analysis, the
+/// scene's maps and light probes, each drawing's rasters. The ink engine checks each drawing's
+/// tone marks again once the tone is known (ink/engine.h).
+JobEstimate estimate_pipeline(const Scene& scene, const PipelineOptions& options = {});
+
+/// Runs the stages up to options.until. Deterministic for the same scene and styles. Refuses a
+/// job over the budget (estimate_pipeline) with BudgetError before rendering.
 PipelineResult run_pipeline(const Scene& scene, const PipelineOptions& options = {});
 
 /// The pipeline's last stage alone, for an abstraction loaded from disk (`inkmat draw`):

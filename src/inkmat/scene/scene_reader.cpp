@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 
+#include <inkmat/core/budget.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/json_reader.h>
@@ -16,11 +17,16 @@ namespace inkmat {
 
 namespace {
 
-constexpr int kMaxResolution = 16384;
+constexpr int kMaxResolution = 8192;  // 8192² needs about 10 GB: --max-memory 12G (SCENE.md)
 constexpr int kMaxMapSize = 8192;
+// Procedural maps (SCENE.md): the generators' texel operations, measured on the reference
+// machine (docs/BENCHMARKS.md "Resource estimates"), and the most one map may take.
+constexpr double kSecondsPerTexelOperation = 10e-9;
+constexpr double kMaxProceduralOperations = 6e9;
 // The largest peak a classic Lafortune lobe may reach (max|C|^n): far above any fit of a real
 // material, far below what overflows once multiplied by the lighting.
 constexpr int kMaxLobePeakExponent = 30;
+constexpr std::size_t kMaxLobes = 64;
 
 struct Reader {
   std::string file;
@@ -121,6 +127,11 @@ struct Reader {
     p.form = form == "classic" ? LafortuneForm::classic : LafortuneForm::ngan;
     p.rho_d = n.color_or("rho_d", Vec3{0, 0, 0}, NumberRange::unit());
     if (const auto lobes = n.get("lobes")) {
+      // Each lobe costs about 0.3 s of lighting precomputation and gloss analysis; fits of
+      // measured materials use one to three.
+      if (lobes->raw().is_array() && lobes->raw().size() > kMaxLobes)
+        lobes->fail("expected at most " + std::to_string(kMaxLobes) + " lobes (each adds about 0.3 s), got " +
+                    std::to_string(lobes->raw().size()));
       for (const JsonNode& l : lobes->elements()) {
         l.require_object();
         LafortuneLobeParams lp;
@@ -164,21 +175,41 @@ struct Reader {
     source = "procedural:" + kind;
     const int size = n.int_or("size", 512, 8, kMaxMapSize);
     const std::uint64_t seed = n.get("seed") ? n.at("seed").as_uint64() : 1;
+    const double texels = static_cast<double>(size) * size;
+    // The map's cost, checked against the budget (core/budget.h) before it is made: its planes
+    // (the height, then three normals or colours: 4 floats a texel, with what the generator and
+    // normals_from_height hold meanwhile, 8), and the generator's work in texel operations.
+    const auto check_cost = [&](double operations, const std::string& lower) {
+      JobEstimate job;
+      job.add("the " + std::to_string(size) + "x" + std::to_string(size) + " procedural " + kind + " map",
+              texels * 8 * sizeof(float), operations * kSecondsPerTexelOperation, lower);
+      enforce_budget(job, file, n.path());
+    };
     Image height;
     if (kind == "fbm") {
       const int freq = n.int_or("frequency", 8, 1, size);
       const int octaves = n.int_or("octaves", 4, 1, 12);
       const double gain = n.number_or("gain", 0.5, NumberRange::closed(0, 1));
+      check_cost(texels * octaves, "lower 'size' or 'octaves'");
       height = fbm_noise(size, freq, octaves, gain, seed);
     } else if (kind == "bumps") {
       const int count = n.int_or("count", 200, 1, 1000000);
-      const double radius = n.number_or("radius_px", 12, {0.5, 1e6, false, false});
+      const double radius = n.number_or("radius_px", 12, {0.5, static_cast<double>(size), false, true});
+      // Each dome visits the square round its largest radius, 1.4 x radius_px (procedural.cpp).
+      const double reach = 2 * std::ceil(1.4 * radius) + 1;
+      const double operations = texels + count * reach * reach;
+      if (operations > kMaxProceduralOperations)
+        n.fail("expected count x (2.8 x radius_px)^2 at most " + std::to_string(static_cast<long long>(kMaxProceduralOperations)) +
+               " texel visits (about a minute), got " + std::to_string(static_cast<long long>(operations)) +
+               ": lower 'count' or 'radius_px'");
+      check_cost(operations, "lower 'count', 'radius_px' or 'size'");
       height = dome_bumps(size, count, radius, seed);
     } else if (kind == "grain") {
       const int ridges = n.int_or("ridges", std::min(24, size / 4), 1, size / 4);
       const double angle = n.number_or("angle_deg", 90, NumberRange::any());
       const double waviness = n.number_or("waviness", 0.8, NumberRange::closed(0, 10));
       const int octaves = n.int_or("octaves", 3, 1, 12);
+      check_cost(texels * (4.0 * octaves + 14), "lower 'size' or 'octaves'");  // four fbm fields, twelve waves
       height = grain_height(size, ridges, angle, waviness, octaves, seed);
     } else if (kind == "weave") {
       const int threads = n.int_or("threads", std::min(32, size / 4) / 2 * 2, 2, size / 4);
@@ -187,12 +218,21 @@ struct Reader {
       const double gap = n.number_or("gap", 0.15, NumberRange::closed(0, 0.9));
       const double irregularity = n.number_or("irregularity", 0.3, NumberRange::closed(0, 1));
       const double fuzz = n.number_or("fuzz", 0.15, NumberRange::closed(0, 1));
+      check_cost(texels * 8, "lower 'size'");
       height = weave_height(size, threads, gap, irregularity, fuzz, seed);
     } else if (kind == "scratches") {
       const int density = n.int_or("density", 400, 1, 1000000);
       const double angle = n.number_or("angle_deg", 0, NumberRange::any());
+      // Each scratch walks up to the map's size along itself and about 10 texels across.
+      const double operations = texels * 4 + static_cast<double>(density) * size * 10;
+      if (operations > kMaxProceduralOperations)
+        n.fail("expected density x size x 10 at most " + std::to_string(static_cast<long long>(kMaxProceduralOperations)) +
+               " texel visits (about a minute), got " + std::to_string(static_cast<long long>(operations)) +
+               ": lower 'density' or 'size'");
+      check_cost(operations, "lower 'density' or 'size'");
       height = scratches_height(size, density, angle, seed);
     } else {
+      check_cost(texels, "lower 'size'");
       height = Image::gray(size, size, 0.5f);
     }
     Image out;

@@ -1,0 +1,51 @@
+#include "fuzz_support.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <inkmat/core/budget.h>
+
+namespace inkmat_fuzz {
+
+namespace {
+struct ScratchDir {
+  std::string path;
+  ScratchDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "inkmat-fuzz-XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a scratch folder in " + tmpl);
+    path = tmpl;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+}  // namespace
+
+const std::string& scratch_dir() {
+  static const ScratchDir dir;
+  return dir.path;
+}
+
+std::string write_scratch_file(const std::string& name, const std::uint8_t* data, std::size_t size) {
+  const std::string path = scratch_dir() + "/" + name;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + path);
+  return path;
+}
+
+void init_fuzz_process() {
+  setenv("INKMAT_THREADS", "1", 1);
+  // 256 MB and about a tenth of a second of estimated (optimised, reference-machine) work: an
+  // input that needs more is refused by the same checks that refuse it for a user.
+  inkmat::set_resource_budget({std::int64_t{256} << 20, 0.1});
+}
+
+}  // namespace inkmat_fuzz

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of tests/fuzz over its seed corpus for SECONDS each, two at a time
+# (the machine's two cores), and fails if any finds a crash, a sanitizer report, a leak, an
+# input slower than 1 s, an allocation over 512 MB or a resident size over 2 GB.
+#   usage: tests/fuzz/run.sh BUILD_DIR SECONDS [TARGET...]
+# New inputs go to a scratch corpus under $FUZZ_WORK (default: a temporary folder), never into
+# tests/fuzz/corpus, which only the maintainers change. The last lines of each log (executions,
+# coverage) are printed; crash inputs are kept in $FUZZ_WORK/TARGET/ to reproduce with
+#   BUILD_DIR/fuzz_TARGET FILE
+set -euo pipefail
+build=${1:?usage: run.sh BUILD_DIR SECONDS [TARGET...]}
+seconds=${2:?usage: run.sh BUILD_DIR SECONDS [TARGET...]}
+shift 2
+here=$(cd "$(dirname "$0")" && pwd)
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(scene abstraction settings mesh png jpeg exr hdr)
+work=${FUZZ_WORK:-$(mktemp -d /tmp/inkmat-fuzz-run.XXXXXX)}
+mkdir -p "$work"
+
+run_one() {
+  local t=$1 dir="$work/$1"
+  mkdir -p "$dir/corpus"
+  # ASan: leaks are findings; UBSan stops at the first report (-fno-sanitize-recover).
+  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
+     "$build/fuzz_$t" -max_total_time="$seconds" -timeout=1 -malloc_limit_mb=512 -rss_limit_mb=2048 \
+       -print_final_stats=1 -artifact_prefix="$dir/" "$dir/corpus" "$here/corpus/$t" > "$dir/log" 2>&1; then
+    local runs cov
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/log" | grep -o '[0-9]*$' || echo "?")
+    cov=$(grep -o 'cov: [0-9]*' "$dir/log" | tail -1 | grep -o '[0-9]*' || echo "?")
+    echo "fuzz_$t: ok, $runs inputs in ${seconds} s, coverage $cov edges"
+  else
+    echo "fuzz_$t: FAILED (log: $dir/log)"
+    grep -E "ERROR|SUMMARY|Test unit written|deadly signal|timeout|out-of-memory" "$dir/log" | head -20
+    return 1
+  fi
+}
+export -f run_one
+export build seconds here work
+printf '%s\n' "${targets[@]}" | xargs -P 2 -I{} bash -c 'run_one {}'
