@@ -231,6 +231,7 @@ if(INKMAT_BUILD_TESTS)
     tests/scene_reader_test.cpp
     tests/bad_scene_test.cpp
     tests/hostile_input_test.cpp
+    tests/budget_test.cpp
     tests/env_lighting_test.cpp
     tests/renderer_test.cpp
     tests/cli_test.cpp

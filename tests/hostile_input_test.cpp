@@ -542,6 +542,33 @@ TEST(HostileEnvironment, BadThreadCountIsAnInputError) {
   }
 }
 
+// A full disk: each writer's failure says why, and nothing is left, in a 64 KiB tmpfs (skipped
+// where this process may not mount one).
+TEST(HostileEnvironment, FullDiskSaysWhyAndLeavesNothing) {
+  TempDir dir;
+  const std::string full = dir.file("full");
+  fs::create_directories(full);
+  if (std::system(("mount -t tmpfs -o size=64k tmpfs '" + full + "' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN)";
+  struct Unmount {
+    std::string path;
+    ~Unmount() { (void)std::system(("umount '" + path + "'").c_str()); }
+  } unmount{full};
+  for (const std::string& outputs : {" -o " + full + "/out.svg --resolution 512",
+                                     " -o " + dir.file("out.svg") + " --png " + full + "/out.png --resolution 512",
+                                     " -o " + dir.file("out.svg") + " --pdf " + full + "/out.pdf --resolution 512"}) {
+    const std::string output = shell_output("'" + std::string(INKMAT_CLI) + "' render -q --default" + outputs + " </dev/null 2>&1; echo exit=$?");
+    EXPECT_NE(output.find("No space left on device"), std::string::npos) << outputs << ":\n" << output;
+    EXPECT_NE(output.find("exit=2"), std::string::npos) << outputs << ":\n" << output;
+    EXPECT_TRUE(entries(full).empty()) << outputs;
+    EXPECT_FALSE(fs::exists(dir.file("out.svg"))) << outputs;
+  }
+  const std::string output =
+      shell_output("'" + std::string(INKMAT_CLI) + "' analyze -q --default --out " + full + "/ab </dev/null 2>&1; echo exit=$?");
+  EXPECT_NE(output.find("No space left on device"), std::string::npos) << output;
+  EXPECT_TRUE(entries(full).empty());
+}
+
 TEST(HostileTable, HasAtLeastAHundredCasesWithUniqueNames) {
   std::set<std::string> names;
   for (const HostileCase& hc : cases()) EXPECT_TRUE(names.insert(hc.name).second) << hc.name;

@@ -14,6 +14,7 @@
 #include "commands.h"
 
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/budget.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/interrupt.h>
@@ -237,6 +238,12 @@ int main(int argc, char** argv) {
     options.until = *analyze ? inkmat::PipelineStop::abstraction : inkmat::PipelineStop::gbuffer;
     options.supersample = args.supersample;
     options.progress = &progress;
+    {
+      // These commands write every buffer through the image codec (~80 MB of libraries).
+      inkmat::JobEstimate job = inkmat::estimate_pipeline(scene, options);
+      job.add("writing the images", 80e6 + 25.0 * scene.camera.width * scene.camera.height, 0, "lower the resolution");
+      inkmat::enforce_budget(job, scene.file, "");
+    }
     const inkmat::PipelineResult run = inkmat::run_pipeline(scene, options);
     inkmat::append_timings(timings, "", run.timings);
     inkmat::StageTimer write_timer(&timings);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <inkmat/abstraction/abstraction.h>
+#include <inkmat/core/error.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/pipeline/pipeline.h>
 #include <inkmat/scene/scene.h>

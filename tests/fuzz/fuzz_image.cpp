@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include <inkmat/core/error.h>
 #include <inkmat/core/image.h>
 #include <inkmat/core/image_io.h>
 

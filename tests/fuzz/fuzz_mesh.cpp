@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include <inkmat/core/error.h>
 #include <inkmat/scene/mesh.h>
 
 #include "fuzz_support.h"

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include <inkmat/core/error.h>
 #include <inkmat/core/json_reader.h>
 #include <inkmat/ink/style.h>
 

@@ -3,11 +3,15 @@
 // libinkmat_image_codec.so and loaded by core/image_io.cpp on first use.
 #include <inkmat/core/image_codec.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstddef>
+#include <cstdio>
 #include <initializer_list>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -278,8 +282,41 @@ void write_with_oiio(const char* plugin, const char* format, const std::string& 
   if (!output->close()) failed();
 }
 
+// libpng and libjpeg print their own complaints on stderr as well as handing them to
+// OpenImageIO, whose error text our message already carries: while a file is decoded, fd 2
+// goes to a scratch file that is then dropped. One decode at a time holds it (others wait).
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex()) {
+    std::fflush(stderr);
+    scratch_ = std::tmpfile();
+    saved_ = scratch_ ? ::dup(2) : -1;
+    if (saved_ >= 0) ::dup2(::fileno(scratch_), 2);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+    if (scratch_) std::fclose(scratch_);
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::FILE* scratch_ = nullptr;
+  int saved_ = -1;
+};
+
 DecodedImage read_file(const std::string& path, Format format, int max_side_px, std::int64_t max_pixels,
                        std::int64_t max_bytes) {
+  const QuietStderr quiet;
   return read_with_oiio(path, format, ImageSizeLimit{max_side_px, max_pixels, max_bytes});
 }
 

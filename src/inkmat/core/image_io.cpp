@@ -1,5 +1,7 @@
 #include <inkmat/core/image_io.h>
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -326,6 +328,26 @@ void OutputTransaction::commit() {
   p.created_folders.clear();  // kept: they hold the outputs now
 }
 
+namespace {
+// Why a write into `folder` failed, as far as the system can tell ("" when it cannot): the
+// errno of the failure when it names a cause, else the file system's state.
+std::string write_failure_reason(const fs::path& folder, int err) {
+  switch (err) {
+    case ENOSPC: case EDQUOT: case EROFS: case EACCES: case EPERM: case EIO: case EFBIG: case ENAMETOOLONG:
+      return errno_text(err);
+    default: break;
+  }
+  struct statvfs fsinfo{};
+  const std::string dir = folder.empty() ? std::string(".") : folder.string();
+  if (::statvfs(dir.c_str(), &fsinfo) == 0) {
+    if (fsinfo.f_flag & ST_RDONLY) return errno_text(EROFS);
+    if (fsinfo.f_bavail == 0 || fsinfo.f_favail == 0) return errno_text(ENOSPC) + " (the file system of " + dir + " is full)";
+  }
+  if (::access(dir.c_str(), W_OK) != 0) return errno_text(EACCES);
+  return "";
+}
+}  // namespace
+
 void write_atomically(const std::string& path, const std::function<void(const std::string& temp_path)>& write) {
   // The temporary lives beside the target so that the rename stays within one file system and is
   // atomic: readers see the old file or the new one, never a partial one. pid + counter keep
@@ -354,6 +376,13 @@ void write_atomically(const std::string& path, const std::function<void(const st
     }
     fs::rename(temp, target, ec);
     if (ec) fail(path, "cannot write: renaming the temporary " + temp.filename().string() + " failed: " + ec.message());
+  } catch (const InputError& e) {
+    // Writers report that they failed; the system knows why (a full disk, no permission).
+    const int err = errno;
+    fs::remove(temp, ec);
+    const std::string reason = write_failure_reason(folder, err);
+    if (reason.empty() || e.expected().find(reason) != std::string::npos) throw;
+    throw InputError(e.file(), e.where(), e.expected() + " (" + reason + ")");
   } catch (...) {
     fs::remove(temp, ec);
     throw;

@@ -33,11 +33,11 @@ namespace {
 // then the abstraction's maps and measures; per lobe, the lighting's precomputation and the
 // gloss analysis (independent of the view); per map float, the scene's maps with what the
 // lighting and the texture analysis derive from them (pyramids, FFT planes).
-constexpr double kRenderBytesPerPixel = 75, kRenderSecondsPerPixel = 0.8e-6;
-constexpr double kAnalysisBytesPerPixel = 25, kAnalysisSecondsPerPixel = 0.3e-6;
+constexpr double kRenderBytesPerPixel = 78, kRenderSecondsPerPixel = 0.8e-6;
+constexpr double kAnalysisBytesPerPixel = 27, kAnalysisSecondsPerPixel = 0.3e-6;
 constexpr double kSecondsPerLobe = 0.3;
 constexpr double kMapBytesPerFloat = 4 * 3, kMapSecondsPerPixel = 0.1e-6;
-constexpr double kProcessBytes = 120e6;  // the program, its libraries and the image codec
+constexpr double kProcessBytes = 45e6;  // the program and its libraries, before the image codec
 
 double image_floats(const Image& img) { return static_cast<double>(img.pixel_count()) * img.channels(); }
 }  // namespace
