@@ -122,6 +122,9 @@ endif()
 set_target_properties(inkmat_image_codec PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                                     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 inkmat_defaults(inkmat_image_codec)
+if(INKMAT_SANITIZE)  # a sanitizer's report from inside a decode must reach stderr
+  target_compile_definitions(inkmat_image_codec PRIVATE INKMAT_KEEP_STDERR)
+endif()
 add_dependencies(inkmat_core inkmat_image_codec)
 target_compile_definitions(inkmat_core PRIVATE INKMAT_CODEC_DIR="$<TARGET_FILE_DIR:inkmat_image_codec>")
 

@@ -1,6 +1,7 @@
 // libFuzzer target: the scene reader (scene/scene.h) — JSON, presets merged under the scene's
 // material keys, procedural and file maps, meshes, light probes — and the job estimate made
 // from the scene before any rendering (pipeline.h).
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <string>
@@ -32,7 +33,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const inkmat::Scene scene = inkmat::load_scene_json(text, "scene.json", inkmat_fuzz::scratch_dir());
-    inkmat::enforce_budget(inkmat::estimate_pipeline(scene, {}), "scene.json", "");
+    // The job's estimate is made from any scene the reader accepts: finite and positive.
+    const inkmat::JobEstimate job = inkmat::estimate_pipeline(scene, {});
+    if (!(job.bytes() > 0 && std::isfinite(job.bytes()) && job.seconds() >= 0 && std::isfinite(job.seconds()))) __builtin_trap();
   } catch (const inkmat::InputError&) {
   }
   return 0;

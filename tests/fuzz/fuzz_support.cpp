@@ -43,9 +43,10 @@ std::string write_scratch_file(const std::string& name, const std::uint8_t* data
 
 void init_fuzz_process() {
   setenv("INKMAT_THREADS", "1", 1);
-  // 256 MB and about a tenth of a second of estimated (optimised, reference-machine) work: an
-  // input that needs more is refused by the same checks that refuse it for a user.
-  inkmat::set_resource_budget({std::int64_t{256} << 20, 0.1});
+  // 256 MB and 0.05 s of estimated work (optimised, on the reference machine; instrumented it
+  // runs about ten times slower, within the run's 1 s timeout): an input that needs more is
+  // refused by the same checks that refuse a user's job over --max-memory.
+  inkmat::set_resource_budget({std::int64_t{256} << 20, 0.05});
 }
 
 }  // namespace inkmat_fuzz

@@ -16,9 +16,8 @@ const std::string& scratch_dir();
 /// Writes `size` bytes to scratch_dir()/name and returns the path.
 std::string write_scratch_file(const std::string& name, const std::uint8_t* data, std::size_t size);
 /// One thread (libFuzzer runs one input at a time; the rows of a parallel loop would only
-/// interleave) and a small budget: a fuzzed input may ask for any size, and a job that the
-/// budget would refuse for a user must be refused here too, before it allocates. Returns the
-/// budget's memory in MB, for the run's -malloc_limit_mb.
+/// interleave) and a small budget of memory and estimated time: a fuzzed input may ask for any
+/// size, and what the budget refuses is refused before it allocates, as a user's job would be.
 void init_fuzz_process();
 
 }  // namespace inkmat_fuzz

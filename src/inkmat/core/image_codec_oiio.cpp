@@ -285,8 +285,15 @@ void write_with_oiio(const char* plugin, const char* format, const std::string& 
 // libpng and libjpeg print their own complaints on stderr as well as handing them to
 // OpenImageIO, whose error text our message already carries: while a file is decoded, fd 2
 // goes to a scratch file that is then dropped. One decode at a time holds it (others wait).
+// Not in sanitizer builds: a sanitizer's or libFuzzer's report from inside a decode would be lost.
 class QuietStderr {
  public:
+#ifdef INKMAT_KEEP_STDERR
+  QuietStderr() = default;
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+};
+#else
   QuietStderr() : lock_(mutex()) {
     std::fflush(stderr);
     scratch_ = std::tmpfile();
@@ -313,6 +320,7 @@ class QuietStderr {
   std::FILE* scratch_ = nullptr;
   int saved_ = -1;
 };
+#endif
 
 DecodedImage read_file(const std::string& path, Format format, int max_side_px, std::int64_t max_pixels,
                        std::int64_t max_bytes) {

@@ -91,6 +91,84 @@ std::string read_head(const std::string& path) {
   return head;
 }
 
+// OpenEXR (3.1) allocates a header attribute of a type it does not know, and a preview image,
+// at the size the file claims before reading it: a 388-byte file that claims a 1.9 GB attribute
+// (found by fuzz_exr) took 1.9 GB. So the header is walked first the way OpenEXR reads it —
+// a known type's value at its own size whatever the file claims, a channel list up to its
+// empty name, a preview by its width and height, anything else by the size given — and a size
+// beyond what the file holds is refused. Nothing is allocated; values are skipped unread.
+void check_exr_header(const std::string& path) {
+  std::error_code ec;
+  const auto file_size = static_cast<std::int64_t>(fs::file_size(path, ec));
+  if (ec) return;  // the codec reports the file
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) return;
+  unsigned char version[8];
+  if (std::fread(version, 1, 8, f.get()) != 8) return;
+  const bool multipart = (version[5] & 0x10) != 0, long_names = (version[5] & 0x04) != 0;
+  const std::size_t max_name = long_names ? 255 : 31;
+  const auto corrupt = [&](const std::string& why) { fail(path, "corrupt OpenEXR header: " + why); };
+  const auto left = [&] { return file_size - static_cast<std::int64_t>(std::ftell(f.get())); };
+  const auto read_name = [&](std::string& name) {  // false at the end of the file
+    name.clear();
+    for (int c; (c = std::fgetc(f.get())) != 0;) {
+      if (c == EOF) return false;
+      if (name.size() >= max_name) corrupt("a name longer than " + std::to_string(max_name) + " bytes");
+      name.push_back(static_cast<char>(c));
+    }
+    return true;
+  };
+  const auto read_u32 = [&](std::uint32_t& v) {
+    unsigned char b[4];
+    if (std::fread(b, 1, 4, f.get()) != 4) return false;
+    v = static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 | static_cast<std::uint32_t>(b[2]) << 16 |
+        static_cast<std::uint32_t>(b[3]) << 24;
+    return true;
+  };
+  const auto skip = [&](std::int64_t bytes, const std::string& what) {
+    if (bytes < 0 || bytes > left())
+      corrupt(what + " claims " + std::to_string(bytes) + " bytes, and the file has " + std::to_string(std::max<std::int64_t>(0, left())) + " left");
+    return std::fseek(f.get(), static_cast<long>(bytes), SEEK_CUR) == 0;
+  };
+  // The types OpenEXR reads at their own size.
+  static const std::pair<const char*, int> kFixed[] = {
+      {"box2i", 16},  {"box2f", 16}, {"chromaticities", 32}, {"compression", 1}, {"double", 8}, {"envmap", 1},
+      {"float", 4},   {"int", 4},    {"keycode", 28},        {"lineOrder", 1},   {"m33f", 36},  {"m44f", 64},
+      {"m33d", 72},   {"m44d", 128}, {"rational", 8},        {"tiledesc", 9},    {"timecode", 8}, {"v2i", 8},
+      {"v2f", 8},     {"v2d", 16},   {"v3i", 12},            {"v3f", 12},        {"v3d", 24},   {"deepImageState", 1}};
+  constexpr int kMaxParts = 1000, kMaxAttributes = 100000, kMaxChannels = 100000;
+  for (int part = 0; part < kMaxParts; ++part) {
+    int attributes = 0;
+    for (std::string name, type; read_name(name) && !name.empty(); ++attributes) {
+      if (attributes >= kMaxAttributes) corrupt("more than 100000 attributes");
+      std::uint32_t size_field = 0;
+      if (!read_name(type) || !read_u32(size_field)) return;  // truncated: the codec says so
+      const auto size = static_cast<std::int64_t>(static_cast<std::int32_t>(size_field));
+      const std::string what = "the attribute '" + name + "' (" + type + ")";
+      if (size < 0) corrupt(what + " has a negative size");
+      int fixed = -1;
+      for (const auto& [t, bytes] : kFixed)
+        if (type == t) fixed = bytes;
+      if (fixed >= 0) {
+        if (!skip(fixed, what)) return;
+      } else if (type == "chlist") {
+        std::string channel;
+        for (int c = 0; read_name(channel) && !channel.empty(); ++c) {
+          if (c >= kMaxChannels) corrupt(what + " lists more than 100000 channels");
+          if (!skip(16, what)) return;
+        }
+      } else if (type == "preview") {
+        std::uint32_t w = 0, h = 0;
+        if (!read_u32(w) || !read_u32(h)) return;
+        if (!skip(4 * static_cast<std::int64_t>(w) * h, what + " of " + std::to_string(w) + "x" + std::to_string(h) + " pixels")) return;
+      } else if (!skip(size, what)) {
+        return;
+      }
+    }
+    if (!multipart || attributes == 0) return;
+  }
+}
+
 bool starts_with(const std::string& b, const char* magic, std::size_t n) {
   return b.size() >= n && std::memcmp(b.data(), magic, n) == 0;
 }
@@ -187,6 +265,7 @@ Image read_image(const std::string& path, const ImageSizeLimit& limit) {
   if (format == Format::unknown) fail(path, describe_unknown(head, path));
   if (format == Format::hdr && head.find("FORMAT=32-bit_rle_xyze") != std::string::npos)
     fail(path, "unsupported Radiance .hdr file: XYZE data (only RGBE is read)");
+  if (format == Format::exr) check_exr_header(path);
   try {
     DecodedImage decoded = codec().read(path, format, limit.max_side_px, limit.max_pixels, resource_budget().memory_bytes);
     Image image(decoded.width, decoded.height, std::move(decoded.channel_names));

@@ -21,8 +21,9 @@ constexpr int kMaxResolution = 8192;  // 8192² needs about 10 GB: --max-memory 
 constexpr int kMaxMapSize = 8192;
 // Procedural maps (SCENE.md): the generators' texel operations, measured on the reference
 // machine (docs/BENCHMARKS.md "Resource estimates"), and the most one map may take.
-constexpr double kSecondsPerTexelOperation = 10e-9;
-constexpr double kMaxProceduralOperations = 6e9;
+constexpr double kSecondsPerTexelOperation = 60e-9;
+constexpr double kBuiltinEnvironmentSeconds = 0.2;
+constexpr double kMaxProceduralOperations = 2e9;  // one to two minutes
 // The largest peak a classic Lafortune lobe may reach (max|C|^n): far above any fit of a real
 // material, far below what overflows once multiplied by the lighting.
 constexpr int kMaxLobePeakExponent = 30;
@@ -200,7 +201,7 @@ struct Reader {
       const double operations = texels + count * reach * reach;
       if (operations > kMaxProceduralOperations)
         n.fail("expected count x (2.8 x radius_px)^2 at most " + std::to_string(static_cast<long long>(kMaxProceduralOperations)) +
-               " texel visits (about a minute), got " + std::to_string(static_cast<long long>(operations)) +
+               " texel visits (one to two minutes), got " + std::to_string(static_cast<long long>(operations)) +
                ": lower 'count' or 'radius_px'");
       check_cost(operations, "lower 'count', 'radius_px' or 'size'");
       height = dome_bumps(size, count, radius, seed);
@@ -218,7 +219,7 @@ struct Reader {
       const double gap = n.number_or("gap", 0.15, NumberRange::closed(0, 0.9));
       const double irregularity = n.number_or("irregularity", 0.3, NumberRange::closed(0, 1));
       const double fuzz = n.number_or("fuzz", 0.15, NumberRange::closed(0, 1));
-      check_cost(texels * 8, "lower 'size'");
+      check_cost(texels * 10, "lower 'size'");
       height = weave_height(size, threads, gap, irregularity, fuzz, seed);
     } else if (kind == "scratches") {
       const int density = n.int_or("density", 400, 1, 1000000);
@@ -227,7 +228,7 @@ struct Reader {
       const double operations = texels * 4 + static_cast<double>(density) * size * 10;
       if (operations > kMaxProceduralOperations)
         n.fail("expected density x size x 10 at most " + std::to_string(static_cast<long long>(kMaxProceduralOperations)) +
-               " texel visits (about a minute), got " + std::to_string(static_cast<long long>(operations)) +
+               " texel visits (one to two minutes), got " + std::to_string(static_cast<long long>(operations)) +
                ": lower 'density' or 'size'");
       check_cost(operations, "lower 'density' or 'size'");
       height = scratches_height(size, density, angle, seed);
@@ -362,6 +363,13 @@ struct Reader {
       } else {
         const std::string builtin = n.at("builtin").as_enum({"sky", "studio"});
         if (mapping != "latlong") n.at("mapping").fail("built-in environments are lat-long");
+        {
+          // Made at 512 x 256 texels, 4 x 4 samples each (about 0.2 s on the reference machine).
+          JobEstimate job;
+          job.add("the built-in " + builtin, 512.0 * 256 * 3 * sizeof(float), kBuiltinEnvironmentSeconds,
+                  "use a directional light or a light-probe file");
+          enforce_budget(job, file, n.path());
+        }
         if (builtin == "sky") {
           SkyParams sky;
           if (const auto s = n.get("to_sun")) sky.to_sun = s->as_direction();
