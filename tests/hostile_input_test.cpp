@@ -5,6 +5,7 @@
 // message, and leave nothing new behind — no output, no temporary — in the folder.
 //
 // In `args`, "{dir}" is the case's folder and "{ab}" its copy of a saved abstraction.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -210,6 +211,17 @@ std::vector<HostileCase> cases() {
     f.text("p.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 16384 +X 32768\n" + std::string(64, '\x01'));
     f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.hdr"}]})"));
   }, "larger than the 16384 pixels per side");
+  // OpenEXR allocates an unknown attribute, or a preview, at the size the header claims (found
+  // by fuzz_exr): 60 bytes that claim 1.9 GB, or a 60000 x 60000 preview.
+  scene_case("ProbeExrAttributeClaimsGigabytes", [](const Fixture& f) {
+    f.text("p.exr", std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + std::string("bomb\0opaque\0", 12) + std::string("\x00\x00\x00\x71", 4) + "abcd");
+    f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.exr"}]})"));
+  }, "corrupt OpenEXR header: the attribute 'bomb' (opaque) claims 1895825408 bytes");
+  scene_case("ProbeExrPreviewClaimsGigabytes", [](const Fixture& f) {
+    f.text("p.exr", std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + std::string("preview\0preview\0", 16) +
+                        std::string("\x08\x00\x00\x00\x60\xea\x00\x00\x60\xea\x00\x00", 12) + "abcd");
+    f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.exr"}]})"));
+  }, "of 60000x60000 pixels claims 14400000000 bytes");
   scene_case("NormalMapHoldsNaN", [](const Fixture& f) {
     Image n(8, 8, {"R", "G", "B"});
     for (float& v : n.data()) v = 0.5f;
@@ -567,6 +579,22 @@ TEST(HostileEnvironment, FullDiskSaysWhyAndLeavesNothing) {
       shell_output("'" + std::string(INKMAT_CLI) + "' analyze -q --default --out " + full + "/ab </dev/null 2>&1; echo exit=$?");
   EXPECT_NE(output.find("No space left on device"), std::string::npos) << output;
   EXPECT_TRUE(entries(full).empty());
+}
+
+// libpng prints its own "libpng error: ..." on stderr besides returning it; ours is the one
+// message. (Sanitizer builds keep stderr open during a decode, for the sanitizers' reports.)
+TEST(HostileEnvironment, ImageLibrariesPrintNothingOfTheirOwn) {
+  if (testing::sanitized()) GTEST_SKIP() << "the codec keeps stderr open under the sanitizers";
+  TempDir dir;
+  write_png(gray(16, 16, 0.5f), dir.file("in.png"));
+  std::string bytes = testing::read_text(dir.file("in.png"));
+  bytes[37] = 'X';  // the IDAT chunk's type: "invalid chunk type"
+  write_text(dir.file("in.png"), bytes);
+  const std::string output =
+      shell_output("'" + std::string(INKMAT_CLI) + "' tone -q " + dir.file("in.png") + " -o " + dir.file("out.svg") + " </dev/null 2>&1");
+  EXPECT_NE(output.find("inkmat: error: " + dir.file("in.png")), std::string::npos) << output;
+  EXPECT_EQ(output.find("libpng"), std::string::npos) << output;
+  EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), 1) << output;
 }
 
 TEST(HostileTable, HasAtLeastAHundredCasesWithUniqueNames) {
