@@ -222,6 +222,11 @@ std::vector<HostileCase> cases() {
                         std::string("\x08\x00\x00\x00\x60\xea\x00\x00\x60\xea\x00\x00", 12) + "abcd");
     f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.exr"}]})"));
   }, "of 60000x60000 pixels claims 14400000000 bytes");
+  scene_case("ProbeExrDataWindowTooWide", [](const Fixture& f) {  // OpenEXR sizes its buffers by it
+    f.text("p.exr", std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + std::string("dataWindow\0box2i\0", 17) +
+                        std::string("\x10\x00\x00\x00" "\x00\x00\x00\x00" "\x00\x00\x00\x00" "\x07\x00\x28\x00" "\x07\x00\x00\x00", 20) + "ab");
+    f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.exr"}]})"));
+  }, "the OpenEXR image is 2621448x8, larger than the 16384 pixels per side");
   scene_case("NormalMapHoldsNaN", [](const Fixture& f) {
     Image n(8, 8, {"R", "G", "B"});
     for (float& v : n.data()) v = 0.5f;

@@ -7,6 +7,9 @@
 # tests/fuzz/corpus, which only the maintainers change. The last lines of each log (executions,
 # coverage) are printed; crash inputs are kept in $FUZZ_WORK/TARGET/ to reproduce with
 #   BUILD_DIR/fuzz_TARGET FILE
+# FUZZ_LONG=1 (the long runs, on a machine doing other work): libFuzzer's fork mode, which goes on
+# past a timeout; afterwards each timeout input is run again alone, and only one still over 1 s
+# there counts (a timeout measured on a busy machine is wall time, not the input's).
 set -euo pipefail
 build=${1:?usage: run.sh BUILD_DIR SECONDS [TARGET...]}
 seconds=${2:?usage: run.sh BUILD_DIR SECONDS [TARGET...]}
@@ -20,14 +23,27 @@ mkdir -p "$work"
 run_one() {
   local t=$1 dir="$work/$1"
   mkdir -p "$dir/corpus"
+  local mode=()
+  [ "${FUZZ_LONG:-0}" = 1 ] && mode=(-fork=1 -ignore_timeouts=1)
   # ASan: leaks are findings; UBSan stops at the first report (-fno-sanitize-recover).
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
-     "$build/fuzz_$t" -max_total_time="$seconds" -timeout=1 -malloc_limit_mb=512 -rss_limit_mb=2048 \
+     "$build/fuzz_$t" "${mode[@]}" -max_total_time="$seconds" -timeout=1 -malloc_limit_mb=512 -rss_limit_mb=2048 \
        -print_final_stats=1 -artifact_prefix="$dir/" "$dir/corpus" "$here/corpus/$t" > "$dir/log" 2>&1; then
-    local runs cov
-    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/log" | grep -o '[0-9]*$' || echo "?")
+    local runs cov slow=0
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/log" | grep -o '[0-9]*$' ||
+           grep -o '^#[0-9]*' "$dir/log" | tail -1 | tr -d '#' || echo "?")
     cov=$(grep -o 'cov: [0-9]*' "$dir/log" | tail -1 | grep -o '[0-9]*' || echo "?")
-    echo "fuzz_$t: ok, $runs inputs in ${seconds} s, coverage $cov edges"
+    for f in "$dir"/timeout-*; do
+      [ -e "$f" ] || continue
+      local ms
+      ms=$("$build/fuzz_$t" "$f" 2>&1 | grep -o 'Executed .* in [0-9]* ms' | grep -o '[0-9]* ms' | grep -o '[0-9]*')
+      echo "fuzz_$t: timeout input $(basename "$f") takes ${ms:-?} ms alone"
+      [ "${ms:-0}" -gt 1000 ] && slow=1
+    done
+    local corpus_size
+    corpus_size=$(ls "$dir/corpus" | wc -l)
+    echo "fuzz_$t: $([ $slow = 0 ] && echo ok || echo SLOW INPUT), $runs inputs in ${seconds} s, coverage $cov edges, corpus $corpus_size new inputs"
+    [ $slow = 0 ]
   else
     echo "fuzz_$t: FAILED (log: $dir/log)"
     grep -E "ERROR|SUMMARY|Test unit written|deadly signal|timeout|out-of-memory" "$dir/log" | head -20

@@ -97,7 +97,7 @@ std::string read_head(const std::string& path) {
 // a known type's value at its own size whatever the file claims, a channel list up to its
 // empty name, a preview by its width and height, anything else by the size given — and a size
 // beyond what the file holds is refused. Nothing is allocated; values are skipped unread.
-void check_exr_header(const std::string& path) {
+void check_exr_header(const std::string& path, const ImageSizeLimit& limit) {
   std::error_code ec;
   const auto file_size = static_cast<std::int64_t>(fs::file_size(path, ec));
   if (ec) return;  // the codec reports the file
@@ -149,7 +149,29 @@ void check_exr_header(const std::string& path) {
       int fixed = -1;
       for (const auto& [t, bytes] : kFixed)
         if (type == t) fixed = bytes;
-      if (fixed >= 0) {
+      if (name == "dataWindow" && type == "box2i") {
+        // OpenEXR sizes its line and tile buffers by the data window when it opens the file,
+        // before OpenImageIO hands us the size: a 1.3 KB file claiming 2621448 x 8 pixels took
+        // 500 MB (found by fuzz_exr). So the window is checked here, against the same limit.
+        std::uint32_t box[4];
+        for (std::uint32_t& v : box)
+          if (!read_u32(v)) return;
+        const std::int64_t w = std::int64_t{static_cast<std::int32_t>(box[2])} - static_cast<std::int32_t>(box[0]) + 1;
+        const std::int64_t h = std::int64_t{static_cast<std::int32_t>(box[3])} - static_cast<std::int32_t>(box[1]) + 1;
+        const std::string size_text = std::to_string(w) + "x" + std::to_string(h);
+        if (w <= 0 || h <= 0) fail(path, "the OpenEXR image has zero size (" + size_text + ")");
+        if (w > limit.max_side_px || h > limit.max_side_px)
+          fail(path, "the OpenEXR image is " + size_text + ", larger than the " + std::to_string(limit.max_side_px) +
+                         " pixels per side accepted here");
+        if (w * h > limit.max_pixels)
+          fail(path, "the OpenEXR image is " + size_text + ", more than the " + std::to_string(limit.max_pixels) +
+                         " pixels accepted here");
+      } else if (name == "tiles" && type == "tiledesc") {
+        std::uint32_t tile_w = 0, tile_h = 0;
+        if (!read_u32(tile_w) || !read_u32(tile_h) || !skip(1, what)) return;
+        if (tile_w == 0 || tile_h == 0 || tile_w > 65536 || tile_h > 65536)
+          corrupt("tiles of " + std::to_string(tile_w) + "x" + std::to_string(tile_h) + " pixels (expected 1 to 65536 a side)");
+      } else if (fixed >= 0) {
         if (!skip(fixed, what)) return;
       } else if (type == "chlist") {
         std::string channel;
@@ -265,7 +287,7 @@ Image read_image(const std::string& path, const ImageSizeLimit& limit) {
   if (format == Format::unknown) fail(path, describe_unknown(head, path));
   if (format == Format::hdr && head.find("FORMAT=32-bit_rle_xyze") != std::string::npos)
     fail(path, "unsupported Radiance .hdr file: XYZE data (only RGBE is read)");
-  if (format == Format::exr) check_exr_header(path);
+  if (format == Format::exr) check_exr_header(path, limit);
   try {
     DecodedImage decoded = codec().read(path, format, limit.max_side_px, limit.max_pixels, resource_budget().memory_bytes);
     Image image(decoded.width, decoded.height, std::move(decoded.channel_names));
