@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include <inkmat/core/budget.h>
+#include <inkmat/core/image.h>
+#include <inkmat/core/image_io.h>
 
 namespace inkmat_fuzz {
 
@@ -47,6 +49,12 @@ void init_fuzz_process() {
   // runs about ten times slower, within the run's 1 s timeout): an input that needs more is
   // refused by the same checks that refuse a user's job over --max-memory.
   inkmat::set_resource_budget({std::int64_t{256} << 20, 0.05});
+  // The image codec module loads on first use (about 0.5 s instrumented): load it now, so that
+  // the first input of a process is timed for itself.
+  const std::string probe = scratch_dir() + "/codec-warm-up.png";
+  inkmat::write_png(inkmat::Image::gray(2, 2, 0.5f), probe);
+  (void)inkmat::read_image(probe);
+  std::filesystem::remove(probe);
 }
 
 }  // namespace inkmat_fuzz

@@ -36,7 +36,9 @@ run_one() {
     for f in "$dir"/timeout-*; do
       [ -e "$f" ] || continue
       local ms
-      ms=$("$build/fuzz_$t" "$f" 2>&1 | grep -o 'Executed .* in [0-9]* ms' | grep -o '[0-9]* ms' | grep -o '[0-9]*')
+      # After a seed: the first input of a process also pays for loading the image codec.
+      ms=$("$build/fuzz_$t" "$(ls "$here/corpus/$t"/* | head -1)" "$f" 2>&1 | grep -o 'Executed .* in [0-9]* ms' | tail -1 |
+           grep -o '[0-9]* ms' | grep -o '[0-9]*')
       echo "fuzz_$t: timeout input $(basename "$f") takes ${ms:-?} ms alone"
       [ "${ms:-0}" -gt 1000 ] && slow=1
     done
