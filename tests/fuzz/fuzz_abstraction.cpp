@@ -19,13 +19,14 @@ std::string abstraction_dir() { return inkmat_fuzz::scratch_dir() + "/abstractio
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  inkmat_fuzz::init_fuzz_process();
   inkmat::Scene scene = inkmat::default_scene();
   scene.camera.width = scene.camera.height = 48;
   inkmat::PipelineOptions options;
   options.until = inkmat::PipelineStop::abstraction;
   inkmat::save_abstraction(inkmat::run_pipeline(scene, options).abstraction, abstraction_dir());
   std::filesystem::remove(abstraction_dir() + "/abstraction.json");
-  inkmat_fuzz::init_fuzz_process();  // after the set-up, which renders the default scene
+  inkmat_fuzz::apply_fuzz_budget();  // after the set-up, which renders the default scene
   return 0;
 }
 

@@ -16,6 +16,7 @@
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   inkmat_fuzz::init_fuzz_process();
+  inkmat_fuzz::apply_fuzz_budget();
   // The files the seed scenes name (tests/fuzz/corpus/scene/*.json), small and valid.
   const std::string& dir = inkmat_fuzz::scratch_dir();
   inkmat::Image normals = inkmat::Image::rgb(16, 16);

@@ -11,6 +11,7 @@
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   inkmat_fuzz::init_fuzz_process();
+  inkmat_fuzz::apply_fuzz_budget();
   return 0;
 }
 

@@ -16,8 +16,10 @@ const std::string& scratch_dir();
 /// Writes `size` bytes to scratch_dir()/name and returns the path.
 std::string write_scratch_file(const std::string& name, const std::uint8_t* data, std::size_t size);
 /// One thread (libFuzzer runs one input at a time; the rows of a parallel loop would only
-/// interleave) and a small budget of memory and estimated time: a fuzzed input may ask for any
-/// size, and what the budget refuses is refused before it allocates, as a user's job would be.
+/// interleave), and the image codec loaded.
 void init_fuzz_process();
+/// A small budget of memory and estimated time: a fuzzed input may ask for any size, and what
+/// the budget refuses is refused before it allocates, as a user's job would be.
+void apply_fuzz_budget();
 
 }  // namespace inkmat_fuzz
