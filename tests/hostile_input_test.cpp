@@ -222,6 +222,11 @@ std::vector<HostileCase> cases() {
                         std::string("\x08\x00\x00\x00\x60\xea\x00\x00\x60\xea\x00\x00", 12) + "abcd");
     f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.exr"}]})"));
   }, "of 60000x60000 pixels claims 14400000000 bytes");
+  scene_case("ProbeExrPreviewOverflowsSixtyFourBits", [](const Fixture& f) {  // 4 x w x h past 2^63
+    f.text("p.exr", std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + std::string("preview\0preview\0", 16) +
+                        std::string("\x08\x00\x00\x00\xff\xff\xff\xff\xff\xff\xff\xff", 12) + "abcd");
+    f.text("scene.json", scene_with(R"({"lights": [{"type": "environment", "file": "p.exr"}]})"));
+  }, "claims more bytes than any file holds");
   scene_case("ProbeExrDataWindowTooWide", [](const Fixture& f) {  // OpenEXR sizes its buffers by it
     f.text("p.exr", std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + std::string("dataWindow\0box2i\0", 17) +
                         std::string("\x10\x00\x00\x00" "\x00\x00\x00\x00" "\x00\x00\x00\x00" "\x07\x00\x28\x00" "\x07\x00\x00\x00", 20) + "ab");

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -182,7 +183,13 @@ void check_exr_header(const std::string& path, const ImageSizeLimit& limit) {
       } else if (type == "preview") {
         std::uint32_t w = 0, h = 0;
         if (!read_u32(w) || !read_u32(h)) return;
-        if (!skip(4 * static_cast<std::int64_t>(w) * h, what + " of " + std::to_string(w) + "x" + std::to_string(h) + " pixels")) return;
+        // Unsigned 32-bit sides: their product fits in 64 unsigned bits, not always in a signed
+        // int64 (found by fuzz_jpeg, which reads whatever format the content is).
+        const std::uint64_t pixels = std::uint64_t{w} * h;
+        const std::string preview = what + " of " + std::to_string(w) + "x" + std::to_string(h) + " pixels";
+        if (pixels > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() / 4))
+          corrupt(preview + " claims more bytes than any file holds");
+        if (!skip(4 * static_cast<std::int64_t>(pixels), preview)) return;
       } else if (!skip(size, what)) {
         return;
       }
