@@ -271,6 +271,19 @@ std::vector<HostileCase> cases() {
                kRender + "--default --resolution 32 -o {dir}/" + std::string(300, 'a') + ".svg", 2, "too long"});
   c.push_back({"AnalyzeOutUnderAFile", [](const Fixture& f) { f.text("afile", "x"); f.text("scene.json", kScene); },
                "analyze -q {dir}/scene.json --out {dir}/afile/ab", 2, "Not a directory"});
+  // The folder-writing commands stage their folder whole (core/image_io.h: stage_output_folder).
+  c.push_back({"MaterialFolderWithAFolderWhereAMapGoes",
+               [](const Fixture& f) {
+                 f.folder("m/normal_map.png");
+                 f.text("m/material.json", "{}");
+               },
+               "materials show oak --out {dir}/m", 2, "normal_map.png: cannot write: expected a file here, and this is a folder"});
+  c.push_back({"MaterialFolderIsAFile", [](const Fixture& f) { f.text("afile", "x"); },
+               "materials show oak --out {dir}/afile", 2, "--out: expected a folder, and this is a file"});
+  c.push_back({"GalleryFolderIsAFile", [](const Fixture& f) { f.text("afile", "x"); },
+               "gallery -q --resolution 32 --out {dir}/afile", 2, "--out: expected a folder, and this is a file"});
+  c.push_back({"EvalFiguresFolderIsAFile", [](const Fixture& f) { f.text("afile", "x"); },
+               "eval --highlights --figures {dir}/afile", 2, "--figures: expected a folder, and this is a file"});
   c.push_back({"OutputAndDebugDirOnOnePath", [](const Fixture&) {},
                kRender + "--default --resolution 32 -o {dir}/x.svg --png {dir}/x.png --debug-dir {dir}/x.svg", 2,
                "Is a directory"});
@@ -531,6 +544,26 @@ TEST(Interrupted, RenderKilledMidwayLeavesNothing) {
       EXPECT_TRUE(left.empty()) << signal_name << " after " << delay << " s left " << left.size() << " entries, e.g. "
                                 << (left.empty() ? "" : *left.begin());
     }
+  }
+}
+
+// The gallery writes a folder of about a hundred files: killed at any moment, it leaves neither
+// the folder nor its staged copy.
+TEST(Interrupted, GalleryKilledMidwayLeavesNothing) {
+  const std::vector<double> delays_s = testing::sanitized() ? std::vector<double>{2.0, 6.0} : std::vector<double>{0.5, 2.0, 4.0};
+  for (double delay : delays_s) {
+    TempDir dir;
+    const std::string command = std::string("sh -c '\"") + INKMAT_CLI + "\" gallery -q --resolution 48 --materials oak --out " +
+                                dir.file("g") + " </dev/null >/dev/null 2>&1 & pid=$!; sleep " + std::to_string(delay) +
+                                "; kill -TERM $pid; wait $pid; echo $?'";
+    const int code = std::atoi(shell_output(command).c_str());
+    const std::set<std::string> left = entries(dir.path());
+    if (code == 0) {
+      EXPECT_TRUE(left.count("g/index.html")) << "finished before the signal, without its index";
+      continue;
+    }
+    EXPECT_EQ(code, 143) << "after " << delay << " s";
+    EXPECT_TRUE(left.empty()) << "after " << delay << " s left " << left.size() << " entries, e.g. " << (left.empty() ? "" : *left.begin());
   }
 }
 

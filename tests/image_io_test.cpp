@@ -866,5 +866,102 @@ TEST(WriteAtomically, ConcurrentWritersGetDistinctTemporaries) {
   EXPECT_EQ(testing::read_text(dir.file("shared.txt")).size(), 1u);
 }
 
+
+// A folder of outputs staged whole (stage_output_folder): files written in it are there at once
+// (commands read back what they wrote), and the target changes only when the transaction commits.
+TEST(StagedOutputFolder, LandsWholeOnCommitAndNotAtAllWithout) {
+  TempDir dir;
+  const std::string target = dir.file("gallery");
+  {
+    OutputTransaction outputs;
+    const fs::path stage = stage_output_folder(target, "--out");
+    EXPECT_EQ(stage.parent_path(), dir.path());
+    EXPECT_EQ(stage.filename().string().rfind(".gallery.tmp-", 0), 0u) << stage;
+    fs::create_directories(stage / "renders" / "a");
+    write_text_atomically((stage / "renders" / "a" / "scene.json").string(), "{}");
+    write_text_atomically((stage / "index.html").string(), "<html>");
+    EXPECT_EQ(testing::read_text((stage / "index.html").string()), "<html>");  // readable before commit
+    EXPECT_FALSE(fs::exists(target));
+    // Not committed: the stage goes, and the target never appears.
+  }
+  EXPECT_TRUE(files_in(dir.path()).empty());
+  {
+    OutputTransaction outputs;
+    const fs::path stage = stage_output_folder(target, "--out");
+    fs::create_directories(stage / "renders" / "a");
+    write_text_atomically((stage / "renders" / "a" / "scene.json").string(), "{}");
+    write_text_atomically((stage / "index.html").string(), "<html>");
+    outputs.commit();
+  }
+  EXPECT_EQ(testing::read_text(target + "/renders/a/scene.json"), "{}");
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>({"gallery"}));
+}
+
+TEST(StagedOutputFolder, MergesIntoAnExistingFolderKeepingOtherFiles) {
+  TempDir dir;
+  const std::string target = dir.file("out");
+  fs::create_directories(target + "/sub");
+  testing::write_text(target + "/mine.txt", "the user's");
+  testing::write_text(target + "/sub/old.txt", "old");
+  {
+    OutputTransaction outputs;
+    const fs::path stage = stage_output_folder(target + "/", "--out");  // a trailing slash names the same folder
+    fs::create_directories(stage / "sub");
+    write_text_atomically((stage / "sub" / "old.txt").string(), "new");
+    write_text_atomically((stage / "new.txt").string(), "added");
+    outputs.commit();
+  }
+  EXPECT_EQ(testing::read_text(target + "/mine.txt"), "the user's");
+  EXPECT_EQ(testing::read_text(target + "/sub/old.txt"), "new");
+  EXPECT_EQ(testing::read_text(target + "/new.txt"), "added");
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>({"out"}));
+}
+
+TEST(StagedOutputFolder, AClashIsRefusedBeforeAnythingMoves) {
+  TempDir dir;
+  const std::string target = dir.file("out");
+  fs::create_directories(target + "/b.png");  // a folder where the command writes a file
+  testing::write_text(target + "/a.txt", "old");
+  try {
+    OutputTransaction outputs;
+    const fs::path stage = stage_output_folder(target, "--out");
+    write_text_atomically((stage / "a.txt").string(), "new");
+    write_text_atomically((stage / "b.png").string(), "picture");
+    outputs.commit();
+    ADD_FAILURE() << "the clash was not refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("b.png"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("this is a folder"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(testing::read_text(target + "/a.txt"), "old");
+  EXPECT_EQ(files_in(dir.path()), std::vector<std::string>({"out"}));
+}
+
+TEST(StagedOutputFolder, FileTargetIsAnInputErrorNamingTheOption) {
+  TempDir dir;
+  testing::write_text(dir.file("f"), "x");
+  OutputTransaction outputs;
+  try {
+    (void)stage_output_folder(dir.file("f"), "--figures");
+    ADD_FAILURE() << "a file was taken for a folder";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "--figures");
+    EXPECT_NE(e.expected().find("this is a file"), std::string::npos);
+  }
+  EXPECT_THROW((void)stage_output_folder("", "--out"), InputError);
+}
+
+TEST(ScratchFolder, UsableAtOnceAndRemovedWhenTheTransactionEnds) {
+  std::string scratch;
+  {
+    OutputTransaction outputs;
+    scratch = scratch_folder("test");
+    write_text_atomically(scratch + "/probe.txt", "p");
+    EXPECT_EQ(testing::read_text(scratch + "/probe.txt"), "p");
+    outputs.commit();
+  }
+  EXPECT_FALSE(fs::exists(scratch));
+}
+
 }  // namespace
 }  // namespace inkmat

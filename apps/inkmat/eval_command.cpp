@@ -42,17 +42,11 @@ int run_eval_highlights(const EvalArgs& a) {
   const int size = 512;
   // Outputs checked before the minute of renders.
   check_output(a.json, "--json", ".json");
-  if (!a.figures.empty() && fs::exists(a.figures) && !fs::is_directory(a.figures))
-    throw inkmat::InputError(a.figures, "--figures", "expected a folder for the pictures, and this is a file");
-  const fs::path work = fs::temp_directory_path() / ("inkmat-eval-" + std::to_string(::getpid()));
-  fs::create_directories(work);
+  // The pictures' folder is one output with the JSON: all of them land, or none.
+  const std::string figures = a.figures.empty() ? std::string() : inkmat::stage_output_folder(a.figures, "--figures");
+  const fs::path work = inkmat::scratch_folder("eval");
   const std::string probe = (work / "windows.exr").string();
   inkmat::write_window_probe(probe);
-  if (!a.figures.empty()) {
-    std::error_code ec;
-    fs::create_directories(a.figures, ec);
-    if (ec) throw inkmat::InputError(a.figures, "--figures", "cannot create this folder: " + ec.message());
-  }
   struct Style {
     const char* name;
     inkmat::InkStyle style;
@@ -67,7 +61,7 @@ int run_eval_highlights(const EvalArgs& a) {
   nlohmann::json out = nlohmann::json::array();
   std::printf("inkmat eval --highlights: a sphere at %d², rho_d 0.5, under a sun and a dim window probe; photoreal\n"
               "highlights: regions >= 20 px, >= 0.1 over the 61 px median; matched within 4 px\n\n", size);
-  auto figure = [&](const std::string& id) { return a.figures.empty() ? std::string() : (fs::path(a.figures) / (id + ".png")).string(); };
+  auto figure = [&](const std::string& id) { return figures.empty() ? std::string() : (fs::path(figures) / (id + ".png")).string(); };
   for (std::size_t si = 0; si < styles.size(); ++si) {
     Style& st = styles[si];
     st.style.seed = a.seed;
@@ -113,7 +107,6 @@ int run_eval_highlights(const EvalArgs& a) {
                      {"brightest_excess", r.photoreal_brightest_excess}, {"brightest_drawn", r.match.brightest_drawn},
                      {"hole_fraction", r.match.hole_fraction}, {"enclosed_fraction", r.match.enclosed_fraction}});
     }
-  fs::remove_all(work);
   if (!a.json.empty()) inkmat::write_text_atomically(a.json, out.dump(2) + "\n");
   return 0;
 }

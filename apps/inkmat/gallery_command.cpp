@@ -3,15 +3,18 @@
 #include "commands.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
+#include <inkmat/core/image_io.h>
 #include <inkmat/reports/gallery.h>
 
 namespace inkmat_cli {
 
 int run_gallery(const GalleryArgs& a) {
   inkmat::GalleryOptions o;
-  o.out_dir = a.out;
+  // The whole folder is one output (core/image_io.h): all of it lands, or none.
+  o.out_dir = inkmat::stage_output_folder(a.out, "--out");
   o.resolution = a.resolution;
   o.materials = a.materials;
   o.envmaps_dir = a.envmaps;
@@ -23,7 +26,8 @@ int run_gallery(const GalleryArgs& a) {
   const inkmat::GalleryReport report = inkmat::make_gallery(o);
   std::printf("gallery: %d renders in %.1f s (%.1f s of rendering, %d at a time)\n", report.renders, report.seconds,
               report.render_seconds, a.concurrent);
-  std::printf("gallery: open %s\n", report.pages.front().c_str());
+  std::printf("gallery: open %s\n",
+              (std::filesystem::path(a.out) / std::filesystem::path(report.pages.front()).filename()).c_str());
   return 0;
 }
 

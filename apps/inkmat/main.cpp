@@ -190,9 +190,9 @@ int main(int argc, char** argv) {
   }
 
   // Every command runs inside one OutputTransaction where its outputs are a set (a drawing's
-  // SVG, PNG, PDF, settings and debug pictures; analyze's folder; a G-buffer): all of them are
-  // renamed into place when the command succeeds, none when it fails or is interrupted. The
-  // gallery, eval, materials and sheet read back what they wrote, so they write directly.
+  // SVG, PNG, PDF, settings and debug pictures; analyze's folder; a G-buffer; the gallery's,
+  // eval's and a material's folders, which are staged whole): all of them are renamed into
+  // place when the command succeeds, none when it fails or is interrupted.
   inkmat::install_interrupt_cleanup();
   const auto run_command = [&]() -> int {
     inkmat::set_resource_budget({inkmat::parse_memory_size(max_memory, "--max-memory"), 0});
@@ -286,11 +286,9 @@ int main(int argc, char** argv) {
   };
 
   try {
-    const bool transactional = *render || *draw || *tone || *photoreal || *gbuffer || *analyze;
-    std::optional<inkmat::OutputTransaction> outputs;
-    if (transactional) outputs.emplace();
+    inkmat::OutputTransaction outputs;
     const int code = run_command();
-    if (code == 0 && outputs) outputs->commit();
+    if (code == 0) outputs.commit();
     return code;
   } catch (const inkmat::InputError& e) {
     std::cerr << "inkmat: error: " << e.what() << "\n";

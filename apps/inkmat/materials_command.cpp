@@ -62,12 +62,11 @@ int run_materials(const MaterialsArgs& a) {
     throw inkmat::InputError("", "materials show", msg + " (`inkmat materials` lists them)");
   }
   if (a.out.empty()) throw inkmat::InputError("", "--out", "expected an output folder for the material's maps");
-  if (std::filesystem::exists(a.out) && !std::filesystem::is_directory(a.out))
-    throw inkmat::InputError(a.out, "--out", "expected a folder, and this is a file");
   const inkmat::MaterialPreset& p = *inkmat::find_material_preset(a.show);
   const inkmat::Material m = load_preset(p.name);
-  std::filesystem::create_directories(a.out);
-  const std::filesystem::path dir(a.out);
+  // All of the folder, or none of it (core/image_io.h).
+  const std::filesystem::path dir(inkmat::stage_output_folder(a.out, "--out"));
+  const std::filesystem::path shown_dir(a.out);
   std::vector<std::string> written;
   const std::string json_path = (dir / "material.json").string();
   const std::string text = nlohmann::json({{"name", p.name}, {"class", p.material_class}, {"description", p.description},
@@ -75,22 +74,22 @@ int run_materials(const MaterialsArgs& a) {
                                .dump(2) +
                            "\n";
   inkmat::write_text_atomically(json_path, text);
-  written.push_back(json_path);
+  written.push_back("material.json");
   if (m.normal_map) {
     // Viewable: tangent-space normals as colours, (n + 1) / 2; the EXR keeps them exactly.
     inkmat::Image view(m.normal_map->width(), m.normal_map->height(), {"R", "G", "B"});
     for (std::size_t i = 0; i < view.data().size(); ++i) view.data()[i] = 0.5f * (m.normal_map->data()[i] + 1.0f);
     write_png(view, (dir / "normal_map.png").string());
     write_exr(*m.normal_map, (dir / "normal_map.exr").string());
-    written.push_back((dir / "normal_map.png").string());
-    written.push_back((dir / "normal_map.exr").string());
+    written.push_back("normal_map.png");
+    written.push_back("normal_map.exr");
   }
   if (m.diffuse_map) {
     write_png(*m.diffuse_map, (dir / "diffuse_map.png").string(), {8, true});
-    written.push_back((dir / "diffuse_map.png").string());
+    written.push_back("diffuse_map.png");
   }
   std::printf("%s (%s): %s\n", p.name.c_str(), p.material_class.c_str(), m.brdf.summary().c_str());
-  for (const std::string& w : written) std::cerr << "wrote " << w << "\n";
+  for (const std::string& w : written) std::cerr << "wrote " << (shown_dir / w).string() << "\n";
   return 0;
 }
 

@@ -383,6 +383,20 @@ struct PendingOutputs {
   };
   std::vector<Pending> files;
   std::vector<std::string> created_folders;  // outermost first
+  std::vector<std::unique_ptr<RemoveOnInterrupt>> created_folder_guards;
+  struct StagedFolder {
+    std::string stage, target;  // absolute, normalised; a scratch folder has no target
+    std::unique_ptr<RemoveOnInterrupt> guard;
+  };
+  std::vector<StagedFolder> folders;
+  /// Whether `absolute_path` lies inside a staged folder (its writes are not held back).
+  bool in_staged_folder(const fs::path& absolute_path) const {
+    for (const StagedFolder& f : folders) {
+      const fs::path rel = absolute_path.lexically_relative(f.stage);
+      if (!rel.empty() && *rel.begin() != "..") return true;
+    }
+    return false;
+  }
 };
 PendingOutputs& pending_outputs() {
   static PendingOutputs p;
@@ -403,9 +417,12 @@ OutputTransaction::~OutputTransaction() {
   std::lock_guard<std::mutex> lock(p.mutex);
   std::error_code ec;
   for (const PendingOutputs::Pending& f : p.files) fs::remove(f.temp, ec);
+  for (const PendingOutputs::StagedFolder& f : p.folders) fs::remove_all(f.stage, ec);
   for (auto it = p.created_folders.rbegin(); it != p.created_folders.rend(); ++it) fs::remove_all(*it, ec);
   p.files.clear();
+  p.folders.clear();
   p.created_folders.clear();
+  p.created_folder_guards.clear();
   p.active = false;
 }
 
@@ -420,8 +437,80 @@ void create_output_folder(const std::string& folder) {
   }
   fs::create_directories(folder);  // throws filesystem_error naming the path
   std::lock_guard<std::mutex> lock(p.mutex);
-  if (!missing.empty() && p.active) p.created_folders.push_back(missing.string());
+  if (!missing.empty() && p.active) {
+    p.created_folders.push_back(missing.string());
+    p.created_folder_guards.push_back(std::make_unique<RemoveOnInterrupt>(missing.string(), RemoveOnInterrupt::Kind::folder));
+  }
 }
+
+std::string stage_output_folder(const std::string& target, const std::string& option) {
+  PendingOutputs& p = pending_outputs();
+  {
+    std::lock_guard<std::mutex> lock(p.mutex);
+    INKMAT_CHECK(p.active, "stage_output_folder needs an OutputTransaction");
+  }
+  if (target.empty()) throw InputError("", option, "expected an output folder");
+  std::error_code ec;
+  if (fs::exists(target, ec) && !fs::is_directory(target, ec))
+    throw InputError(target, option, "expected a folder, and this is a file");
+  const fs::path absolute = fs::absolute(target).lexically_normal();
+  // "out/" normalises to "out/" with an empty file name: the folder is its parent path then.
+  const fs::path folder = absolute.has_filename() ? absolute : absolute.parent_path();
+  create_output_folder(folder.parent_path().string());
+  const fs::path stage = folder.parent_path() / ("." + folder.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  fs::remove_all(stage, ec);  // left by an earlier process of the same pid that was killed
+  fs::create_directory(stage);  // throws filesystem_error naming the path
+  std::lock_guard<std::mutex> lock(p.mutex);
+  for (const PendingOutputs::StagedFolder& f : p.folders)
+    if (f.target == folder.string()) throw InputError(target, option, "this command writes the folder twice");
+  p.folders.push_back({stage.string(), folder.string(),
+                       std::make_unique<RemoveOnInterrupt>(stage.string(), RemoveOnInterrupt::Kind::folder)});
+  return stage.string();
+}
+
+std::string scratch_folder(const std::string& name) {
+  PendingOutputs& p = pending_outputs();
+  const fs::path folder = fs::temp_directory_path() / ("inkmat-" + name + "-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(folder, ec);
+  fs::create_directories(folder);
+  std::lock_guard<std::mutex> lock(p.mutex);
+  INKMAT_CHECK(p.active, "scratch_folder needs an OutputTransaction");
+  p.folders.push_back({folder.string(), "", std::make_unique<RemoveOnInterrupt>(folder.string(), RemoveOnInterrupt::Kind::folder)});
+  return folder.string();
+}
+
+namespace {
+/// Moves the files of `stage` into `target`, keeping target's other files; removes `stage`.
+void merge_staged_folder(const fs::path& stage, const fs::path& target) {
+  std::error_code ec;
+  if (target.empty()) {  // a scratch folder
+    fs::remove_all(stage, ec);
+    return;
+  }
+  if (!fs::exists(target, ec)) {
+    fs::rename(stage, target, ec);  // the common case: one atomic rename
+    if (!ec) return;
+  }
+  if (!fs::is_directory(target, ec)) fail(target.string(), "cannot write: expected a folder, and this is a file");
+  // Every clash is found before anything moves, so that a refused merge changes nothing.
+  std::vector<std::pair<fs::path, fs::path>> moves;
+  for (auto it = fs::recursive_directory_iterator(stage); it != fs::recursive_directory_iterator(); ++it) {
+    const fs::path to = target / it->path().lexically_relative(stage);
+    const bool folder = it->is_directory();
+    if (fs::exists(to, ec) && fs::is_directory(to, ec) != folder)
+      fail(to.string(), folder ? "cannot write: expected a folder here, and this is a file"
+                               : "cannot write: expected a file here, and this is a folder");
+    if (!folder) moves.emplace_back(it->path(), to);
+  }
+  for (const auto& [from, to] : moves) {
+    fs::create_directories(to.parent_path());
+    fs::rename(from, to, ec);
+    if (ec) fail(to.string(), "cannot write: moving it out of " + stage.filename().string() + " failed: " + ec.message());
+  }
+  fs::remove_all(stage, ec);
+}
+}  // namespace
 
 void OutputTransaction::commit() {
   PendingOutputs& p = pending_outputs();
@@ -433,7 +522,10 @@ void OutputTransaction::commit() {
     f.temp.clear();
   }
   p.files.clear();
+  for (const PendingOutputs::StagedFolder& f : p.folders) merge_staged_folder(f.stage, f.target);
+  p.folders.clear();
   p.created_folders.clear();  // kept: they hold the outputs now
+  p.created_folder_guards.clear();
 }
 
 namespace {
@@ -474,7 +566,7 @@ void write_atomically(const std::string& path, const std::function<void(const st
     PendingOutputs& pending = pending_outputs();
     {
       std::lock_guard<std::mutex> lock(pending.mutex);
-      if (pending.active) {
+      if (pending.active && !pending.in_staged_folder(fs::absolute(target).lexically_normal())) {
         const std::string absolute_target = fs::absolute(target).lexically_normal().string();
         for (const PendingOutputs::Pending& f : pending.files)
           if (f.target == absolute_target) fail(path, "this command writes the file twice (two outputs name the same path)");

@@ -62,6 +62,20 @@ class OutputTransaction {
   void commit();
 };
 
+/// A whole folder of outputs as one output of the transaction in force: returns a new, empty
+/// folder beside `target` (".NAME.tmp-PID") to write everything into, where files are renamed
+/// into place at once so that the command can read back what it wrote. commit() then moves
+/// every file into `target` (created if missing; files of the same name are replaced, others
+/// kept); without commit, or on SIGINT/SIGTERM, the staged folder is removed with its
+/// contents. `target` being a file is an InputError naming `option`. Needs an
+/// OutputTransaction.
+std::string stage_output_folder(const std::string& target, const std::string& option);
+
+/// A new private folder under the system's temporary folder for a command's intermediate files
+/// ("inkmat-NAME-PID"): writes in it are immediate, and it is removed with its contents when the
+/// transaction ends, committed or not, or on SIGINT/SIGTERM. Needs an OutputTransaction.
+std::string scratch_folder(const std::string& name);
+
 /// Creates `folder` and its parents if missing; inside an OutputTransaction the folders it
 /// created are removed again unless the transaction commits.
 void create_output_folder(const std::string& folder);

@@ -10,10 +10,12 @@ namespace inkmat {
 void install_interrupt_cleanup();
 
 /// While it lives, `path` is removed if the process is interrupted (write_atomically holds one
-/// for each temporary). At most 256 at a time; past that a path is simply not guarded.
+/// for each temporary, a staged output folder one for the folder). A folder is removed with
+/// everything in it. At most 256 at a time; past that a path is simply not guarded.
 class RemoveOnInterrupt {
  public:
-  explicit RemoveOnInterrupt(const std::string& path);
+  enum class Kind { file, folder };
+  explicit RemoveOnInterrupt(const std::string& path, Kind kind = Kind::file);
   ~RemoveOnInterrupt();
   RemoveOnInterrupt(const RemoveOnInterrupt&) = delete;
   RemoveOnInterrupt& operator=(const RemoveOnInterrupt&) = delete;
