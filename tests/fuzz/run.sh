@@ -7,6 +7,10 @@
 # tests/fuzz/corpus, which only the maintainers change. The last lines of each log (executions,
 # coverage) are printed; crash inputs are kept in $FUZZ_WORK/TARGET/ to reproduce with
 #   BUILD_DIR/fuzz_TARGET FILE
+# FUZZ_SEED (default 1) fixes libFuzzer's random seed, so that make test explores the same way
+# each time and a failure there can be replayed; the long runs take their seed from the clock.
+# A failure prints the report's stack and each failing input (up to 4 KiB) in base64, so that a
+# CI log alone is enough to reproduce it: base64 -d > crash; BUILD_DIR/fuzz_TARGET crash.
 # FUZZ_LONG=1 (the long runs, on a machine doing other work): libFuzzer's fork mode, which goes on
 # past a timeout; afterwards each timeout input is run again alone, and only one still over 1 s
 # there counts (a timeout measured on a busy machine is wall time, not the input's).
@@ -24,7 +28,7 @@ run_one() {
   local t=$1 dir="$work/$1"
   mkdir -p "$dir/corpus"
   local mode=()
-  [ "${FUZZ_LONG:-0}" = 1 ] && mode=(-fork=1 -ignore_timeouts=1)
+  if [ "${FUZZ_LONG:-0}" = 1 ]; then mode=(-fork=1 -ignore_timeouts=1); else mode=(-seed="${FUZZ_SEED:-1}"); fi
   # ASan: leaks are findings; UBSan stops at the first report (-fno-sanitize-recover).
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
      "$build/fuzz_$t" "${mode[@]}" -max_total_time="$seconds" -timeout=1 -malloc_limit_mb=512 -rss_limit_mb=2048 \
@@ -48,7 +52,13 @@ run_one() {
     [ $slow = 0 ]
   else
     echo "fuzz_$t: FAILED (log: $dir/log)"
-    grep -E "ERROR|SUMMARY|Test unit written|deadly signal|timeout|out-of-memory" "$dir/log" | head -20
+    # The report: from its first line (==PID==ERROR, or libFuzzer's own) to its summary.
+    awk '/^==[0-9]+==|^ERROR:|deadly signal|^terminate called|what\(\):/ {on=1} on {print; n++} /^SUMMARY/ {exit} n>=80 {exit}' "$dir/log"
+    for f in "$dir"/crash-* "$dir"/leak-* "$dir"/oom-* "$dir"/timeout-* "$dir"/slow-unit-*; do
+      [ -e "$f" ] || continue
+      if [ "$(stat -c %s "$f")" -le 4096 ]; then echo "fuzz_$t: input $(basename "$f"), base64: $(base64 -w0 "$f")"
+      else echo "fuzz_$t: input $(basename "$f") ($(stat -c %s "$f") bytes, kept in $dir)"; fi
+    done
     return 1
   fi
 }
