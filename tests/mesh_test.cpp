@@ -330,6 +330,8 @@ TEST(LoadObj, EveryMalformedFileIsAnInputError) {
       {"float_overflow", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n", "line 2", "non-finite"},
       {"nan_vertex", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "line 2", "non-finite"},
       {"inf_vertex", "v 0 0 0\nv 0 0 -inf\nv 0 1 0\nf 1 2 3\n", "line 2", "non-finite"},
+      // Beyond Embree's range (found by fuzz_mesh: a ray from such a mesh failed Embree's assertion).
+      {"vertex_beyond_the_ray_tracer", "v 8 3333333333333333330 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1", "at most 1e18"},
       {"crlf_line_number", "v 0 0 0\r\nv 1 0 0\r\nf 1 2 3\r\n", "line 3", "out of range"},
       {"collinear", "v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n", "", "degenerate"},
       {"repeated_vertex", tri + "f 1 1 2\nf 3 3 3\n", "", "degenerate"},
@@ -593,6 +595,26 @@ TEST(MeshIntersect, RejectsNonFiniteRays) {
   const MeshIntersector cube(shared_text(dir, "cube.obj", cube_obj(false, false)));
   EXPECT_FALSE(cube.intersect({{0, 0, 5}, {0, 0, 0}}));
   EXPECT_FALSE(cube.intersect({{0, 0, std::nan("")}, {0, 0, -1}}));
+}
+
+// Embree asserts that a ray's origin and direction lie within ±1.844e18: a camera that far away,
+// or a direction that long, is traced from where the ray meets the mesh's box.
+TEST(MeshIntersect, FarOriginsAndLongDirectionsHitAsNearOnes) {
+  TempDir dir;
+  const MeshIntersector cube(shared_text(dir, "cube.obj", cube_obj(true, true)));
+  for (const double far : {5.0, 1e10, 1e19, 1e100}) {
+    SCOPED_TRACE(far);
+    const auto hit = cube.intersect({{0.2, 0.3, far}, {0, 0, -1}});
+    ASSERT_TRUE(hit);
+    EXPECT_NEAR(hit->t, far - 0.5, 1e-9 * far);
+    EXPECT_NEAR(hit->position.z, 0.5, far > 1e15 ? 1 : 1e-9);
+    EXPECT_NEAR(hit->normal.z, 1, 1e-12);
+  }
+  const auto scaled = cube.intersect({{0.2, 0.3, 5}, {0, 0, -1e20}}, 0);
+  ASSERT_TRUE(scaled);
+  EXPECT_NEAR(scaled->t, 4.5e-20, 1e-29);  // t in units of the given direction
+  EXPECT_FALSE(cube.intersect({{5, 5, 1e19}, {0, 0, -1}}));  // passes beside the box
+  EXPECT_FALSE(cube.intersect({{0.2, 0.3, 5}, {0, 0, 1}}));  // points away
 }
 
 }  // namespace

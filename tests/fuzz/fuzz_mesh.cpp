@@ -29,6 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const inkmat::MeshIntersector intersector(std::make_shared<inkmat::TriangleMesh>(mesh));
     const inkmat::Vec3 at = mesh.positions[mesh.indices[0]];
     (void)intersector.intersect({at + inkmat::Vec3{0, 0, 10}, {0, 0, -1}});
+    (void)intersector.intersect({at + inkmat::Vec3{1e30, 0, 1e30}, {-1, 0, -1}});  // beyond Embree's range
   } catch (const inkmat::InputError&) {
   }
   return 0;

@@ -79,9 +79,14 @@ bool looks_non_finite(std::string_view s) {
   return lower.rfind("nan", 0) == 0 || lower.rfind("inf", 0) == 0;
 }
 
+/// Embree treats a vertex beyond ±FLT_LARGE (1.844e18) as invalid and silently drops its
+/// triangles, so positions are held to a round bound below it.
+constexpr double kMaxPositionMagnitude = 1e18;
+
 /// One coordinate of a v/vn/vt line; tinyobj stores single precision, so larger values would
-/// become infinite there.
-void check_number(const std::string& path, std::size_t line, std::string_view field) {
+/// become infinite there. `max_magnitude` is the bound for this kind of number.
+void check_number(const std::string& path, std::size_t line, std::string_view field,
+                  double max_magnitude = static_cast<double>(std::numeric_limits<float>::max())) {
   const auto shown = [&] { return "'" + std::string(field) + "'"; };  // built only to throw
   if (!is_decimal(field)) {
     if (looks_non_finite(field)) throw InputError(path, line_where(line), "non-finite coordinate " + shown());
@@ -115,6 +120,10 @@ void check_number(const std::string& path, std::size_t line, std::string_view fi
   if (!(std::fabs(value) <= static_cast<double>(std::numeric_limits<float>::max()))) {
     throw InputError(path, line_where(line),
                      "non-finite coordinate " + shown() + " (too large for single precision)");
+  }
+  if (!(std::fabs(value) <= max_magnitude)) {
+    throw InputError(path, line_where(line),
+                     "vertex coordinate " + shown() + " is too large (at most 1e18 in magnitude, the ray tracer's range)");
   }
 }
 
@@ -228,7 +237,9 @@ void validate_obj_text(const std::string& path, const std::string& text) {
         throw InputError(path, line_where(line_no), std::string("'") + kw + "' line needs " + expect +
                                                         ", found " + std::to_string(fields.size()));
       }
-      for (const auto f : fields) check_number(path, line_no, f);
+      for (std::size_t k = 0; k < fields.size(); ++k)  // a v line's x y z are positions (r g b after them are not)
+        if (is_v && k < 3) check_number(path, line_no, fields[k], kMaxPositionMagnitude);
+        else check_number(path, line_no, fields[k]);
       (is_v ? counts.v : (is_vn ? counts.vn : counts.vt)) += 1;
     } else if (keyword_is("f")) {
       split_fields(line.substr(2), fields);
@@ -532,6 +543,7 @@ TriangleMesh load_obj(const std::string& path) {
 struct MeshIntersector::EmbreeState {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  Vec3 lo, hi;  // the mesh's bounding box
   ~EmbreeState() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -568,6 +580,18 @@ MeshIntersector::MeshIntersector(std::shared_ptr<const TriangleMesh> mesh)
     rtcReleaseGeometry(geom);
     embree_failed(state_->device, "rtcSetNewGeometryBuffer");
   }
+  state_->lo = state_->hi = m.positions.empty() ? Vec3{} : m.positions[0];
+  for (const Vec3& p : m.positions) {
+    state_->lo = {std::min(state_->lo.x, p.x), std::min(state_->lo.y, p.y), std::min(state_->lo.z, p.z)};
+    state_->hi = {std::max(state_->hi.x, p.x), std::max(state_->hi.y, p.y), std::max(state_->hi.z, p.z)};
+  }
+  {  // padded, so that rays grazing the box's faces in rounding are still traced
+    const double far = std::max({std::fabs(state_->lo.x), std::fabs(state_->lo.y), std::fabs(state_->lo.z),
+                                 std::fabs(state_->hi.x), std::fabs(state_->hi.y), std::fabs(state_->hi.z)});
+    const double pad = 1e-5 * length(state_->hi - state_->lo) + 1e-6 * far + 1e-12;
+    state_->lo = state_->lo - Vec3{pad, pad, pad};
+    state_->hi = state_->hi + Vec3{pad, pad, pad};
+  }
   for (std::size_t i = 0; i < nv; ++i) {
     vertices[3 * i + 0] = static_cast<float>(m.positions[i].x);
     vertices[3 * i + 1] = static_cast<float>(m.positions[i].y);
@@ -587,17 +611,54 @@ std::optional<SurfaceHit> MeshIntersector::intersect(const Ray& ray, double t_mi
   if (!all_finite(ray.origin) || !all_finite(ray.direction) || !(dot(ray.direction, ray.direction) > 0)) {
     return std::nullopt;
   }
+  // Embree asserts that a ray's origin and direction lie within ±FLT_LARGE (1.844e18): the ray
+  // is given to it with a unit direction, starting where it enters the mesh's bounding box
+  // (slightly before), and its distance is added back here.
+  const double direction_length = length(ray.direction);
+  if (!(direction_length > 0) || !std::isfinite(direction_length)) return std::nullopt;
+  const Vec3 dir = ray.direction / direction_length;
+  const double t_near_unit = std::max(0.0, t_min) * direction_length;  // t_min in unit-direction distance
+  double t_enter = t_near_unit, t_exit = std::numeric_limits<double>::infinity();
+  int entry_axis = -1;  // the box face the ray enters through (-1: it starts inside, or at t_min)
+  double entry_face = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double o = axis == 0 ? ray.origin.x : (axis == 1 ? ray.origin.y : ray.origin.z);
+    const double d = axis == 0 ? dir.x : (axis == 1 ? dir.y : dir.z);
+    const double lo = axis == 0 ? state_->lo.x : (axis == 1 ? state_->lo.y : state_->lo.z);
+    const double hi = axis == 0 ? state_->hi.x : (axis == 1 ? state_->hi.y : state_->hi.z);
+    if (d == 0) {
+      if (o < lo || o > hi) return std::nullopt;
+      continue;
+    }
+    const double near_face = d > 0 ? lo : hi, far_face = d > 0 ? hi : lo;
+    const double t0 = (near_face - o) / d, t1 = (far_face - o) / d;
+    if (t0 > t_enter) t_enter = t0, entry_axis = axis, entry_face = near_face;
+    t_exit = std::min(t_exit, t1);
+  }
+  if (!(t_enter <= t_exit)) return std::nullopt;
+  // The entry point, with its entry coordinate set exactly on the face: from a distant origin
+  // o + d t loses the digits that place it against a small mesh.
+  Vec3 entry = ray.origin + dir * t_enter;
+  if (entry_axis == 0) entry.x = entry_face;
+  if (entry_axis == 1) entry.y = entry_face;
+  if (entry_axis == 2) entry.z = entry_face;
+  const double margin = entry_axis < 0 ? 0.0 : 1e-3 * length(state_->hi - state_->lo) + 1e-9;
+  const double shift = t_enter - margin;  // from where Embree starts, in unit-direction distance
+  const Vec3 start = entry - dir * margin;
+  constexpr double kEmbreeLargest = 1.8e18;
+  if (!(std::fabs(start.x) < kEmbreeLargest && std::fabs(start.y) < kEmbreeLargest && std::fabs(start.z) < kEmbreeLargest))
+    return std::nullopt;
   // A context per call: rtcIntersect1 on a committed scene is then safe from many threads.
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh{};
-  rh.ray.org_x = static_cast<float>(ray.origin.x);
-  rh.ray.org_y = static_cast<float>(ray.origin.y);
-  rh.ray.org_z = static_cast<float>(ray.origin.z);
-  rh.ray.dir_x = static_cast<float>(ray.direction.x);
-  rh.ray.dir_y = static_cast<float>(ray.direction.y);
-  rh.ray.dir_z = static_cast<float>(ray.direction.z);
-  rh.ray.tnear = static_cast<float>(std::max(0.0, t_min));
+  rh.ray.org_x = static_cast<float>(start.x);
+  rh.ray.org_y = static_cast<float>(start.y);
+  rh.ray.org_z = static_cast<float>(start.z);
+  rh.ray.dir_x = static_cast<float>(dir.x);
+  rh.ray.dir_y = static_cast<float>(dir.y);
+  rh.ray.dir_z = static_cast<float>(dir.z);
+  rh.ray.tnear = static_cast<float>(std::max(0.0, t_near_unit - shift));  // nothing nearer than t_min
   rh.ray.tfar = std::numeric_limits<float>::infinity();
   rh.ray.mask = 0xFFFFFFFFu;
   rh.ray.flags = 0;
@@ -620,7 +681,7 @@ std::optional<SurfaceHit> MeshIntersector::intersect(const Ray& ray, double t_mi
   const Vec3& p0 = m.positions[i0];
   const Vec3 ng = cross(m.positions[i1] - p0, m.positions[i2] - p0);
   const double denom = dot(ng, ray.direction);
-  double t = static_cast<double>(rh.ray.tfar);
+  double t = (shift + static_cast<double>(rh.ray.tfar)) / direction_length;
   if (denom != 0) {
     const double refined = dot(p0 - ray.origin, ng) / denom;
     if (std::isfinite(refined) && refined > t_min) t = refined;
