@@ -184,13 +184,14 @@ inkmat_stage(inkmat_ink FOLDERS ink
     src/inkmat/ink/direction_field.cpp
     src/inkmat/ink/flow_hatch.cpp
     src/inkmat/ink/style.cpp
+    src/inkmat/ink/drawing.cpp
     src/inkmat/ink/engine.cpp
   PUBLIC inkmat_abstraction
   PRIVATE opencv::imgproc opencv::core)
 
-# 5. output: the drawing as SVG, PDF and PNG through cairo
+# 5. output: the drawing as SVG, PDF and PNG through cairo; in plotting order, as G-code and HPGL
 inkmat_stage(inkmat_output FOLDERS output
-  SOURCES src/inkmat/output/drawing_writer.cpp
+  SOURCES src/inkmat/output/drawing_writer.cpp src/inkmat/output/plot_paths.cpp src/inkmat/output/plot.cpp
   PUBLIC inkmat_ink
   PRIVATE PkgConfig::CAIRO)
 
@@ -250,6 +251,8 @@ if(INKMAT_BUILD_TESTS)
     tests/abstraction_test.cpp
     tests/stipple_test.cpp
     tests/drawing_writer_test.cpp
+    tests/plot_paths_test.cpp
+    tests/plot_output_test.cpp
     tests/gloss_swap_test.cpp
     tests/prototype_lines_test.cpp
     tests/sketchy_test.cpp
@@ -339,7 +342,7 @@ endif()
 
 if(INKMAT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/flow_hatch_bench.cpp bench/engine_bench.cpp bench/image_io_bench.cpp)
+  add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/flow_hatch_bench.cpp bench/engine_bench.cpp bench/image_io_bench.cpp bench/plot_output_bench.cpp bench/plot_paths_bench.cpp)
   target_link_libraries(inkmat_bench PRIVATE inkmat_reports benchmark::benchmark)
   inkmat_defaults(inkmat_bench)
   target_compile_definitions(inkmat_bench PRIVATE INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")

@@ -182,7 +182,7 @@ TEST(SettingsTables, StyleJsonHasExactlyTheTablesKeys) {
   std::sort(written.begin(), written.end());
   std::sort(listed.begin(), listed.end());
   EXPECT_EQ(written, listed);
-  EXPECT_EQ(listed.size(), 34u);
+  EXPECT_EQ(listed.size(), 68u);
 }
 
 TEST(SettingsTables, StyleEnumsSuggestTheClosestName) {

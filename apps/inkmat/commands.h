@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <inkmat/ink/engine.h>
+#include <inkmat/output/plot.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/scene/scene.h>
 
@@ -61,6 +62,8 @@ inkmat::Scene load_scene_args(const SceneArgs& a);
 
 struct DrawArgs {
   std::string svg, png, pdf, marks, settings, resolution, debug_dir;
+  std::string gcode, hpgl;  // plotter files (output/plot.h)
+  bool gcode_per_layer = false, no_optimize = false;
   std::optional<std::uint64_t> seed;
   double dpi = 0;
   bool quiet = false, timings = false;
@@ -87,13 +90,19 @@ void enforce_job(inkmat::JobEstimate job, int width, int height, const inkmat::I
 /// Writes the SVG, the --png and --pdf, and beside the SVG NAME.settings.json: `settings` plus
 /// the effective style, the drawing's size, the page and the statistics. Every file is written
 /// atomically. Adds the ink stages' times and the writing's to `timings`; returns the paths.
-std::vector<std::string> write_drawing_files(const inkmat::Drawing& d, const inkmat::InkStyle& style,
-                                             const inkmat::InkStats& stats, const DrawArgs& a, nlohmann::json settings,
-                                             inkmat::StageTimings& timings);
-/// The drawing's numbers on stdout (tone_only: only those a tone-only drawing has) and, unless
-/// --quiet, the files written on stderr.
+/// `d` is in plotting order; `engine_order` is the plot report of the engine's own order
+/// (output/plot.h), written beside the plotted one. Also the G-code and HPGL files.
+struct WrittenDrawing {
+  std::vector<std::string> paths;
+  inkmat::PlotReport engine_order, plotted;
+};
+WrittenDrawing write_drawing_files(const inkmat::Drawing& d, const inkmat::InkStyle& style, const inkmat::InkStats& stats,
+                                   const inkmat::PlotReport& engine_order, const DrawArgs& a, nlohmann::json settings,
+                                   inkmat::StageTimings& timings);
+/// The drawing's numbers on stdout (tone_only: only those a tone-only drawing has), the plot
+/// report before and after optimisation, and, unless --quiet, the files written on stderr.
 void report_drawing(const inkmat::InkStats& stats, const inkmat::InkStyle& style, const DrawArgs& a,
-                    const std::vector<std::string>& written, bool tone_only = false);
+                    const WrittenDrawing& written, bool tone_only = false);
 /// With --timings: each stage, the total and the peak memory on stderr.
 void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings);
 

@@ -28,6 +28,11 @@ void add_draw_args(CLI::App& cmd, DrawArgs& a, bool with_resolution, bool with_d
   cmd.add_option("-o,--output", a.svg, "the drawing as SVG (one Inkscape layer per mark kind)")->required();
   cmd.add_option("--png", a.png, "also a PNG (black ink on white; the view's size in pixels, or --dpi)");
   cmd.add_option("--pdf", a.pdf, "also a PDF (the page in millimetres)");
+  cmd.add_option("--gcode", a.gcode, "also G-code for a GRBL pen plotter (style.plotter.gcode)");
+  cmd.add_flag("--gcode-per-layer", a.gcode_per_layer,
+               "with --gcode: one file per layer, NAME-LAYER.gcode, instead of one file with a pause at each pen change");
+  cmd.add_option("--hpgl", a.hpgl, "also HPGL for an HP 7475A-style plotter (one pen number per layer: style.pens)");
+  cmd.add_flag("--no-optimize", a.no_optimize, "keep the engine's order of the marks (style.plotter.optimize = false)");
   cmd.add_option("--dpi", a.dpi, "PNG resolution in dots per inch of the page (default: one pixel per view pixel)")
       ->check(finite_range(1.0, 4800.0));
   cmd.add_option("--style", a.marks, "tone marks: stipple or hatch (overrides style.marks)")
@@ -86,11 +91,12 @@ double peak_memory_mb() {
 /// beside the SVG.
 void write_and_report(const inkmat::Abstraction& abstraction, const inkmat::PipelineDrawing& drawn, const DrawArgs& a,
                       nlohmann::json settings, inkmat::StageTimings& timings) {
-  std::vector<std::string> written = write_drawing_files(drawn.drawing, drawn.style, drawn.stats, a, std::move(settings), timings);
+  WrittenDrawing written =
+      write_drawing_files(drawn.drawing, drawn.style, drawn.stats, drawn.engine_order, a, std::move(settings), timings);
   if (!a.debug_dir.empty()) {
     inkmat::StageTimer timer(&timings);
     for (const std::string& p : inkmat::write_ink_stages(abstraction, drawn.stages, drawn.stats.pen_width_px, a.debug_dir))
-      written.push_back(p);
+      written.paths.push_back(p);
     timer.lap("output: debug pictures");
   }
   report_drawing(drawn.stats, drawn.style, a, written);
@@ -114,6 +120,9 @@ void check_outputs(const DrawArgs& a) {
   check_output(a.svg, "-o", ".svg");
   check_output(a.png, "--png", ".png");
   check_output(a.pdf, "--pdf", ".pdf");
+  check_output(a.gcode, "--gcode", ".gcode");
+  check_output(a.hpgl, "--hpgl", ".hpgl");
+  if (a.gcode_per_layer && a.gcode.empty()) throw inkmat::InputError("", "--gcode-per-layer", "expected --gcode FILE with it");
   if (!a.debug_dir.empty() && fs::exists(a.debug_dir) && !fs::is_directory(a.debug_dir))
     throw inkmat::InputError(a.debug_dir, "--debug-dir", "expected a folder, and this is a file");
 }
@@ -136,6 +145,7 @@ inkmat::InkStyle effective_style(const nlohmann::json& scene_style, const std::s
                                            from_settings ? a.settings : scene_file, "style", scene_seed);
   if (!a.marks.empty()) s.marks = a.marks == "hatch" ? inkmat::InkStyle::Marks::hatch : inkmat::InkStyle::Marks::stipple;
   if (a.seed) s.seed = *a.seed;
+  if (a.no_optimize) s.plotter.optimize = false;
   return s;
 }
 
@@ -145,7 +155,7 @@ std::optional<inkmat::DrawSettings> read_settings(const DrawArgs& a) {
 }
 
 void report_drawing(const inkmat::InkStats& s, const inkmat::InkStyle& style, const DrawArgs& a,
-                    const std::vector<std::string>& written, bool tone_only) {
+                    const WrittenDrawing& written, bool tone_only) {
   std::printf("marks               %s\n", inkmat::to_string(style.marks));
   std::printf("pen_width_px        %.2f (%.2f mm)\n", s.pen_width_px, style.page.pen_width_mm);
   if (tone_only) {
@@ -161,40 +171,85 @@ void report_drawing(const inkmat::InkStats& s, const inkmat::InkStyle& style, co
                 s.demarcation_strokes, s.specular_sharpness, style.p_sharp);
     std::printf("contour_strokes     %d\n", s.contour_strokes);
   }
+  std::printf("plot                %s%s\n", inkmat::plot_report_line(written.plotted.total).c_str(),
+              style.plotter.optimize ? "" : " (the engine's order: --no-optimize)");
+  if (style.plotter.optimize) {
+    const double before = written.engine_order.total.pen_up_mm;
+    std::printf("plot_engine_order   %s (pen-up travel x%.2f of that)\n",
+                inkmat::plot_report_line(written.engine_order.total).c_str(),
+                written.plotted.total.pen_up_mm > 0 ? before / written.plotted.total.pen_up_mm : 1.0);
+  }
   if (!a.quiet)
-    for (const std::string& p : written) std::cerr << "wrote " << p << "\n";
+    for (const std::string& p : written.paths) std::cerr << "wrote " << p << "\n";
 }
 
-std::vector<std::string> write_drawing_files(const inkmat::Drawing& d, const inkmat::InkStyle& style,
-                                             const inkmat::InkStats& stats, const DrawArgs& a, nlohmann::json settings,
-                                             inkmat::StageTimings& timings) {
+namespace {
+/// "out.gcode" -> "out-tone.gcode".
+std::string layer_file(const std::string& path, const std::string& layer_id) {
+  fs::path p(path);
+  const std::string ext = p.extension().string();
+  p.replace_filename(p.stem().string() + "-" + layer_id + ext);
+  return p.string();
+}
+}  // namespace
+
+WrittenDrawing write_drawing_files(const inkmat::Drawing& d, const inkmat::InkStyle& style, const inkmat::InkStats& stats,
+                                   const inkmat::PlotReport& engine_order, const DrawArgs& a, nlohmann::json settings,
+                                   inkmat::StageTimings& timings) {
   inkmat::StageTimer timer(&timings);
-  std::vector<std::string> written;
+  WrittenDrawing written;
+  written.engine_order = engine_order;
+  const inkmat::PlotPlan plan = inkmat::plan_plot(d, style.page, style.plotter);
+  written.plotted = inkmat::plot_report(plan, style.plotter);
   inkmat::write_svg(d, style.page, a.svg);
-  written.push_back(a.svg);
+  written.paths.push_back(a.svg);
   if (!a.png.empty()) {
     inkmat::write_drawing_png(d, style.page, a.png, a.dpi);
-    written.push_back(a.png);
+    written.paths.push_back(a.png);
   }
   if (!a.pdf.empty()) {
     inkmat::write_pdf(d, style.page, a.pdf);
-    written.push_back(a.pdf);
+    written.paths.push_back(a.pdf);
   }
+  if (!a.gcode.empty() && !a.gcode_per_layer) {
+    inkmat::write_gcode(inkmat::plan_to_gcode(plan, style.plotter), a.gcode);
+    written.paths.push_back(a.gcode);
+  }
+  if (!a.gcode.empty() && a.gcode_per_layer) {
+    for (std::size_t i = 0; i < plan.layers.size(); ++i) {
+      if (plan.layers[i].paths.empty()) continue;
+      const std::string path = layer_file(a.gcode, plan.layers[i].id);
+      inkmat::write_gcode(inkmat::plan_to_gcode(plan, style.plotter, {i}), path);
+      written.paths.push_back(path);
+    }
+  }
+  if (!a.hpgl.empty()) {
+    inkmat::write_hpgl(inkmat::plan_to_hpgl(plan), a.hpgl);
+    written.paths.push_back(a.hpgl);
+  }
+  const inkmat::PageLayout layout = inkmat::page_layout(d.width, d.height, style.page);
   settings["style"] = inkmat::style_to_json(style);
   settings["resolution"] = {d.width, d.height};
-  settings["page_mm"] = {d.width * inkmat::mm_per_pixel(d, style.page), d.height * inkmat::mm_per_pixel(d, style.page)};
+  settings["page_mm"] = {layout.sheet_width_mm, layout.sheet_height_mm};
+  settings["drawing_mm"] = {{"offset", {layout.offset_x_mm, layout.offset_y_mm}},
+                            {"size", {d.width * layout.mm_per_px, d.height * layout.mm_per_px}}};
   settings["stats"] = inkmat::ink_stats_json(stats);
+  settings["plot"] = {{"plotted", inkmat::plot_report_json(written.plotted)},
+                      {"engine_order", inkmat::plot_report_json(engine_order)},
+                      {"optimized", style.plotter.optimize}};
   settings["inkmat"] = INKMAT_VERSION;
   const std::string sp = settings_path(a.svg);
   const std::string text = settings.dump(2) + "\n";
   inkmat::write_text_atomically(sp, text);
-  written.push_back(sp);
+  written.paths.push_back(sp);
   timer.lap("output: write files");
   return written;
 }
 
 void enforce_job(inkmat::JobEstimate job, int width, int height, const inkmat::InkStyle& style, const DrawArgs& a,
                  const std::string& file) {
+  // The sheet: a drawing that does not fit inside the margins fails now, not after the render.
+  (void)inkmat::page_layout(width, height, style.page);
   if (!a.png.empty()) {
     inkmat::check_png_size(width, height, style.page, a.dpi, a.png);
     inkmat::add_png_estimate(job, width, height, style.page, a.dpi);

@@ -242,7 +242,8 @@ int run_tone(const ToneArgs& args) {
   inkmat::add_drawing_estimate(job, tone.width(), tone.height(), style);
   enforce_job(job, tone.width(), tone.height(), style, a, args.image);
   inkmat::InkStats stats;
-  const inkmat::Drawing d = inkmat::draw_tone_image(tone, style, &stats);
+  inkmat::Drawing d = inkmat::draw_tone_image(tone, style, &stats);
+  const inkmat::PlotReport engine_order = inkmat::reorder_for_plotting(d, style.page, style.plotter);
   nlohmann::json record;
   record["command"] = "tone";
   record["source"] = fs::absolute(args.image).string();
@@ -269,7 +270,7 @@ int run_tone(const ToneArgs& args) {
     std::printf("quality: %s\n", j.dump().c_str());
     lap("quality");
   }
-  const std::vector<std::string> written = write_drawing_files(d, style, stats, a, std::move(record), timings);
+  const WrittenDrawing written = write_drawing_files(d, style, stats, engine_order, a, std::move(record), timings);
   report_drawing(stats, style, a, written, /*tone_only=*/true);
   print_timings(a, timings);
   return 0;

@@ -116,6 +116,20 @@ class SettingsTable {
     add({std::move(key), "boolean", "", std::move(doc), "", [=](const JsonNode& v, T& t) { ref(t, access) = v.as_bool(); },
          [=](const T& t) { return nlohmann::json(static_cast<bool>(ref(t, access))); }});
   }
+  /// A string, checked by `check` (which returns "" for a good value, else what was expected);
+  /// `type` is the docs' type column ("SVG colour").
+  template <typename Access>
+  void text(std::string key, Access access, std::string type, std::function<std::string(const std::string&)> check,
+            std::string doc) {
+    add({std::move(key), std::move(type), "", std::move(doc), "",
+         [=](const JsonNode& v, T& t) {
+           const std::string value = v.as_string();
+           if (const std::string expected = check(value); !expected.empty())
+             v.fail(expected + ", got \"" + value.substr(0, 80) + "\"");
+           ref(t, access) = value;
+         },
+         [=](const T& t) { return nlohmann::json(ref(t, access)); }});
+  }
   /// An enum written as one of `names` (value, name).
   template <typename Access, typename E = std::remove_cvref_t<decltype(std::declval<Access>()(std::declval<T&>()))>>
   void enumeration(std::string key, Access access, EnumNames<E> names, std::string doc) {

@@ -2,6 +2,7 @@
 // style_to_json read and write through.
 #include <inkmat/ink/style.h>
 
+#include <inkmat/core/error.h>
 #include <inkmat/core/vec.h>
 
 namespace inkmat {
@@ -23,6 +24,38 @@ const EnumNames<InkStyle::GlossMethod> kGloss = {{InkStyle::GlossMethod::swap, "
 const EnumNames<InkStyle::Demarcation> kDemarcation = {{InkStyle::Demarcation::automatic, "auto"},
                                                        {InkStyle::Demarcation::always, "always"},
                                                        {InkStyle::Demarcation::never, "never"}};
+
+using Page = PageSettings;
+const EnumNames<Page::Paper> kPapers = {{Page::Paper::none, "none"},     {Page::Paper::a5, "A5"},
+                                        {Page::Paper::a4, "A4"},         {Page::Paper::a3, "A3"},
+                                        {Page::Paper::a2, "A2"},         {Page::Paper::letter, "letter"},
+                                        {Page::Paper::legal, "legal"},   {Page::Paper::tabloid, "tabloid"},
+                                        {Page::Paper::custom, "custom"}};
+const EnumNames<Page::Orientation> kOrientations = {{Page::Orientation::automatic, "auto"},
+                                                    {Page::Orientation::portrait, "portrait"},
+                                                    {Page::Orientation::landscape, "landscape"}};
+const EnumNames<PlotterSettings::Dots> kDots = {{PlotterSettings::Dots::point, "point"},
+                                                {PlotterSettings::Dots::circle, "circle"}};
+const EnumNames<PlotterSettings::Lift> kLifts = {{PlotterSettings::Lift::servo, "servo"}, {PlotterSettings::Lift::z, "z"}};
+const EnumNames<PlotterSettings::Origin> kOrigins = {{PlotterSettings::Origin::bottom_left, "bottom-left"},
+                                                     {PlotterSettings::Origin::top_left, "top-left"}};
+const EnumNames<PlotterSettings::YAxis> kYAxes = {{PlotterSettings::YAxis::up, "up"}, {PlotterSettings::YAxis::down, "down"}};
+
+/// "#rgb" or "#rrggbb".
+std::string check_svg_colour(const std::string& c) {
+  const bool hex = (c.size() == 4 || c.size() == 7) && c[0] == '#' &&
+                   c.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos;
+  return hex ? "" : "an SVG colour \"#rgb\" or \"#rrggbb\"";
+}
+
+/// One G-code command line for the pen: printable ASCII, no comment or line break.
+std::string check_gcode_line(const std::string& c) {
+  if (c.empty() || c.size() > 80) return "a G-code command of 1 to 80 characters";
+  for (const char ch : c)
+    if (ch < 32 || ch > 126 || ch == ';' || ch == '(' || ch == ')' || ch == '%')
+      return "a G-code command (printable ASCII, no ';', '(', ')' or '%')";
+  return "";
+}
 
 template <typename E>
 const char* name_of(const EnumNames<E>& names, E value) {
@@ -46,6 +79,68 @@ const SettingsTable<InkStyle>& style_table() {
         "the drawing's width on paper; `0`: the larger side is 200 mm. The height follows the view", "mm");
     t.number("page.pen_width_mm", member(&S::page, &PageSettings::pen_width_mm), NumberRange::closed(0.01, 20),
         "the one pen: width of every stroke and diameter of every stipple", "mm");
+    t.enumeration("page.paper", member(&S::page, &Page::paper), kPapers,
+        "the sheet: `none`, the page is the drawing itself; a named size (portrait or landscape by "
+        "`orientation`); or `custom`, `paper_width_mm` × `paper_height_mm`. On a sheet the drawing "
+        "lies inside the margins, `width_mm` wide (or as large as fits, with `fit`)");
+    t.number("page.paper_width_mm", member(&S::page, &Page::paper_width_mm), NumberRange::closed(0, 10000),
+        "`custom` paper only: the sheet's width", "mm");
+    t.number("page.paper_height_mm", member(&S::page, &Page::paper_height_mm), NumberRange::closed(0, 10000),
+        "`custom` paper only: the sheet's height", "mm");
+    t.enumeration("page.orientation", member(&S::page, &Page::orientation), kOrientations,
+        "`auto`: a named sheet turned to the drawing's own orientation (a custom one as given)");
+    t.number("page.margin_mm", member(&S::page, &Page::margin_mm), NumberRange::closed(0, 1000),
+        "on a sheet: the blank border the drawing stays inside", "mm");
+    t.boolean("page.fit", member(&S::page, &Page::fit),
+        "on a sheet: scale the drawing to the largest size inside the margins (`width_mm` is then ignored)");
+    t.boolean("page.center", member(&S::page, &Page::center),
+        "on a sheet: centre the drawing; `false`: at the top-left margin");
+    const std::vector<std::string>& layers = drawing_layer_ids();
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      const std::string key = "pens." + layers[i];
+      const auto pen = [i](auto& st) -> auto& { return st.page.pens[i]; };
+      t.integer(key + ".number", [pen](auto& st) -> auto& { return pen(st).number; }, 1, 8,
+          "the " + layers[i] + " layer's pen: its HPGL pen `SP n`, its SVG layer (layers of one pen share "
+          "it), and a G-code pen change where the number changes");
+      t.number(key + ".width_mm", [pen](auto& st) -> auto& { return pen(st).width_mm; }, NumberRange::closed(0, 20),
+          "its width (SVG stroke, PNG, PDF, G-code circles); `0`: `page.pen_width_mm`. The engine places "
+          "every mark by `page.pen_width_mm`", "mm");
+      t.text(key + ".color", [pen](auto& st) -> auto& { return pen(st).color; }, "SVG colour", check_svg_colour,
+          "its colour in the SVG, PNG and PDF");
+    }
+    using PS = PlotterSettings;
+    t.boolean("plotter.optimize", member(&S::plotter, &PS::optimize),
+        "reorder and reverse each layer's marks and join strokes whose ends meet, to cut pen-up travel "
+        "(output/plot_paths.h); the marks stay the same. `--no-optimize` keeps the engine's order");
+    t.number("plotter.merge_tolerance_mm", member(&S::plotter, &PS::merge_tolerance_mm), NumberRange::closed(0, 10),
+        "strokes of a layer whose ends lie this close are drawn as one (vpype's `linemerge`)", "mm");
+    t.enumeration("plotter.dots", member(&S::plotter, &PS::dots), kDots,
+        "how a plotter draws a dot: `point`, the pen lowered and raised at the point; `circle`, a circle "
+        "of the pen's diameter drawn round it (G-code and HPGL; the SVG keeps discs)");
+    t.number("plotter.pen_down_speed_mm_s", member(&S::plotter, &PS::pen_down_speed_mm_s), NumberRange{0, 10000, true, false},
+        "the plot-time model: drawing speed (AxiDraw's default, 25% of its 380 mm/s)", "mm/s");
+    t.number("plotter.pen_up_speed_mm_s", member(&S::plotter, &PS::pen_up_speed_mm_s), NumberRange{0, 10000, true, false},
+        "travel speed with the pen up (AxiDraw's 75%)", "mm/s");
+    t.number("plotter.acceleration_mm_s2", member(&S::plotter, &PS::acceleration_mm_s2), NumberRange{0, 1e6, true, false},
+        "every move accelerates and brakes at this (a trapezoidal profile)", "mm/s²");
+    t.number("plotter.pen_lift_s", member(&S::plotter, &PS::pen_lift_s), NumberRange::closed(0, 60),
+        "the time of one pen lift, raising and lowering together", "s");
+    t.enumeration("plotter.gcode.lift", member(&S::plotter, &PS::gcode_lift), kLifts,
+        "how G-code moves the pen: `servo`, the `pen_up` and `pen_down` commands; `z`, a Z move");
+    t.text("plotter.gcode.pen_up", member(&S::plotter, &PS::gcode_pen_up), "G-code line", check_gcode_line,
+        "`servo`: the command that raises the pen");
+    t.text("plotter.gcode.pen_down", member(&S::plotter, &PS::gcode_pen_down), "G-code line", check_gcode_line,
+        "`servo`: the command that lowers the pen");
+    t.number("plotter.gcode.z_up_mm", member(&S::plotter, &PS::gcode_z_up_mm), NumberRange::closed(-1000, 1000),
+        "`z`: the pen's height when raised", "mm");
+    t.number("plotter.gcode.z_down_mm", member(&S::plotter, &PS::gcode_z_down_mm), NumberRange::closed(-1000, 1000),
+        "`z`: its height when drawing", "mm");
+    t.number("plotter.gcode.dwell_s", member(&S::plotter, &PS::gcode_dwell_s), NumberRange::closed(0, 10),
+        "a `G4` pause after each raise and lower, for a servo to settle; `0`: none", "s");
+    t.enumeration("plotter.gcode.origin", member(&S::plotter, &PS::gcode_origin), kOrigins,
+        "the sheet's corner at the machine's (0, 0)");
+    t.enumeration("plotter.gcode.y_axis", member(&S::plotter, &PS::gcode_y_axis), kYAxes,
+        "the direction of the machine's +y on the sheet");
     t.enumeration("hatch.layout", &S::hatch_layout, kLayouts,
         "`flow`: long lines along a direction field that follows the material's dominant orientation "
         "(carried on the surface through uv) or, without one, the form and the shading, evenly "
@@ -151,6 +246,12 @@ InkStyle parse_style(const nlohmann::json& style, const std::string& file, const
   InkStyle s;
   s.seed = seed;  // unless the style gives its own
   style_table().read(style, file, path, s);
+  // What one key alone cannot say.
+  const auto at = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };
+  if (s.page.paper == PageSettings::Paper::custom && !(s.page.paper_width_mm > 0 && s.page.paper_height_mm > 0))
+    throw InputError(file, at("page.paper"), "custom paper with page.paper_width_mm and page.paper_height_mm above 0");
+  if (s.plotter.gcode_lift == PlotterSettings::Lift::z && !(s.plotter.gcode_z_up_mm > s.plotter.gcode_z_down_mm))
+    throw InputError(file, at("plotter.gcode.z_up_mm"), "a raised height above plotter.gcode.z_down_mm");
   return s;
 }
 

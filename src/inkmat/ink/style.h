@@ -77,6 +77,8 @@ struct InkStyle {
 
   std::uint64_t seed = 1;
 
+  PlotterSettings plotter;  // pen plotters: path order, dots, plot time, G-code (output/plot.h)
+
   bool operator==(const InkStyle&) const = default;
 };
 

@@ -12,6 +12,7 @@
 #include <cairo.h>
 
 #include <inkmat/core/error.h>
+#include <inkmat/output/fixed_number.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/output/cairo_ptr.h>
 
@@ -21,23 +22,6 @@ namespace {
 
 constexpr double kPointsPerMm = 72.0 / 25.4;
 
-// Fixed 3-decimal numbers without trailing zeros: compact, locale-free, deterministic.
-void append_number(std::string& out, double v) {
-  if (!std::isfinite(v)) v = 0;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  std::string s = buf;
-  while (!s.empty() && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  if (s == "-0") s = "0";
-  out += s;
-}
-
-std::string number(double v) {
-  std::string s;
-  append_number(s, v);
-  return s;
-}
 
 bool finite(const Vec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 
@@ -49,13 +33,25 @@ void check(cairo_status_t status, const std::string& path) {
     throw InputError(path, "", std::string("cannot write the file: ") + cairo_status_to_string(status));
 }
 
-// Draws every layer in drawing coordinates (the caller has set the transform).
-void draw_marks(cairo_t* cr, const Drawing& d, double pen_px) {
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, pen_px);
+/// An SVG colour "#rgb" or "#rrggbb" (validated by the style) as cairo's 0..1 channels.
+void set_colour(cairo_t* cr, const std::string& colour) {
+  const auto hex = [&](std::size_t i, std::size_t n) { return std::stoi(colour.substr(i, n), nullptr, 16); };
+  double r = 0, g = 0, b = 0;
+  if (colour.size() == 4) r = hex(1, 1) / 15.0, g = hex(2, 1) / 15.0, b = hex(3, 1) / 15.0;
+  else if (colour.size() == 7) r = hex(1, 2) / 255.0, g = hex(3, 2) / 255.0, b = hex(5, 2) / 255.0;
+  cairo_set_source_rgb(cr, r, g, b);
+}
+
+// Draws every layer in drawing coordinates, each with its pen (the caller has set the
+// transform to the sheet's, so that the drawing lies at its offset).
+void draw_marks(cairo_t* cr, const Drawing& d, const PageSettings& page) {
+  const double mm = mm_per_pixel(d, page);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (const DrawingLayer& layer : d.layers) {
+    const double pen_px = layer_pen_width_mm(page, layer.id) / mm;
+    set_colour(cr, layer_pen(page, layer.id).color);
+    cairo_set_line_width(cr, pen_px);
     for (const Polyline& s : layer.strokes) {
       bool started = false;
       for (const Vec2& p : s.points) {
@@ -84,47 +80,76 @@ void draw_marks(cairo_t* cr, const Drawing& d, double pen_px) {
   }
 }
 
+/// The transform from drawing pixels to the sheet in `units_per_mm`.
+void set_sheet_transform(cairo_t* cr, const PageLayout& layout, double units_per_mm) {
+  cairo_scale(cr, units_per_mm, units_per_mm);
+  cairo_translate(cr, layout.offset_x_mm, layout.offset_y_mm);
+  cairo_scale(cr, layout.mm_per_px, layout.mm_per_px);
+}
+
 }  // namespace
 
 std::string drawing_to_svg(const Drawing& d, const PageSettings& page) {
-  const double mm = mm_per_pixel(d, page);
-  const double pen = pen_width_px(d, page);
+  const PageLayout layout = page_layout(d.width, d.height, page);
+  const double mm = layout.mm_per_px;
+  // Without a sheet the viewBox is the drawing's pixels, as it always was; on a sheet it spans
+  // the sheet in the same units, and the drawing is shifted to its place.
+  const bool sheet = page.paper != PageSettings::Paper::none;
+  const Vec2 shift = sheet ? Vec2{layout.offset_x_mm / mm, layout.offset_y_mm / mm} : Vec2{0, 0};
+  const std::string view_w = sheet ? fixed_number(layout.sheet_width_mm / mm) : std::to_string(d.width);
+  const std::string view_h = sheet ? fixed_number(layout.sheet_height_mm / mm) : std::to_string(d.height);
   std::string out;
   out.reserve(1 << 16);
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   out += "<svg xmlns=\"http://www.w3.org/2000/svg\" "
          "xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" version=\"1.1\" width=\"" +
-         number(d.width * mm) + "mm\" height=\"" + number(d.height * mm) + "mm\" viewBox=\"0 0 " +
-         std::to_string(d.width) + " " + std::to_string(d.height) + "\">\n";
-  out += "<!-- inkmat: pen " + number(page.pen_width_mm) + " mm; black ink on white paper -->\n";
-  for (const DrawingLayer& layer : d.layers) {
-    out += "<g id=\"" + layer.id + "\" inkscape:groupmode=\"layer\" inkscape:label=\"" + layer.id +
-           "\" fill=\"none\" stroke=\"#000\" stroke-width=\"" + number(pen) +
-           "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
-    for (const Polyline& s : layer.strokes) {
-      std::string path;
-      for (const Vec2& p : s.points) {
-        if (!finite(p)) continue;
-        path += path.empty() ? "M" : " L";
-        append_number(path, p.x);
-        path += ' ';
-        append_number(path, p.y);
+         fixed_number(layout.sheet_width_mm) + "mm\" height=\"" + fixed_number(layout.sheet_height_mm) + "mm\" viewBox=\"0 0 " + view_w +
+         " " + view_h + "\">\n";
+  out += "<!-- inkmat: pen " + fixed_number(page.pen_width_mm) + " mm; one top-level layer per pen, numbered as the pens -->\n";
+  // One top-level Inkscape layer per pen (vpype and AxiDraw read top-level layers as pens),
+  // in order of first use; the mark layers are its sublayers.
+  std::vector<int> pens;
+  for (const DrawingLayer& layer : d.layers)
+    if (std::find(pens.begin(), pens.end(), layer_pen(page, layer.id).number) == pens.end())
+      pens.push_back(layer_pen(page, layer.id).number);
+  for (const int pen_number : pens) {
+    std::string label = std::to_string(pen_number);
+    for (const DrawingLayer& layer : d.layers)
+      if (layer_pen(page, layer.id).number == pen_number) label += " " + layer.id;
+    out += "<g id=\"pen" + std::to_string(pen_number) + "\" inkscape:groupmode=\"layer\" inkscape:label=\"" + label + "\">\n";
+    for (const DrawingLayer& layer : d.layers) {
+      const Pen& pen = layer_pen(page, layer.id);
+      if (pen.number != pen_number) continue;
+      const double width = layer_pen_width_mm(page, layer.id) / mm;
+      out += "<g id=\"" + layer.id + "\" inkscape:groupmode=\"layer\" inkscape:label=\"" + layer.id +
+             "\" fill=\"none\" stroke=\"" + pen.color + "\" stroke-width=\"" + fixed_number(width) +
+             "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
+      for (const Polyline& s : layer.strokes) {
+        std::string path;
+        for (const Vec2& p : s.points) {
+          if (!finite(p)) continue;
+          path += path.empty() ? "M" : " L";
+          append_fixed_number(path, p.x + shift.x);
+          path += ' ';
+          append_fixed_number(path, p.y + shift.y);
+        }
+        if (path.empty()) continue;
+        if (s.closed) path += " Z";
+        out += "<path d=\"" + path + "\"/>\n";
       }
-      if (path.empty()) continue;
-      if (s.closed) path += " Z";
-      out += "<path d=\"" + path + "\"/>\n";
-    }
-    if (!layer.dots.empty()) {
-      // Dots are filled discs of the pen's diameter (a plotter draws them as tiny circles).
-      out += "<g fill=\"#000\" stroke=\"none\">\n";
-      const std::string r = number(0.5 * pen);
-      for (const Vec2& p : layer.dots) {
-        if (!finite(p)) continue;
-        out += "<circle cx=\"";
-        append_number(out, p.x);
-        out += "\" cy=\"";
-        append_number(out, p.y);
-        out += "\" r=\"" + r + "\"/>\n";
+      if (!layer.dots.empty()) {
+        // Dots are filled discs of the pen's diameter (a plotter draws them as tiny circles).
+        out += "<g fill=\"" + pen.color + "\" stroke=\"none\">\n";
+        const std::string r = fixed_number(0.5 * width);
+        for (const Vec2& p : layer.dots) {
+          if (!finite(p)) continue;
+          out += "<circle cx=\"";
+          append_fixed_number(out, p.x + shift.x);
+          out += "\" cy=\"";
+          append_fixed_number(out, p.y + shift.y);
+          out += "\" r=\"" + r + "\"/>\n";
+        }
+        out += "</g>\n";
       }
       out += "</g>\n";
     }
@@ -145,14 +170,15 @@ void write_svg(const Drawing& d, const PageSettings& page, const std::string& pa
 }
 
 void write_pdf(const Drawing& d, const PageSettings& page, const std::string& path) {
-  const double mm = mm_per_pixel(d, page);
+  const PageLayout layout = page_layout(d.width, d.height, page);
   write_atomically(path, [&](const std::string& tmp) {
-    SurfacePtr surface(cairo_pdf_surface_create(tmp.c_str(), d.width * mm * kPointsPerMm, d.height * mm * kPointsPerMm));
+    SurfacePtr surface(
+        cairo_pdf_surface_create(tmp.c_str(), layout.sheet_width_mm * kPointsPerMm, layout.sheet_height_mm * kPointsPerMm));
     check(cairo_surface_status(surface.get()), path);
     {
       ContextPtr cr(cairo_create(surface.get()));
-      cairo_scale(cr.get(), mm * kPointsPerMm, mm * kPointsPerMm);
-      draw_marks(cr.get(), d, pen_width_px(d, page));
+      set_sheet_transform(cr.get(), layout, kPointsPerMm);
+      draw_marks(cr.get(), d, page);
       check(cairo_status(cr.get()), path);
     }
     cairo_surface_finish(surface.get());
@@ -165,12 +191,14 @@ constexpr double kMaxPngPixels = 4e8, kMaxPngSide = 32767;  // cairo's image sur
 // cairo's RGB24 raster, and its time to fill and encode (reference machine, BENCHMARKS).
 constexpr double kPngBytesPerPixel = 4, kPngSecondsPerPixel = 25e-9;
 
+/// PNG pixels per sheet millimetre: the dpi, or one pixel per drawing pixel.
+double png_pixels_per_mm(const PageLayout& layout, double dpi) { return dpi > 0 ? dpi / 25.4 : 1.0 / layout.mm_per_px; }
+
 std::pair<double, double> png_size(int width, int height, const PageSettings& page, double dpi) {
-  Drawing d;
-  d.width = width;
-  d.height = height;
-  const double scale = dpi > 0 ? mm_per_pixel(d, page) / 25.4 * dpi : 1.0;
-  return {std::max(1.0, std::round(width * scale)), std::max(1.0, std::round(height * scale))};
+  const PageLayout layout = page_layout(width, height, page);
+  if (page.paper == PageSettings::Paper::none && !(dpi > 0)) return {std::max(1, width), std::max(1, height)};
+  const double per_mm = png_pixels_per_mm(layout, dpi);
+  return {std::max(1.0, std::round(layout.sheet_width_mm * per_mm)), std::max(1.0, std::round(layout.sheet_height_mm * per_mm))};
 }
 }  // namespace
 
@@ -186,7 +214,7 @@ void check_png_size(int width, int height, const PageSettings& page, double dpi,
   if (w * h > kMaxPngPixels || std::max(w, h) > kMaxPngSide) {
     char got[160];
     std::snprintf(got, sizeof got, "; the %.0f mm page at %g dpi is %.0f x %.0f px: lower --dpi or page.width_mm",
-                  width * mm_per_pixel(Drawing{width, height, {}}, page), dpi, w, h);
+                  page_layout(width, height, page).sheet_width_mm, dpi, w, h);
     throw InputError(path, "--dpi", "expected a PNG of at most 400 megapixels and 32767 px a side" + std::string(got));
   }
 }
@@ -195,15 +223,16 @@ void write_drawing_png(const Drawing& d, const PageSettings& page, const std::st
   check_png_size(d.width, d.height, page, dpi, path);
   const auto [wd, hd] = png_size(d.width, d.height, page, dpi);
   const int w = static_cast<int>(wd), h = static_cast<int>(hd);
-  const double scale = dpi > 0 ? mm_per_pixel(d, page) / 25.4 * dpi : 1.0;
+  const PageLayout layout = page_layout(d.width, d.height, page);
   SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
   check(cairo_surface_status(surface.get()), path);
   {
     ContextPtr cr(cairo_create(surface.get()));
     cairo_set_source_rgb(cr.get(), 1, 1, 1);
     cairo_paint(cr.get());
-    cairo_scale(cr.get(), scale, scale);
-    draw_marks(cr.get(), d, pen_width_px(d, page));
+    // (Without a sheet or a dpi the drawing's pixels are the PNG's: no transform at all.)
+    if (page.paper != PageSettings::Paper::none || dpi > 0) set_sheet_transform(cr.get(), layout, png_pixels_per_mm(layout, dpi));
+    draw_marks(cr.get(), d, page);
     check(cairo_status(cr.get()), path);
   }
   cairo_surface_flush(surface.get());

@@ -1,6 +1,7 @@
 #include <inkmat/pipeline/pipeline.h>
 
 #include <algorithm>
+#include <chrono>
 #include <optional>
 #include <string>
 #include <variant>
@@ -16,12 +17,15 @@ std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const s
   std::vector<PipelineDrawing> drawings;
   drawings.reserve(styles.size());
   for (const InkStyle& style : styles) {
-    PipelineDrawing d{style, {}, {}, {}};
+    PipelineDrawing d{style, {}, {}, {}, {}};
     const std::string stage = styles.size() == 1 ? std::string("drawing")
                                                  : "drawing " + std::to_string(drawings.size() + 1) + " of " +
                                                        std::to_string(styles.size());
     d.drawing = draw_ink(abstraction, style, &d.stats, record_stages ? &d.stages : nullptr, progress, stage);
     if (timings) append_timings(*timings, "ink: ", d.stats.timings);
+    const auto t0 = std::chrono::steady_clock::now();
+    d.engine_order = reorder_for_plotting(d.drawing, style.page, style.plotter);
+    if (timings) timings->emplace_back("output: plotting order", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     drawings.push_back(std::move(d));
   }
   return drawings;

@@ -15,6 +15,7 @@
 #include <inkmat/ink/drawing.h>
 #include <inkmat/ink/engine.h>
 #include <inkmat/ink/style.h>
+#include <inkmat/output/plot.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/scene/scene.h>
 
@@ -39,9 +40,10 @@ struct PipelineOptions {
 
 struct PipelineDrawing {
   InkStyle style;
-  Drawing drawing;
+  Drawing drawing;  // in plotting order (output/plot.h) unless style.plotter.optimize is off
   InkStats stats;
   InkStages stages;  // empty unless record_stages
+  PlotReport engine_order;  // what the engine's own order of the marks would cost a plotter
 };
 
 struct PipelineResult {
