@@ -646,10 +646,12 @@ TEST(Pipeline, ProgressRisesThroughEveryStageToOneInOrder) {
     if (prefixes.empty() || prefixes.back() != prefix) prefixes.push_back(prefix);
     EXPECT_GE(seconds, 0) << name;
   }
-  EXPECT_EQ(prefixes, (std::vector<std::string>{"render", "analysis", "ink"}));
+  EXPECT_EQ(prefixes, (std::vector<std::string>{"render", "analysis", "ink", "output", "ink", "output"}));
 
-  // The pipeline's drawing is the one its stages make when called one by one.
-  const Drawing alone = draw_ink(compute_abstraction(s, render_gbuffer(s)), options.styles[1]);
+  // The pipeline's drawing is the one its stages make when called one by one: the engine's,
+  // put in plotting order.
+  const Drawing alone = plot_order(draw_ink(compute_abstraction(s, render_gbuffer(s)), options.styles[1]),
+                                   options.styles[1].page, options.styles[1].plotter);
   EXPECT_EQ(drawing_to_svg(alone, options.styles[1].page), drawing_to_svg(r.drawings[1].drawing, options.styles[1].page));
 }
 

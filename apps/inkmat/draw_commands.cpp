@@ -171,8 +171,17 @@ void report_drawing(const inkmat::InkStats& s, const inkmat::InkStyle& style, co
                 s.demarcation_strokes, s.specular_sharpness, style.p_sharp);
     std::printf("contour_strokes     %d\n", s.contour_strokes);
   }
+  // The plot, per layer with marks and in total; optimised, also the engine's own order.
   std::printf("plot                %s%s\n", inkmat::plot_report_line(written.plotted.total).c_str(),
               style.plotter.optimize ? "" : " (the engine's order: --no-optimize)");
+  for (std::size_t i = 0; i < written.plotted.layers.size(); ++i) {
+    const auto& [id, m] = written.plotted.layers[i];
+    if (m.lifts == 0) continue;
+    std::printf("plot.%-15s %s", id.c_str(), inkmat::plot_report_line(m).c_str());
+    if (style.plotter.optimize && i < written.engine_order.layers.size())
+      std::printf("; engine order: pen-up %.0f mm", written.engine_order.layers[i].second.pen_up_mm);
+    std::printf("\n");
+  }
   if (style.plotter.optimize) {
     const double before = written.engine_order.total.pen_up_mm;
     std::printf("plot_engine_order   %s (pen-up travel x%.2f of that)\n",

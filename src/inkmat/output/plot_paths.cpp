@@ -22,13 +22,15 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // (kRelativeGain), to be made: rounding noise must not make moves cycle.
 constexpr double kMinGain = 1e-9;
 constexpr double kRelativeGain = 1e-12;
-// Neighbour-list length of the local search: 10 finds nearly all improving moves of
-// geometric instances; longer lists cost time and gain ~nothing.
+// Neighbour-list length of the local search: 8 finds nearly all improving moves of these
+// geometric instances (6 to 14 change the travel by < 0.2%); longer lists only cost time.
 constexpr int kNeighbours = 8;
 // Candidate moves of the greedy matching per end: its nearest few.
 constexpr int kMatchNeighbours = 6;
 // Iterated local search (RouteImprover::kick_and_search): kicks per mark, the longest run a
-// kick moves, and the generator's seed.
+// kick moves, and the generator's seed. Strokes get ten times the kicks of dots: a kick
+// costs a third as much there and gains far more (hatch patches want their strokes flipped
+// in step, which single moves do not find), and there are fewer of them.
 constexpr double kKicksPerDot = 0.3;
 constexpr double kKicksPerStroke = 3;
 constexpr int kKickRun = 10;
@@ -47,7 +49,6 @@ class PointGrid {
  public:
   explicit PointGrid(std::vector<Vec2> points);
 
-  int live_count() const { return live_total_; }
   void remove(int id);
   /// The nearest live point within max_distance of q, ties to the lowest id; -1 if none.
   int nearest(Vec2 q, double max_distance = kInf) const;
@@ -249,8 +250,8 @@ std::vector<int> greedy_entries(const EntryChoices& entries, Vec2 start) {
     const int e = grid.nearest(pen);
     if (e < 0) break;  // cannot happen: every mark has an entry
     const int m = entries.mark[static_cast<std::size_t>(e)];
-    for (int j = entries.first_of[static_cast<std::size_t>(m)]; j < entries.first_of[static_cast<std::size_t>(m) + 1]; ++j)
-      grid.remove(j);
+    const std::size_t mark = static_cast<std::size_t>(m);
+    for (int j = entries.first_of[mark]; j < entries.first_of[mark + 1]; ++j) grid.remove(j);
     chosen.push_back(e);
     pen = entries.leaves_at[static_cast<std::size_t>(e)];
   }
@@ -259,9 +260,10 @@ std::vector<int> greedy_entries(const EntryChoices& entries, Vec2 start) {
 
 // ---- local search -------------------------------------------------------------------------------
 
-// 2-opt and Or-opt on the route, driven by neighbour lists and a queue of marks to look at
-// (don't-look bits): the greedy order leaves long jumps where it ran out of near marks, ~25%
-// above the best route for scattered dots; these moves take most of that back.
+// Local search on the route, driven by neighbour lists and a queue of marks to look at
+// (don't-look bits): 2-opt, Or-opt and sequential 3-opt, then iterated local search. The
+// greedy order leaves long jumps where it ran out of near marks, ~20% above the best route
+// for stipples; these moves take most of that back.
 //
 // The route is kept as a cycle through the marks and a depot mark that stands for the pen's
 // start: its last point is the start, its first point is "anywhere" (0 from every point), so
@@ -338,6 +340,9 @@ class RouteImprover {
   std::vector<int> linked_;  // greedy matching: the end joined to each end, -1 if none
   std::deque<int> queue_;
   std::vector<std::uint8_t> queued_;
+  // A safety net: moves left before the search stops. Routes take a few per mark; only a
+  // cycle of moves that do not really gain (a bug, or rounding) would reach it.
+  long moves_left_ = 0;
   bool journal_on_ = false;
   std::vector<std::pair<int, int>> journal_;  // runs reversed since the last kick, to undo it
 };
@@ -495,7 +500,8 @@ void RouteImprover::build_neighbour_lists() {
     for (std::size_t g = begin; g < end; ++g) {
       const int e = endpoint_of[g];
       int* row = &neighbours_[at(e * kNeighbours)];
-      const int count = grid.k_nearest(points[g], kNeighbours, [&](int id) { return endpoint_of[at(id)] >> 1 == e >> 1; }, row);
+      auto same_mark = [&](int id) { return endpoint_of[at(id)] >> 1 == e >> 1; };
+      const int count = grid.k_nearest(points[g], kNeighbours, same_mark, row);
       for (int j = 0; j < count; ++j) row[j] = endpoint_of[at(row[j])];
       neighbour_count_[at(e)] = count;
     }
@@ -695,6 +701,11 @@ double RouteImprover::try_three_opt(int t1) {
 double RouteImprover::search_queue() {
   double change = 0;
   while (!queue_.empty()) {
+    if (moves_left_ <= 0) {
+      for (const int m : queue_) queued_[at(m)] = 0;
+      queue_.clear();
+      break;
+    }
     const int mark = queue_.front();
     queue_.pop_front();
     queued_[at(mark)] = 0;
@@ -704,7 +715,10 @@ double RouteImprover::search_queue() {
     // After kicks 3-opt is left out: the searches take a third less time for about the same gain.
     if (delta == 0 && !journal_on_) delta = try_three_opt(entry_of(mark));
     if (delta == 0 && !journal_on_) delta = try_three_opt(exit_of(mark));
-    if (delta != 0) touch(2 * mark);
+    if (delta != 0) {
+      touch(2 * mark);
+      --moves_left_;
+    }
     change += delta;
   }
   return change;
@@ -740,6 +754,7 @@ void RouteImprover::kick_and_search(std::uint64_t& random) {
 }
 
 Route RouteImprover::improve(long kicks) {
+  moves_left_ = 100L * (size_ + kicks);
   for (int p = 1; p < size_; ++p) touch(2 * order_[at(p)]);
   search_queue();
   if (size_ >= 8) {
@@ -872,7 +887,8 @@ std::vector<Polyline> order_strokes(std::vector<Polyline> strokes, Vec2& pen) {
     route.order.push_back(m);
     route.reversed.push_back(!strokes[static_cast<std::size_t>(m)].closed && option == 1 ? 1 : 0);
     if (strokes[static_cast<std::size_t>(m)].closed) {
-      marks.ends[static_cast<std::size_t>(2 * m)] = marks.ends[static_cast<std::size_t>(2 * m + 1)] = entries.at[static_cast<std::size_t>(e)];
+      const Vec2 vertex = entries.at[static_cast<std::size_t>(e)];
+      marks.ends[static_cast<std::size_t>(2 * m)] = marks.ends[static_cast<std::size_t>(2 * m + 1)] = vertex;
     }
   }
   if (n >= 2) {
@@ -891,7 +907,9 @@ std::vector<Polyline> order_strokes(std::vector<Polyline> strokes, Vec2& pen) {
       pen = line.points.front();
     } else {
       // A stroke whose ends coincide keeps its direction: reversing it gains nothing.
-      if (route.reversed[k] && line.points.front() != line.points.back()) std::reverse(line.points.begin(), line.points.end());
+      if (route.reversed[k] && line.points.front() != line.points.back()) {
+        std::reverse(line.points.begin(), line.points.end());
+      }
       pen = line.points.back();
     }
     out.push_back(std::move(line));

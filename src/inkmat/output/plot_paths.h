@@ -7,12 +7,12 @@
 //
 // A plotter draws the marks one after another in the order of the file: per layer its strokes
 // in vector order, then its dots; layers in their order. The engine emits marks in the order it
-// makes them, which sends the pen back and forth across the page (the hatch layers ~10x the
-// travel of even a greedy order). The reference behaviour is vpype's `linemerge` (join lines
+// makes them, which sends the pen back and forth across the page (inkmat's hatch drawings:
+// 7-14x the travel of a greedy order). The reference behaviour is vpype's `linemerge` (join lines
 // whose ends meet within a tolerance, reversing them as needed) and `linesort` (greedy
-// nearest-end order with reversal); this does both, then improves the greedy order by local
-// search (2-opt and Or-opt on neighbour lists), which cuts another ~15-25%. Layers are never
-// mixed: each is a pen (or a pass) of its own.
+// nearest-end order with reversal); this does both, then improves the order by local search
+// (2-opt, Or-opt and 3-opt on neighbour lists, then kicks of iterated local search): 15-30%
+// less travel than linesort's. Layers are never mixed: each is a pen (or a pass) of its own.
 #include <inkmat/core/vec.h>
 #include <inkmat/ink/drawing.h>
 
