@@ -320,7 +320,7 @@ if(INKMAT_FUZZ)
   target_link_libraries(inkmat_fuzz_support PUBLIC inkmat_core)
   inkmat_defaults(inkmat_fuzz_support)
   set(fuzz_targets)
-  foreach(spec scene:fuzz_scene:inkmat abstraction:fuzz_abstraction:inkmat settings:fuzz_settings:inkmat_ink
+  foreach(spec scene:fuzz_scene:inkmat abstraction:fuzz_abstraction:inkmat settings:fuzz_settings:inkmat_output
                mesh:fuzz_mesh:inkmat_scene png:fuzz_image:inkmat_core jpeg:fuzz_image:inkmat_core
                exr:fuzz_image:inkmat_core hdr:fuzz_image:inkmat_core)
     string(REPLACE ":" ";" spec ${spec})
