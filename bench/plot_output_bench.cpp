@@ -69,8 +69,8 @@ void run(benchmark::State& state, const Drawing& engine_order) {
     const inkmat::PlotPlan plan = inkmat::plan_plot(d, style.page, style.plotter);
     after = inkmat::plot_report(plan, style.plotter);
     inkmat::write_svg(d, style.page, dir + "/d.svg");
-    inkmat::write_gcode(inkmat::plan_to_gcode(plan, style.plotter), dir + "/d.gcode");
-    inkmat::write_hpgl(inkmat::plan_to_hpgl(plan), dir + "/d.hpgl");
+    inkmat::write_text_atomically(dir + "/d.gcode", inkmat::plan_to_gcode(plan, style.plotter));
+    inkmat::write_text_atomically(dir + "/d.hpgl", inkmat::plan_to_hpgl(plan));
   }
   state.counters["travel_engine_over_plotted"] = before.total.pen_up_mm / after.total.pen_up_mm;
   state.counters["plot_minutes"] = after.total.seconds / 60;

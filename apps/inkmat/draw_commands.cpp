@@ -221,19 +221,19 @@ WrittenDrawing write_drawing_files(const inkmat::Drawing& d, const inkmat::InkSt
     written.paths.push_back(a.pdf);
   }
   if (!a.gcode.empty() && !a.gcode_per_layer) {
-    inkmat::write_gcode(inkmat::plan_to_gcode(plan, style.plotter), a.gcode);
+    inkmat::write_text_atomically(a.gcode, inkmat::plan_to_gcode(plan, style.plotter));
     written.paths.push_back(a.gcode);
   }
   if (!a.gcode.empty() && a.gcode_per_layer) {
     for (std::size_t i = 0; i < plan.layers.size(); ++i) {
       if (plan.layers[i].paths.empty()) continue;
       const std::string path = layer_file(a.gcode, plan.layers[i].id);
-      inkmat::write_gcode(inkmat::plan_to_gcode(plan, style.plotter, {i}), path);
+      inkmat::write_text_atomically(path, inkmat::plan_to_gcode(plan, style.plotter, {i}));
       written.paths.push_back(path);
     }
   }
   if (!a.hpgl.empty()) {
-    inkmat::write_hpgl(inkmat::plan_to_hpgl(plan), a.hpgl);
+    inkmat::write_text_atomically(a.hpgl, inkmat::plan_to_hpgl(plan));
     written.paths.push_back(a.hpgl);
   }
   const inkmat::PageLayout layout = inkmat::page_layout(d.width, d.height, style.page);

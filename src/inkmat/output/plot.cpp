@@ -8,7 +8,6 @@
 
 #include <inkmat/core/error.h>
 #include <inkmat/output/fixed_number.h>
-#include <inkmat/core/image_io.h>
 #include <inkmat/output/plot_paths.h>
 
 namespace inkmat {
@@ -229,7 +228,5 @@ std::string plan_to_hpgl(const PlotPlan& plan) {
   return out;
 }
 
-void write_gcode(const std::string& text, const std::string& path) { write_text_atomically(path, text); }
-void write_hpgl(const std::string& text, const std::string& path) { write_text_atomically(path, text); }
 
 }  // namespace inkmat

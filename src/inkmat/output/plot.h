@@ -6,7 +6,7 @@
 //           PlotterSettings (path order, dots, motion model, G-code dialect)
 //   output: PlotPlan — per layer, the pen-down paths in millimetres on the sheet, in plotting
 //           order; PlotReport — pen-down length, pen-up travel, lifts and an estimated time;
-//           G-code (GRBL) and HPGL (HP 7475A) text, written atomically
+//           G-code (GRBL) and HPGL (HP 7475A) text (write it with write_text_atomically)
 //
 // Sheet coordinates are millimetres from the sheet's top-left corner, x right, y down (as the
 // SVG's); each writer turns them to its machine's axes. The pen starts at the sheet's top-left
@@ -82,8 +82,5 @@ std::string plan_to_gcode(const PlotPlan& plan, const PlotterSettings& plotter, 
 /// HP 7475A HPGL: IN; then per layer SP n; PU/PD in plotter units (40 per mm, origin at the
 /// sheet's bottom-left corner, y up); SP0; at the end.
 std::string plan_to_hpgl(const PlotPlan& plan);
-
-void write_gcode(const std::string& text, const std::string& path);
-void write_hpgl(const std::string& text, const std::string& path);
 
 }  // namespace inkmat

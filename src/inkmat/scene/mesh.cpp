@@ -622,10 +622,7 @@ std::optional<SurfaceHit> MeshIntersector::intersect(const Ray& ray, double t_mi
   int entry_axis = -1;  // the box face the ray enters through (-1: it starts inside, or at t_min)
   double entry_face = 0;
   for (int axis = 0; axis < 3; ++axis) {
-    const double o = axis == 0 ? ray.origin.x : (axis == 1 ? ray.origin.y : ray.origin.z);
-    const double d = axis == 0 ? dir.x : (axis == 1 ? dir.y : dir.z);
-    const double lo = axis == 0 ? state_->lo.x : (axis == 1 ? state_->lo.y : state_->lo.z);
-    const double hi = axis == 0 ? state_->hi.x : (axis == 1 ? state_->hi.y : state_->hi.z);
+    const double o = ray.origin[axis], d = dir[axis], lo = state_->lo[axis], hi = state_->hi[axis];
     if (d == 0) {
       if (o < lo || o > hi) return std::nullopt;
       continue;
