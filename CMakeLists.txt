@@ -34,6 +34,10 @@ function(inkmat_defaults target)
   if(INKMAT_SANITIZE)
     target_compile_options(${target} PRIVATE ${INKMAT_SANITIZER_FLAGS})
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "EXECUTABLE")  # the runtime's start options (why: in the file)
+      target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/cmake/sanitizer_default_options.cpp)
+    endif()
   endif()
   if(INKMAT_FUZZ)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)  # coverage for libFuzzer
@@ -52,7 +56,7 @@ add_library(OpenImageIO::OpenImageIO UNKNOWN IMPORTED)
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES IMPORTED_LOCATION "${OIIO_LIBRARY}"
                       INTERFACE_INCLUDE_DIRECTORIES "${OIIO_INCLUDE_DIR}" INTERFACE_LINK_LIBRARIES "${OIIO_UTIL_LIBRARY}")
 find_package(embree 3 REQUIRED)
-find_package(tinyobjloader REQUIRED)
+find_package(assimp 5 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
@@ -138,6 +142,7 @@ inkmat_stage(inkmat_scene FOLDERS scene material
   SOURCES
     src/inkmat/scene/geometry.cpp
     src/inkmat/scene/mesh.cpp
+    src/inkmat/scene/mesh_import.cpp
     src/inkmat/scene/builtin_meshes.cpp
     src/inkmat/scene/camera.cpp
     src/inkmat/scene/environment.cpp
@@ -149,7 +154,7 @@ inkmat_stage(inkmat_scene FOLDERS scene material
     src/inkmat/material/procedural.cpp
     src/inkmat/material/presets.cpp
   PUBLIC inkmat_core
-  PRIVATE embree tinyobjloader::tinyobjloader)
+  PRIVATE embree assimp::assimp)
 
 # 2. render: single-pass ray tracer -> G-buffer and the maps of §4.1
 inkmat_stage(inkmat_render FOLDERS render
@@ -233,7 +238,7 @@ if(INKMAT_BUILD_TESTS)
     tests/sampling_test.cpp
     tests/settings_table_test.cpp
     tests/geometry_test.cpp
-    tests/mesh_test.cpp
+    tests/mesh_test.cpp tests/mesh_import_test.cpp
     tests/builtin_meshes_test.cpp
     tests/environment_test.cpp
     tests/lafortune_test.cpp

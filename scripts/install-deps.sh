@@ -10,7 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   libopencv-core-dev libopencv-imgproc-dev
   libopenimageio-dev
-  libembree-dev libtinyobjloader-dev
+  libembree-dev libassimp-dev assimp-testmodels
   libtbb-dev libfftw3-dev libcairo2-dev fonts-dejavu-core
   libplplot-dev plplot-driver-cairo
   libgtest-dev libbenchmark-dev

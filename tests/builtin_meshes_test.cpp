@@ -91,7 +91,7 @@ TEST(BuiltinMeshes, TheSceneKeyLoadsThemAndAnUnknownNameIsAnError) {
       R"({"camera": {}, "object": {"mesh": {"builtin": "teapot"}}, "material": {"preset": "oak"}, "lights": []})", "bad.json",
       "object.mesh.builtin", {"teapot", "torus", "vase", "knot"});
   testing::expect_scene_input_error(R"({"camera": {}, "object": {"mesh": 3}, "material": {"preset": "oak"}, "lights": []})", "bad.json",
-                                    "object.mesh", {"OBJ file name"});
+                                    "object.mesh", {"model file name"});
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ double wrapped_du(double a, double b) {
 TriangleMesh load_text(const TempDir& dir, const std::string& name, const std::string& text) {
   const std::string path = dir.file(name);
   write_text(path, text);
-  return load_obj(path);
+  return load_mesh(path);
 }
 
 std::shared_ptr<const TriangleMesh> shared_text(const TempDir& dir, const std::string& name, const std::string& text) {
@@ -342,7 +342,7 @@ TEST(LoadObj, EveryMalformedFileIsAnInputError) {
     const std::string path = dir.file(std::string(c.name) + ".obj");
     write_text(path, c.text);
     try {
-      load_obj(path);
+      load_mesh(path);
       ADD_FAILURE() << "no InputError";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
@@ -379,7 +379,7 @@ TEST(LoadObj, RandomlyCorruptedFilesLoadOrThrowInputError) {
     }
     write_text(path, text);
     try {
-      const TriangleMesh mesh = load_obj(path);
+      const TriangleMesh mesh = load_mesh(path);
       ++loaded;
       ASSERT_GT(mesh.triangle_count(), 0u);
       for (const std::uint32_t i : mesh.indices) ASSERT_LT(i, mesh.positions.size());
@@ -400,12 +400,12 @@ TEST(LoadObj, MissingFileOrDirectoryIsAnInputError) {
   TempDir dir;
   const std::string missing = dir.file("no_such_mesh.obj");
   try {
-    load_obj(missing);
+    load_mesh(missing);
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_mesh.obj"), std::string::npos);
   }
-  EXPECT_THROW(load_obj(dir.path().string()), InputError);
+  EXPECT_THROW(load_mesh(dir.path().string()), InputError);
 }
 
 // ---------------------------------------------------------------------------------------------

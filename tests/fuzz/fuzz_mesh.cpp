@@ -1,4 +1,4 @@
-// libFuzzer target: the mesh reader (scene/mesh.h: load_obj) and the Embree scene built on
+// libFuzzer target: the mesh reader (scene/mesh.h: load_mesh, an OBJ through the text check and Assimp) and the Embree scene built on
 // what it returns.
 #include <cmath>
 #include <cstdint>
@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = inkmat_fuzz::write_scratch_file("input.obj", data, size);
   try {
-    const inkmat::TriangleMesh mesh = inkmat::load_obj(path);
+    const inkmat::TriangleMesh mesh = inkmat::load_mesh(path);
     // What the reader promises (mesh.h): indices in range, unit normals, finite positions.
     if (mesh.triangle_count() == 0) __builtin_trap();
     for (std::uint32_t i : mesh.indices)

@@ -99,6 +99,8 @@ TriangleMesh tessellate(const Surface& f, const Grid& grid) {
       m.tangent_signs[v] = -m.tangent_signs[v];
     }
   }
+  m.triangle_materials.assign(m.triangle_count(), 0);  // one part, its material the scene's
+  m.materials.push_back(MeshMaterial{});
   return m;
 }
 

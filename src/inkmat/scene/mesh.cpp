@@ -12,7 +12,6 @@
 #include <unordered_map>
 
 #include <embree3/rtcore.h>
-#include <tiny_obj_loader.h>
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/input_file.h>
@@ -22,22 +21,18 @@ namespace inkmat {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// Reading and validating the OBJ text.
+// The OBJ text check.
 //
-// tinyobjloader is lenient where we must not be: a coordinate it cannot parse silently becomes
-// 0, an index is read with atoi, and out-of-range indices are only reported once, with the
-// number of the file's last line. So the text is checked here first, line by line, with the
-// same line splitting and keyword rules as tinyobj (so line numbers agree), and only a text
-// that passes is handed to tinyobj for triangulation and grouping.
+// Assimp's OBJ parser is lenient where we must not be: a coordinate it cannot parse becomes a
+// prefix or 0, and an index out of range is reported without its line. So an OBJ text is
+// checked here first, line by line, and only a text that passes is handed to Assimp.
 // ---------------------------------------------------------------------------------------------
-
-std::string read_whole_file(const std::string& path) { return read_input_file(path, kMeshFileLimit); }
 
 std::string line_where(std::size_t line) { return "line " + std::to_string(line); }
 
 bool is_space(char c) { return c == ' ' || c == '\t'; }
 
-/// Splits at spaces and tabs (tinyobj's separators; '\r' is already trimmed). `out` is reused
+/// Splits at spaces and tabs ('\r' is already trimmed). `out` is reused
 /// from line to line so that large files do not allocate per line.
 void split_fields(std::string_view s, std::vector<std::string_view>& out) {
   out.clear();
@@ -51,7 +46,7 @@ void split_fields(std::string_view s, std::vector<std::string_view>& out) {
 }
 
 /// Strict decimal syntax: [+-] digits [. digits] [e [+-] digits], at least one mantissa digit.
-/// (tinyobj accepts a prefix such as "1.5abc" and turns "abc" into 0.)
+/// (a lenient parser accepts a prefix such as "1.5abc" and turns "abc" into 0.)
 bool is_decimal(std::string_view s) {
   std::size_t i = 0;
   if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
@@ -83,7 +78,7 @@ bool looks_non_finite(std::string_view s) {
 /// triangles, so positions are held to a round bound below it.
 constexpr double kMaxPositionMagnitude = 1e18;
 
-/// One coordinate of a v/vn/vt line; tinyobj stores single precision, so larger values would
+/// One coordinate of a v/vn/vt line; Assimp stores single precision, so larger values would
 /// become infinite there. `max_magnitude` is the bound for this kind of number.
 void check_number(const std::string& path, std::size_t line, std::string_view field,
                   double max_magnitude = static_cast<double>(std::numeric_limits<float>::max())) {
@@ -128,7 +123,7 @@ void check_number(const std::string& path, std::size_t line, std::string_view fi
 }
 
 /// Largest positive (absolute) index seen for one attribute kind, checked once the whole file
-/// is read, because positive indices may refer forward (tinyobj accepts that).
+/// is read, because positive indices may refer forward (OBJ readers accept that).
 struct ForwardRef {
   long long max_index = 0;
   std::size_t line = 0;
@@ -167,7 +162,7 @@ void check_index(const std::string& path, std::size_t line, std::string_view tex
 
 /// "v", "v/vt", "v//vn" or "v/vt/vn".
 void check_corner(const std::string& path, std::size_t line, std::string_view corner, const Counts& counts,
-                  std::array<ForwardRef, 3>& forward) {
+                  std::array<ForwardRef, 3>& forward, ObjTextFacts& facts) {
   std::array<std::string_view, 3> parts{};
   std::size_t n = 0;
   std::size_t start = 0;
@@ -192,16 +187,29 @@ void check_corner(const std::string& path, std::size_t line, std::string_view co
   check_index(path, line, parts[0], "vertex", counts.v, forward[0]);
   if (n >= 2 && !parts[1].empty()) check_index(path, line, parts[1], "texcoord", counts.vt, forward[1]);
   if (n == 3) check_index(path, line, parts[2], "normal", counts.vn, forward[2]);
+  facts.every_corner_has_uv = facts.every_corner_has_uv && n >= 2 && !parts[1].empty();
+  facts.every_corner_has_normal = facts.every_corner_has_normal && n == 3;
 }
 
-void validate_obj_text(const std::string& path, const std::string& text) {
+}  // namespace
+
+ObjTextFacts check_obj_text(const std::string& path, const std::string& text) {
+  ObjTextFacts facts;
+  std::size_t faces = 0;
+  if (text.size() >= 2 && ((text[0] == '\xff' && text[1] == '\xfe') || (text[0] == '\xfe' && text[1] == '\xff'))) {
+    throw InputError(path, "", "is UTF-16 text; an OBJ file is read as UTF-8 (ASCII): save it as UTF-8");
+  }
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    throw InputError(path, line_where(static_cast<std::size_t>(line)), "a NUL byte: an OBJ file is text");
+  }
   Counts counts;
   std::array<ForwardRef, 3> forward{};  // vertex, texcoord, normal
   std::vector<std::string_view> fields;
   std::size_t line_no = 0;
-  std::size_t pos = 0;
+  std::size_t pos = text.rfind("\xef\xbb\xbf", 0) == 0 ? 3 : 0;  // a UTF-8 byte order mark
   while (pos < text.size()) {
-    // Lines end at "\n", "\r\n" or "\r", as in tinyobj's safeGetline.
+    // Lines end at "\n", "\r\n" or "\r".
     std::size_t end = pos;
     while (end < text.size() && text[end] != '\n' && text[end] != '\r') ++end;
     std::string_view line(text.data() + pos, end - pos);
@@ -212,8 +220,6 @@ void validate_obj_text(const std::string& path, const std::string& text) {
     }
     ++line_no;
 
-    // tinyobj reads each line as a C string.
-    if (const auto nul = line.find('\0'); nul != std::string_view::npos) line = line.substr(0, nul);
     std::size_t first = 0;
     while (first < line.size() && is_space(line[first])) ++first;
     line.remove_prefix(first);
@@ -228,7 +234,7 @@ void validate_obj_text(const std::string& path, const std::string& text) {
       std::string_view rest = line.substr(is_v ? 2 : 3);
       if (const auto hash = rest.find('#'); hash != std::string_view::npos) rest = rest.substr(0, hash);
       split_fields(rest, fields);
-      // v: x y z [w] or x y z r g b (tinyobj's colour extension); vn: x y z; vt: u [v [w]].
+      // v: x y z [w] or x y z r g b (the common colour extension); vn: x y z; vt: u [v [w]].
       const std::size_t lo = is_v ? 3 : (is_vn ? 3 : 1);
       const std::size_t hi = is_v ? 7 : 3;
       if (fields.size() < lo || fields.size() > hi) {
@@ -247,10 +253,8 @@ void validate_obj_text(const std::string& path, const std::string& text) {
         throw InputError(path, line_where(line_no),
                          "a face needs at least 3 vertices, found " + std::to_string(fields.size()));
       }
-      if (fields.size() > 255) {
-        throw InputError(path, line_where(line_no), "a face may have at most 255 vertices");  // tinyobj's limit
-      }
-      for (const auto f : fields) check_corner(path, line_no, f, counts, forward);
+      for (const auto f : fields) check_corner(path, line_no, f, counts, forward, facts);
+      ++faces;
     }
     // Every other statement (o, g, s, usemtl, mtllib, l, p, ...) does not concern us.
   }
@@ -263,45 +267,26 @@ void validate_obj_text(const std::string& path, const std::string& text) {
                            " is out of range (the file defines " + std::to_string(totals[k].first) + ")");
     }
   }
+  if (faces == 0) throw InputError(path, "", "the mesh has no triangles (the file has no 'f' line)");
+  return facts;
 }
 
-/// "line N" from a tinyobj message such as "Failed parse `f' line(... line 12.)", else "".
-std::string where_from_tinyobj(const std::string& message) {
-  for (std::size_t at = message.find("line"); at != std::string::npos; at = message.find("line", at + 4)) {
-    std::size_t i = at + 4;
-    if (i < message.size() && message[i] == ':') ++i;
-    while (i < message.size() && message[i] == ' ') ++i;
-    const std::size_t start = i;
-    while (i < message.size() && message[i] >= '0' && message[i] <= '9') ++i;
-    if (i > start) return "line " + message.substr(start, i - start);
-  }
-  return "";
-}
-
-std::string trimmed(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ' || s.back() == '.')) s.pop_back();
-  return s;
-}
-
-/// Warnings that mean the geometry is wrong (the rest are about materials, which we ignore).
-bool is_data_warning(const std::string& warning) {
-  return warning.find("out of bounds") != std::string::npos || warning.find("Degenerated face") != std::string::npos ||
-         warning.find("invalid vertex index") != std::string::npos;
-}
+namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Building the mesh.
 // ---------------------------------------------------------------------------------------------
 
-struct CornerKey {
-  int v, n, t;
-  bool operator==(const CornerKey&) const = default;
+/// A vertex as the welding sees it: a position, and the file's normal and UV where they are
+/// taken from the file (left at 0 otherwise, so that vertices stay shared by position).
+struct VertexKey {
+  std::array<double, 8> values;
+  bool operator==(const VertexKey& o) const { return values == o.values; }
 };
-struct CornerKeyHash {
-  std::size_t operator()(const CornerKey& k) const {
-    std::size_t h = std::hash<int>()(k.v);
-    h = h * 1000003u ^ std::hash<int>()(k.n);
-    h = h * 1000003u ^ std::hash<int>()(k.t);
+struct VertexKeyHash {
+  std::size_t operator()(const VertexKey& k) const {
+    std::size_t h = 1469598103934665603ull;
+    for (const double x : k.values) h = (h ^ std::hash<double>()(x == 0 ? 0.0 : x)) * 1099511628211ull;  // -0 == 0
     return h;
   }
 };
@@ -341,81 +326,89 @@ bool degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
   return !(cr > 1e-12 * length(e1) * length(e2));
 }
 
-TriangleMesh build_mesh(const std::string& path, const tinyobj::attrib_t& attrib,
-                        const std::vector<tinyobj::shape_t>& shapes) {
-  const long long nv = static_cast<long long>(attrib.vertices.size() / 3);
-  const long long nn = static_cast<long long>(attrib.normals.size() / 3);
-  const long long nt = static_cast<long long>(attrib.texcoords.size() / 2);
+}  // namespace
 
-  // All shapes and groups form one object; fan-triangulate anything tinyobj left as a polygon.
-  std::vector<tinyobj::index_t> corners;
-  for (const auto& shape : shapes) {
-    std::size_t offset = 0;
-    for (const unsigned char fv_raw : shape.mesh.num_face_vertices) {
-      const std::size_t fv = fv_raw;
-      if (offset + fv > shape.mesh.indices.size()) {
-        throw InputError(path, "", "face index out of range (inconsistent face list)");
-      }
-      for (std::size_t k = 1; k + 1 < fv; ++k) {
-        corners.push_back(shape.mesh.indices[offset]);
-        corners.push_back(shape.mesh.indices[offset + k]);
-        corners.push_back(shape.mesh.indices[offset + k + 1]);
-      }
-      offset += fv;
-    }
+TriangleMesh build_mesh(const std::string& path, MeshSource source) {
+  const std::size_t nv = source.positions.size();
+  const bool file_normals = !source.normals.empty();
+  const bool file_uvs = !source.us.empty();
+  if ((file_normals && source.normals.size() != nv) || (file_uvs && (source.us.size() != nv || source.vs.size() != nv)) ||
+      source.indices.size() % 3 != 0 || source.triangle_materials.size() != source.indices.size() / 3) {
+    throw InputError(path, "", "inconsistent vertex or face arrays");
   }
-  if (corners.empty()) throw InputError(path, "", "the mesh has no triangles");
+  if (source.indices.empty()) throw InputError(path, "", "the mesh has no triangles");
+  if (source.materials.empty()) source.materials.push_back(MeshMaterial{});
+  for (const std::uint32_t i : source.indices)
+    if (i >= nv) throw InputError(path, "", "face vertex index " + std::to_string(i + 1) + " is out of range");
+  for (const std::uint32_t m : source.triangle_materials)
+    if (m >= source.materials.size()) throw InputError(path, "", "material index " + std::to_string(m) + " is out of range");
 
-  bool all_normals = true, all_uvs = true;
-  for (const auto& c : corners) {
-    if (c.vertex_index < 0 || c.vertex_index >= nv) {
-      throw InputError(path, "", "face vertex index " + std::to_string(c.vertex_index + 1) + " is out of range");
-    }
-    if (c.normal_index >= nn) throw InputError(path, "", "face normal index out of range");
-    if (c.texcoord_index >= nt) throw InputError(path, "", "face texcoord index out of range");
-    all_normals = all_normals && c.normal_index >= 0;
-    all_uvs = all_uvs && c.texcoord_index >= 0;
-  }
-
-  const auto file_position = [&](int i) {
-    const auto k = static_cast<std::size_t>(i) * 3;
-    return Vec3{static_cast<double>(attrib.vertices[k]), static_cast<double>(attrib.vertices[k + 1]),
-                static_cast<double>(attrib.vertices[k + 2])};
-  };
-
-  // De-index the per-corner (vertex, normal, texcoord) triples. Attributes we do not take from
-  // the file are left out of the key, so vertices stay shared (and smooth) by position.
+  // Weld: one output vertex per distinct (position, file normal, file UV), and one position id
+  // per distinct position, over which the smooth normals are summed (so UV seams and the
+  // boundaries between a file's meshes do not crease them).
   TriangleMesh mesh;
-  mesh.automatic_normals = !all_normals;
-  mesh.automatic_uvs = !all_uvs;
-  std::unordered_map<CornerKey, std::uint32_t, CornerKeyHash> unique;
-  std::vector<int> position_of;  // per output vertex: the file's position index
-  std::vector<int> file_normal_of, file_uv_of;
-  mesh.indices.reserve(corners.size());
-  for (const auto& c : corners) {
-    const CornerKey key{c.vertex_index, all_normals ? c.normal_index : -1, all_uvs ? c.texcoord_index : -1};
-    auto [it, inserted] = unique.try_emplace(key, static_cast<std::uint32_t>(position_of.size()));
-    if (inserted) {
-      if (position_of.size() >= std::numeric_limits<std::uint32_t>::max()) {
-        throw InputError(path, "", "the mesh has too many vertices");
-      }
-      const Vec3 p = file_position(c.vertex_index);
-      if (!all_finite(p)) throw InputError(path, "", "non-finite vertex coordinate");
-      position_of.push_back(c.vertex_index);
-      file_normal_of.push_back(key.n);
-      file_uv_of.push_back(key.t);
-      mesh.positions.push_back(p);
+  mesh.automatic_normals = !file_normals;
+  mesh.automatic_uvs = !file_uvs;
+  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> unique_vertex, unique_position;
+  unique_vertex.reserve(nv);
+  unique_position.reserve(nv);
+  std::vector<std::uint32_t> vertex_of(nv, std::numeric_limits<std::uint32_t>::max());  // source -> output
+  std::vector<std::uint32_t> position_of;  // per output vertex: its position id
+  std::vector<Vec3> file_normal;
+  std::vector<double> file_u, file_v;
+  for (const std::uint32_t i : source.indices) {
+    if (vertex_of[i] != std::numeric_limits<std::uint32_t>::max()) continue;
+    const Vec3& p = source.positions[i];
+    if (!all_finite(p)) throw InputError(path, "", "non-finite vertex coordinate (vertex " + std::to_string(i + 1) + ")");
+    if (!(std::fabs(p.x) <= kMaxPositionMagnitude && std::fabs(p.y) <= kMaxPositionMagnitude &&
+          std::fabs(p.z) <= kMaxPositionMagnitude)) {
+      throw InputError(path, "", "vertex " + std::to_string(i + 1) +
+                                     " is too far out (at most 1e18 in magnitude, the ray tracer's range)");
     }
-    mesh.indices.push_back(it->second);
+    const Vec3 n = file_normals ? source.normals[i] : Vec3{};
+    if (file_normals && !all_finite(n)) throw InputError(path, "", "non-finite normal (vertex " + std::to_string(i + 1) + ")");
+    const double u = file_uvs ? source.us[i] : 0, v = file_uvs ? source.vs[i] : 0;
+    if (!std::isfinite(u) || !std::isfinite(v)) {
+      throw InputError(path, "", "non-finite texture coordinate (vertex " + std::to_string(i + 1) + ")");
+    }
+    const VertexKey key{{p.x, p.y, p.z, n.x, n.y, n.z, u, v}};
+    auto [it, inserted] = unique_vertex.try_emplace(key, static_cast<std::uint32_t>(mesh.positions.size()));
+    if (inserted) {
+      const auto [pos_it, pos_new] =
+          unique_position.try_emplace(VertexKey{{p.x, p.y, p.z, 0, 0, 0, 0, 0}}, static_cast<std::uint32_t>(unique_position.size()));
+      (void)pos_new;
+      position_of.push_back(pos_it->second);
+      mesh.positions.push_back(p);
+      file_normal.push_back(n);
+      file_u.push_back(u);
+      file_v.push_back(v);
+    }
+    vertex_of[i] = it->second;
   }
+  mesh.indices.reserve(source.indices.size());
+  for (const std::uint32_t i : source.indices) mesh.indices.push_back(vertex_of[i]);
+  // Only the materials some triangle uses are kept (glTF files come with Assimp's default
+  // material besides their own), in the file's order.
+  std::vector<std::uint32_t> kept_as(source.materials.size(), std::numeric_limits<std::uint32_t>::max());
+  for (const std::uint32_t k : source.triangle_materials) kept_as[k] = 0;
+  for (std::size_t k = 0; k < source.materials.size(); ++k) {
+    if (kept_as[k] == 0) {
+      kept_as[k] = static_cast<std::uint32_t>(mesh.materials.size());
+      mesh.materials.push_back(std::move(source.materials[k]));
+    }
+  }
+  mesh.triangle_materials.reserve(source.triangle_materials.size());
+  for (const std::uint32_t k : source.triangle_materials) mesh.triangle_materials.push_back(kept_as[k]);
+  mesh.embedded_textures = std::move(source.embedded_textures);
+  const std::size_t position_count = unique_position.size();
   const std::size_t vertex_count = mesh.positions.size();
   const std::size_t tri_count = mesh.indices.size() / 3;
 
-  // Smooth area-weighted normals per file position (so UV seams do not crease them); the
-  // cross product's length is twice the area, which is the weight.
-  std::vector<Vec3> smooth(static_cast<std::size_t>(nv));
-  std::vector<Vec3> best_face(static_cast<std::size_t>(nv));  // fallback where the sum cancels
-  std::vector<double> best_area(static_cast<std::size_t>(nv), 0.0);
+  // Smooth area-weighted normals per position; the cross product's length is twice the area,
+  // which is the weight.
+  std::vector<Vec3> smooth(position_count);
+  std::vector<Vec3> best_face(position_count);  // fallback where the sum cancels
+  std::vector<double> best_area(position_count, 0.0);
   bool any_area = false;
   for (std::size_t t = 0; t < tri_count; ++t) {
     const std::uint32_t* idx = &mesh.indices[3 * t];
@@ -442,12 +435,8 @@ TriangleMesh build_mesh(const std::string& path, const tinyobj::attrib_t& attrib
     const auto p = static_cast<std::size_t>(position_of[i]);
     Vec3 n = normalize(smooth[p]);
     if (!(length(n) > 0.5)) n = best_area[p] > 0 ? best_face[p] : Vec3{0, 1, 0};
-    if (all_normals) {
-      const auto k = static_cast<std::size_t>(file_normal_of[i]) * 3;
-      const Vec3 f{static_cast<double>(attrib.normals[k]), static_cast<double>(attrib.normals[k + 1]),
-                   static_cast<double>(attrib.normals[k + 2])};
-      if (!all_finite(f)) throw InputError(path, "", "non-finite normal coordinate");
-      const Vec3 fn = normalize(f);
+    if (file_normals) {
+      const Vec3 fn = normalize(file_normal[i]);
       if (length(fn) > 0.5) n = fn;  // a zero file normal keeps the smooth one
     }
     mesh.normals[i] = n;
@@ -456,15 +445,9 @@ TriangleMesh build_mesh(const std::string& path, const tinyobj::attrib_t& attrib
   // Texture coordinates.
   mesh.us.resize(vertex_count);
   mesh.vs.resize(vertex_count);
-  if (all_uvs) {
-    for (std::size_t i = 0; i < vertex_count; ++i) {
-      const auto k = static_cast<std::size_t>(file_uv_of[i]) * 2;
-      mesh.us[i] = static_cast<double>(attrib.texcoords[k]);
-      mesh.vs[i] = static_cast<double>(attrib.texcoords[k + 1]);
-      if (!std::isfinite(mesh.us[i]) || !std::isfinite(mesh.vs[i])) {
-        throw InputError(path, "", "non-finite texture coordinate");
-      }
-    }
+  if (file_uvs) {
+    mesh.us = std::move(file_u);
+    mesh.vs = std::move(file_v);
   } else {
     Vec3 lo = mesh.positions[0], hi = mesh.positions[0];
     for (const Vec3& p : mesh.positions) {
@@ -506,6 +489,8 @@ TriangleMesh build_mesh(const std::string& path, const tinyobj::attrib_t& attrib
   return mesh;
 }
 
+namespace {
+
 // ---------------------------------------------------------------------------------------------
 // Embree.
 // ---------------------------------------------------------------------------------------------
@@ -517,28 +502,6 @@ TriangleMesh build_mesh(const std::string& path, const tinyobj::attrib_t& attrib
 }
 
 }  // namespace
-
-TriangleMesh load_obj(const std::string& path) {
-  const std::string text = read_whole_file(path);
-  validate_obj_text(path, text);
-
-  // Parse from the text we validated (not the file again), so both see the same bytes.
-  // Materials are not used: the mtl text is empty and its warnings are ignored.
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromString(text, "", config)) {
-    const std::string message = trimmed(reader.Error());
-    throw InputError(path, where_from_tinyobj(message),
-                     message.empty() ? std::string("the OBJ parser failed") : message);
-  }
-  if (is_data_warning(reader.Warning())) {
-    const std::string message = trimmed(reader.Warning());
-    throw InputError(path, where_from_tinyobj(message), message);
-  }
-  return build_mesh(path, reader.GetAttrib(), reader.GetShapes());
-}
 
 struct MeshIntersector::EmbreeState {
   RTCDevice device = nullptr;

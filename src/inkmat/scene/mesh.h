@@ -1,15 +1,23 @@
 #pragma once
-// Triangle meshes: Wavefront OBJ through tinyobjloader, intersected with Embree 3.
+// Triangle meshes: any common 3D file through Assimp (OBJ+MTL, glTF 2.0, PLY, STL, FBX,
+// Collada, 3DS ...), intersected with Embree 3.
 //
 // Loading rules (documented in docs/SCENE.md):
-//  * all shapes/groups of the file form one object; polygons are triangulated;
-//  * vertex normals from the file when every face has them, else smooth area-weighted normals;
-//  * UVs from the file when every face has them, else an automatic spherical mapping about
+//  * every mesh the file's node graph places forms one object, each with its node's transform
+//    applied; polygons are triangulated; points and lines are left out;
+//  * an OBJ file first passes a strict line-by-line check (numbers, indices, face corners), so
+//    that its errors name the line;
+//  * vertex normals from the file when every mesh has them, else smooth area-weighted normals
+//    over all triangles that share a position;
+//  * UVs from the file when every mesh has them, else an automatic spherical mapping about
 //    the bounding-box centre, the same formula as the sphere (geometry.h), so that a material
 //    looks the same on a sphere and on a mesh; `TriangleMesh::automatic_uvs` says which;
 //  * per-vertex tangents from the UV derivatives (accumulated per triangle, Gram-Schmidt
 //    against the normal), bitangent sign from the UV handedness;
-//  * a file with no triangles, indices out of range, or non-finite coordinates is an InputError.
+//  * each triangle keeps the index of its material in the file (MeshMaterial: what the file
+//    says, mapped to the paper's inputs by the scene reader);
+//  * a file with no triangles, indices out of range, non-finite coordinates, a material library
+//    or buffer that is missing, is an InputError naming the file and the part.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -20,6 +28,35 @@
 
 namespace inkmat {
 
+/// One material as the file gives it; scene/mesh_materials.h maps it onto a Lafortune BRDF and
+/// maps. Texture references are file paths resolved against the model's folder, or "*N" for the
+/// file's embedded texture N (TriangleMesh::embedded_textures).
+struct MeshMaterial {
+  enum class Model { phong, metallic_roughness };
+  std::string name;
+  Model model = Model::phong;
+  // Phong (OBJ's MTL, FBX, Collada, 3DS): Kd, Ks, Ns.
+  Vec3 diffuse{0.6, 0.6, 0.6};
+  Vec3 specular{0, 0, 0};
+  double shininess = 0;
+  // glTF 2.0 metallic-roughness.
+  Vec3 base_color{1, 1, 1};
+  double metallic = 1, roughness = 1;
+  // Textures ("" = none): a colour map, a tangent-space normal map, a height (bump) map.
+  std::string diffuse_texture, normal_texture, height_texture;
+  double normal_scale = 1;  // glTF normalTexture.scale
+  double bump_scale = 1;    // MTL -bm
+};
+
+/// A texture stored inside the model file (glTF .glb, FBX): either the bytes of a PNG or JPEG
+/// file (extension "png", "jpg" ...; width = height = 0), or raw 8-bit BGRA texels, rows from
+/// the top (extension "", width x height x 4 bytes).
+struct EmbeddedTexture {
+  std::string extension;
+  std::string bytes;
+  int width = 0, height = 0;
+};
+
 struct TriangleMesh {
   std::vector<Vec3> positions;   // per vertex
   std::vector<Vec3> normals;     // per vertex, unit
@@ -27,13 +64,43 @@ struct TriangleMesh {
   std::vector<Vec3> tangents;    // per vertex, unit, orthogonal to the normal
   std::vector<double> tangent_signs;  // +1 or -1: bitangent = sign * cross(normal, tangent)
   std::vector<std::uint32_t> indices;  // 3 per triangle
+  std::vector<std::uint32_t> triangle_materials;  // per triangle: index into materials
+  std::vector<MeshMaterial> materials;            // at least one (a default where the file has none)
+  std::vector<EmbeddedTexture> embedded_textures;
   bool automatic_uvs = false;
   bool automatic_normals = false;
   std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
-/// Throws InputError(path, "line N" or "", what) on any problem.
-TriangleMesh load_obj(const std::string& path);
+/// Reads any file Assimp reads (the format told from its content and extension). Throws
+/// InputError(path, part, what) on any problem: part is "line N" for an OBJ, the mesh or
+/// material's name, or "" for the whole file; path is the file at fault (a .mtl or .bin the
+/// model names is named itself).
+TriangleMesh load_mesh(const std::string& path);
+
+/// What a mesh is built from: triangles indexing per-vertex arrays (normals and uvs empty when
+/// the file lacks them). build_mesh welds equal vertices, makes the missing normals, UVs and
+/// tangents, and checks what load_mesh promises; `path` is named in its errors.
+struct MeshSource {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;                   // empty, or one per position
+  std::vector<double> us, vs;                  // empty, or one per position
+  std::vector<std::uint32_t> indices;          // 3 per triangle
+  std::vector<std::uint32_t> triangle_materials;  // one per triangle
+  std::vector<MeshMaterial> materials;
+  std::vector<EmbeddedTexture> embedded_textures;
+};
+TriangleMesh build_mesh(const std::string& path, MeshSource source);
+
+/// The strict OBJ text check load_mesh runs before Assimp parses an OBJ: throws
+/// InputError(path, "line N", what) at the first bad number, index or face corner, or where
+/// the file has no face. Returns what Assimp does not tell: whether every face corner names a
+/// texture coordinate and a normal (Assimp fills the missing ones with zeros).
+struct ObjTextFacts {
+  bool every_corner_has_uv = true;
+  bool every_corner_has_normal = true;
+};
+ObjTextFacts check_obj_text(const std::string& path, const std::string& text);
 
 /// Builds the Embree scene once; intersect() is thread-safe.
 class MeshIntersector {

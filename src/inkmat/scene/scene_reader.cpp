@@ -105,12 +105,12 @@ struct Reader {
         mo.path = "builtin:" + name;
         mo.mesh = std::make_shared<TriangleMesh>(make_builtin_mesh(name));
       } else {
-        if (!m.raw().is_string()) m.fail("expected an OBJ file name or {\"builtin\": NAME}, got " + describe_json(m.raw()));
+        if (!m.raw().is_string()) m.fail("expected a model file name (OBJ, glTF, PLY, STL, FBX, Collada, 3DS ...) or {\"builtin\": NAME}, got " + describe_json(m.raw()));
         const std::string name = m.as_string();
-        if (name.empty()) m.fail("expected an OBJ file name, got an empty string");
+        if (name.empty()) m.fail("expected a model file name, got an empty string");
         mo.path = resolve(name);
         try {
-          mo.mesh = std::make_shared<TriangleMesh>(load_obj(mo.path));
+          mo.mesh = std::make_shared<TriangleMesh>(load_mesh(mo.path));
         } catch (const InputError& e) {
           m.fail("cannot load mesh '" + mo.path + "'" + (e.where().empty() ? "" : " (" + e.where() + ")") + ": " + e.expected());
         }

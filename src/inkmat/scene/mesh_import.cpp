@@ -1,0 +1,209 @@
+// load_mesh: a model file through Assimp into a MeshSource, then build_mesh (mesh.cpp).
+//
+// Every file Assimp opens (the model, an OBJ's .mtl, a glTF's .bin) goes through the input
+// gate of core/input_file.h, so a FIFO, a folder or an oversized file is refused by name, and
+// a file the model names that cannot be opened is an error rather than a silently plainer model.
+#include <inkmat/scene/mesh.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <assimp/GltfMaterial.h>
+#include <assimp/IOStream.hpp>
+#include <assimp/IOSystem.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/MemoryIOWrapper.h>
+#include <assimp/ObjMaterial.h>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <inkmat/core/error.h>
+#include <inkmat/core/input_file.h>
+
+namespace inkmat {
+
+namespace {
+
+/// Assimp's file access, through our gate. The first file that fails is kept for the message.
+class GatedIOSystem final : public Assimp::IOSystem {
+ public:
+  bool Exists(const char* file) const override {
+    std::error_code ec;
+    return file != nullptr && std::filesystem::exists(file, ec);
+  }
+  char getOsSeparator() const override { return '/'; }
+
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (file == nullptr || mode == nullptr || std::strpbrk(mode, "wa+") != nullptr) return nullptr;  // read only
+    try {
+      const std::string bytes = read_input_file(file, kMeshFileLimit);
+      auto buffer = std::make_unique<std::uint8_t[]>(std::max<std::size_t>(bytes.size(), 1));
+      std::memcpy(buffer.get(), bytes.data(), bytes.size());
+      return new Assimp::MemoryIOStream(buffer.release(), bytes.size(), /*own=*/true);
+    } catch (const InputError& e) {
+      if (!failure) failure = e;
+      return nullptr;
+    }
+  }
+  void Close(Assimp::IOStream* stream) override { delete stream; }
+
+  std::optional<InputError> failure;  // the first file the model needed and could not have
+};
+
+std::string extension_of(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+Vec3 to_vec3(const aiVector3D& v) { return {static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)}; }
+Vec3 to_vec3(const aiColor4D& c) { return {static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b)}; }
+
+/// A texture reference: "*N" for an embedded texture (also when the file names it by its
+/// original file name, as FBX does), else the path against the model's folder.
+std::string texture_reference(const aiScene& scene, const aiMaterial& m, aiTextureType type, const std::string& folder) {
+  aiString file;
+  if (m.GetTextureCount(type) == 0 || m.GetTexture(type, 0, &file) != AI_SUCCESS || file.length == 0) return "";
+  const std::string name = file.C_Str();
+  if (const aiTexture* embedded = scene.GetEmbeddedTexture(file.C_Str())) {
+    for (unsigned i = 0; i < scene.mNumTextures; ++i)
+      if (scene.mTextures[i] == embedded) return std::string(1, '*').append(std::to_string(i));
+  }
+  if (name[0] == '*') return name;  // an index Assimp did not resolve: refused when used
+  std::string relative = name;
+  std::replace(relative.begin(), relative.end(), '\\', '/');  // Windows exporters
+  const std::filesystem::path p(relative);
+  return p.is_absolute() ? p.string() : (std::filesystem::path(folder) / p).lexically_normal().string();
+}
+
+MeshMaterial read_material(const aiScene& scene, const aiMaterial& m, const std::string& folder) {
+  MeshMaterial out;
+  aiString name;
+  if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
+  aiColor4D colour;
+  float value = 0;
+  if (m.Get(AI_MATKEY_METALLIC_FACTOR, value) == AI_SUCCESS) {  // glTF 2.0 metallic-roughness
+    out.model = MeshMaterial::Model::metallic_roughness;
+    out.metallic = static_cast<double>(value);
+    if (m.Get(AI_MATKEY_ROUGHNESS_FACTOR, value) == AI_SUCCESS) out.roughness = static_cast<double>(value);
+    if (m.Get(AI_MATKEY_BASE_COLOR, colour) == AI_SUCCESS || m.Get(AI_MATKEY_COLOR_DIFFUSE, colour) == AI_SUCCESS)
+      out.base_color = to_vec3(colour);
+    out.diffuse_texture = texture_reference(scene, m, aiTextureType_BASE_COLOR, folder);
+    if (out.diffuse_texture.empty()) out.diffuse_texture = texture_reference(scene, m, aiTextureType_DIFFUSE, folder);
+    if (m.Get(AI_MATKEY_GLTF_TEXTURE_SCALE(aiTextureType_NORMALS, 0), value) == AI_SUCCESS)
+      out.normal_scale = static_cast<double>(value);
+  } else {  // Phong: MTL, FBX, Collada, 3DS
+    if (m.Get(AI_MATKEY_COLOR_DIFFUSE, colour) == AI_SUCCESS) out.diffuse = to_vec3(colour);
+    if (m.Get(AI_MATKEY_COLOR_SPECULAR, colour) == AI_SUCCESS) out.specular = to_vec3(colour);
+    if (m.Get(AI_MATKEY_SHININESS, value) == AI_SUCCESS) out.shininess = static_cast<double>(value);
+    out.diffuse_texture = texture_reference(scene, m, aiTextureType_DIFFUSE, folder);
+    if (m.Get(AI_MATKEY_OBJ_BUMPMULT_HEIGHT(0), value) == AI_SUCCESS) out.bump_scale = static_cast<double>(value);
+  }
+  out.normal_texture = texture_reference(scene, m, aiTextureType_NORMALS, folder);
+  out.height_texture = texture_reference(scene, m, aiTextureType_HEIGHT, folder);
+  return out;
+}
+
+/// Assimp's messages for a file that holds no triangles, said in our words.
+std::string plain_reason(const std::string& assimp_message) {
+  if (assimp_message.find("No meshes remaining") != std::string::npos ||
+      assimp_message.find("contains no faces") != std::string::npos ||
+      assimp_message.find("has no faces") != std::string::npos)
+    return "the file has no triangles (only points or lines, or nothing): " + assimp_message;
+  return assimp_message;
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::string& path) {
+  check_input_file(path, kMeshFileLimit);  // the model itself, before Assimp touches it
+  const std::string ext = extension_of(path);
+  ObjTextFacts obj;
+  if (ext == ".obj") obj = check_obj_text(path, read_input_file(path, kMeshFileLimit));
+
+  Assimp::Importer importer;
+  auto* io = new GatedIOSystem;  // the importer owns and deletes it
+  importer.SetIOHandler(io);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // Triangulate polygons, leave out points and lines, place every mesh by its node's
+  // transform, and check every index against its array before we read one.
+  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices |
+                         aiProcess_ValidateDataStructure;
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (io->failure && io->failure->file() != path) {
+    throw InputError(io->failure->file(), io->failure->where(),
+                     io->failure->expected() + " (named by '" + path + "')");
+  }
+  if (io->failure) throw *io->failure;
+  if (scene == nullptr) throw InputError(path, "", plain_reason(importer.GetErrorString()));
+  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mNumMeshes == 0) {
+    throw InputError(path, "", "the file has no triangles (only points or lines, or nothing)");
+  }
+
+  const std::string folder = std::filesystem::path(path).parent_path().string();
+  MeshSource source;
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i) source.materials.push_back(read_material(*scene, *scene->mMaterials[i], folder));
+  for (unsigned i = 0; i < scene->mNumTextures; ++i) {
+    const aiTexture& t = *scene->mTextures[i];
+    EmbeddedTexture e;
+    if (t.mHeight == 0) {  // compressed: mWidth bytes of a PNG or JPEG file
+      e.extension = t.achFormatHint;
+      e.bytes.assign(reinterpret_cast<const char*>(t.pcData), t.mWidth);
+    } else {  // raw texels, BGRA 8 bits each
+      e.width = static_cast<int>(t.mWidth);
+      e.height = static_cast<int>(t.mHeight);
+      e.bytes.assign(reinterpret_cast<const char*>(t.pcData), std::size_t{t.mWidth} * t.mHeight * sizeof(aiTexel));
+    }
+    source.embedded_textures.push_back(std::move(e));
+  }
+
+  // Every mesh Assimp kept has triangles only (SortByPType removed the rest); normals and UVs
+  // are taken from the file only when every mesh has them.
+  bool all_normals = obj.every_corner_has_normal, all_uvs = obj.every_corner_has_uv;
+  std::size_t vertex_total = 0;
+  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
+    const aiMesh& m = *scene->mMeshes[k];
+    all_normals = all_normals && m.HasNormals();
+    all_uvs = all_uvs && m.HasTextureCoords(0);
+    vertex_total += m.mNumVertices;
+  }
+  if (vertex_total >= std::numeric_limits<std::uint32_t>::max()) throw InputError(path, "", "the mesh has too many vertices");
+  source.positions.reserve(vertex_total);
+  if (all_normals) source.normals.reserve(vertex_total);
+  if (all_uvs) source.us.reserve(vertex_total), source.vs.reserve(vertex_total);
+  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
+    const aiMesh& m = *scene->mMeshes[k];
+    const auto base = static_cast<std::uint32_t>(source.positions.size());
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+      source.positions.push_back(to_vec3(m.mVertices[v]));
+      if (all_normals) source.normals.push_back(to_vec3(m.mNormals[v]));
+      if (all_uvs) {
+        source.us.push_back(static_cast<double>(m.mTextureCoords[0][v].x));
+        source.vs.push_back(static_cast<double>(m.mTextureCoords[0][v].y));
+      }
+    }
+    if (m.mMaterialIndex >= source.materials.size()) {
+      throw InputError(path, "mesh '" + std::string(m.mName.C_Str()) + "'", "its material index is out of range");
+    }
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+      const aiFace& face = m.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // a point or line left by a lenient importer
+      for (unsigned c = 0; c < 3; ++c) {
+        if (face.mIndices[c] >= m.mNumVertices) {
+          throw InputError(path, "mesh '" + std::string(m.mName.C_Str()) + "'", "a face index is out of range");
+        }
+        source.indices.push_back(base + face.mIndices[c]);
+      }
+      source.triangle_materials.push_back(m.mMaterialIndex);
+    }
+  }
+  return build_mesh(path, std::move(source));
+}
+
+}  // namespace inkmat
