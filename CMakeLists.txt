@@ -143,6 +143,7 @@ inkmat_stage(inkmat_scene FOLDERS scene material
     src/inkmat/scene/geometry.cpp
     src/inkmat/scene/mesh.cpp
     src/inkmat/scene/mesh_import.cpp
+    src/inkmat/scene/mesh_materials.cpp
     src/inkmat/scene/builtin_meshes.cpp
     src/inkmat/scene/camera.cpp
     src/inkmat/scene/environment.cpp
@@ -238,7 +239,7 @@ if(INKMAT_BUILD_TESTS)
     tests/sampling_test.cpp
     tests/settings_table_test.cpp
     tests/geometry_test.cpp
-    tests/mesh_test.cpp tests/mesh_import_test.cpp
+    tests/mesh_test.cpp tests/mesh_import_test.cpp tests/scene_materials_test.cpp
     tests/builtin_meshes_test.cpp
     tests/environment_test.cpp
     tests/lafortune_test.cpp

@@ -24,7 +24,7 @@ demo: build
 	@./$(BUILD)/inkmat render -q --default --resolution 1024 --style hatch -o $(DEMO_OUT)/hatch.svg --png $(DEMO_OUT)/hatch.png --pdf $(DEMO_OUT)/hatch.pdf --gcode $(DEMO_OUT)/hatch.gcode --hpgl $(DEMO_OUT)/hatch.hpgl --debug-dir $(DEMO_OUT)/hatch-stages >/dev/null
 	@echo ""
 	@echo "demo: photoreal image  $(DEMO_OUT)/photoreal.png"
-	@echo "demo: G-buffer + maps  $(DEMO_OUT)/gbuffer/ (mask, depth, uv, normals, tone, specular maps; .png and .exr)"
+	@echo "demo: G-buffer + maps  $(DEMO_OUT)/gbuffer/ (mask, depth, uv, normals, tone, specular maps, material ids; .png and .exr)"
 	@echo "demo: abstraction      $(DEMO_OUT)/abstraction/abstraction.json and its figures (fig4_*.png ... fig8_*.png)"
 	@echo "demo: stipple drawing  $(DEMO_OUT)/stipple.svg (layers for plotters), stipple.png, stipple.pdf"
 	@echo "demo: hatch drawing    $(DEMO_OUT)/hatch.svg, hatch.png, hatch.pdf; the engine's stages in $(DEMO_OUT)/hatch-stages/"

@@ -107,14 +107,14 @@ TEST(CliBasics, DefaultScenePrintsALoadableScene) {
   EXPECT_NO_THROW(load_scene(out));
 }
 
-TEST_F(Cli, GbufferWritesExactlyTheNineBuffersAsPngAndExr) {
+TEST_F(Cli, GbufferWritesExactlyTheTenBuffersAsPngAndExr) {
   const std::string out = dir.file("gbuf");
   const CommandResult r = run_cli("gbuffer " + sh_quote(scene) + " --out " + sh_quote(out) + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output, "");  // -q: nothing on stdout or stderr
   std::set<std::string> expected;
   for (const char* name : {"mask", "depth", "uv", "normal_geometric", "normal_shading", "tone", "specular_textured",
-                           "specular_untextured", "photoreal"}) {
+                           "specular_untextured", "photoreal", "material_id"}) {
     expected.insert(std::string(name) + ".png");
     expected.insert(std::string(name) + ".exr");
   }

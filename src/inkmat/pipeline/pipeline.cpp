@@ -54,13 +54,15 @@ JobEstimate estimate_pipeline(const Scene& scene, const PipelineOptions& options
   const std::string lower_view = "lower the resolution (camera.resolution or --resolution)";
   job.add("the program", kProcessBytes, 0, lower_view);
   job.add(view, px * kRenderBytesPerPixel, px * k * k * kRenderSecondsPerPixel, lower_view);
-  const std::size_t lobes = scene.material.brdf.params().lobes.size();
+  std::size_t lobes = 0;  // every part's: each precomputes its own lighting
+  for (std::size_t part = 0; part < scene.part_count(); ++part) lobes += scene.part(part).brdf.params().lobes.size();
   if (lobes > 0)
     job.add(std::to_string(lobes) + " lobe(s)", 0, static_cast<double>(lobes) * kSecondsPerLobe,
             "use fewer lobes (material.brdf.lobes)");
   double map_floats = 0, map_px = 0;
-  for (const std::optional<Image>* m : {&scene.material.normal_map, &scene.material.diffuse_map})
-    if (m->has_value()) map_floats += image_floats(**m), map_px += static_cast<double>((*m)->pixel_count());
+  for (std::size_t part = 0; part < scene.part_count(); ++part)
+    for (const std::optional<Image>* m : {&scene.part(part).normal_map, &scene.part(part).diffuse_map})
+      if (m->has_value()) map_floats += image_floats(**m), map_px += static_cast<double>((*m)->pixel_count());
   for (const Light& light : scene.lights)
     if (const auto* env = std::get_if<EnvironmentLight>(&light); env && env->map)
       map_floats += image_floats(env->map->level(0)), map_px += static_cast<double>(env->map->level(0).pixel_count());

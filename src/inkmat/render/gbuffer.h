@@ -13,6 +13,7 @@
 //     specular_textured    luminance of the lobes alone with the shading normal, times the exposure
 //     specular_untextured  the same with the geometric normal
 //     photoreal            "R","G","B": the full BRDF with the normal map, linear, times the exposure
+//     material_id          the part hit (Scene::part: a model file's material), 0 off the object
 //   Camera space: x right, y up, z towards the camera. One exposure for all maps (ARCHITECTURE):
 //   the scene's, or automatic, putting the 99.5th percentile of the photoreal luminance on the
 //   object at 1.
@@ -29,6 +30,7 @@ namespace inkmat {
 struct GBuffer {
   Image mask, depth, uv, normal_geometric, normal_shading;
   Image tone, specular_textured, specular_untextured, photoreal;
+  Image material_id;
   double exposure = 1;
   int width() const { return mask.width(); }
   int height() const { return mask.height(); }

@@ -22,7 +22,8 @@ std::vector<std::pair<std::string, const Image*>> GBuffer::named() const {
           {"tone", &tone},
           {"specular_textured", &specular_textured},
           {"specular_untextured", &specular_untextured},
-          {"photoreal", &photoreal}};
+          {"photoreal", &photoreal},
+          {"material_id", &material_id}};
 }
 
 namespace {
@@ -37,7 +38,7 @@ struct Reflected {
 
 class Shader {
  public:
-  explicit Shader(const Scene& scene) : scene_(scene), brdf_(scene.material.brdf) {
+  Shader(const Scene& scene, const Material& material) : scene_(scene), brdf_(material.brdf) {
     const Camera& cam = scene.camera;
     std::optional<Vec3> fixed_view;
     if (cam.projection == Camera::Projection::orthographic) fixed_view = cam.back();
@@ -141,7 +142,12 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   StageTimer timer(options.timings);
   progress.report("preparing lighting", 0.0);
   const Tracer tracer(scene);
-  const Shader shader(scene);
+  // One shader per part: each precomputes the environment's lighting for its own BRDF.
+  std::vector<std::unique_ptr<Shader>> shaders;
+  for (std::size_t part = 0; part < scene.part_count(); ++part) shaders.push_back(std::make_unique<Shader>(scene, scene.part(part)));
+  const Shader& background = *shaders.front();
+  // A hit's part, held to the parts there are (a mesh not made by the scene reader has one).
+  const auto part_of = [&](const SurfaceHit& h) { return h.part < shaders.size() ? h.part : 0u; };
   progress.report("preparing lighting", 1.0);
   timer.lap("render: lighting precomputation");
 
@@ -155,10 +161,10 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   g.specular_textured = Image::gray(W, H);
   g.specular_untextured = Image::gray(W, H);
   g.photoreal = Image::rgb(W, H);
+  g.material_id = Image::gray(W, H);
   Image tone_raw = Image::gray(W, H);
   Image diffuse_lum = Image::gray(W, H);  // photoreal without the lobes, for the exposure
 
-  const Material& mat = scene.material;
   const Camera::Rays rays = cam.rays();
   const Vec3 view_axis = -rays.back;
   ProgressCounter counter(progress, "rendering", static_cast<std::size_t>(H));
@@ -169,11 +175,14 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
         const auto hit = tracer.trace(ray);
         Vec3 photo;
         if (hit) {
-          const SurfaceSample s = surface(mat, *hit);
+          const std::uint32_t part = part_of(*hit);
+          const Shader& shader = *shaders[part];
+          const SurfaceSample s = surface(scene.part(part), *hit);
           const Vec3 wo = -ray.direction;
           const Reflected rg = shader.shade(s.geometric, wo, hit->position);
           const Reflected rs = shader.shade(s.shading, wo, hit->position);
           g.mask.at(x, y) = 1;
+          g.material_id.at(x, y) = static_cast<float>(part);
           g.depth.at(x, y) = static_cast<float>(dot(hit->position - cam.eye, view_axis));
           g.uv.at(x, y, 0) = static_cast<float>(hit->u);
           g.uv.at(x, y, 1) = static_cast<float>(hit->v);
@@ -188,7 +197,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
           photo = mul(s.albedo, rs.irradiance) / kPi + rs.lobes;
           diffuse_lum.at(x, y) = static_cast<float>(luminance(mul(s.albedo, rs.irradiance) / kPi));
         } else {
-          photo = shader.background(ray.direction);
+          photo = background.background(ray.direction);
         }
         if (k > 1) {
           // Stratified k x k jittered rays; the centre ray above feeds the G-buffer only.
@@ -199,11 +208,12 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
             const double jy = ((j / k) + hash01(scene.seed * 2 + 1, pixel * 64 + static_cast<std::uint64_t>(j) * 2 + 1)) / k;
             const Ray r = rays.ray(x + jx, y + jy);
             if (const auto h = tracer.trace(r)) {
-              const SurfaceSample s = surface(mat, *h);
-              const Reflected rs = shader.shade(s.shading, -r.direction, h->position);
+              const std::uint32_t part = part_of(*h);
+              const SurfaceSample s = surface(scene.part(part), *h);
+              const Reflected rs = shaders[part]->shade(s.shading, -r.direction, h->position);
               photo += mul(s.albedo, rs.irradiance) / kPi + rs.lobes;
             } else {
-              photo += shader.background(r.direction);
+              photo += background.background(r.direction);
             }
           }
           photo = photo / static_cast<double>(k * k);

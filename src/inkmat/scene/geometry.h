@@ -1,6 +1,7 @@
 #pragma once
 // Rays, hits and the analytic sphere. World space is right-handed with +y up (the
 // environment maps' up axis).
+#include <cstdint>
 #include <optional>
 
 #include <inkmat/core/vec.h>
@@ -20,6 +21,7 @@ struct SurfaceHit {
   double u = 0, v = 0;   // texture coordinates (v upwards, see Image::sample_rgb_wrap)
   Vec3 tangent;          // unit, along +u, orthogonal to `normal`
   Vec3 bitangent;        // unit, along +v (handedness from the UV layout)
+  std::uint32_t part = 0;  // the object's part hit (Scene::part): a mesh triangle's material
 };
 
 struct Sphere {

@@ -662,6 +662,7 @@ std::optional<SurfaceHit> MeshIntersector::intersect(const Ray& ray, double t_mi
   hit.tangent = orthogonal_tangent(lerp(m.tangents[i0], m.tangents[i1], m.tangents[i2]), n);
   const double sign = m.tangent_signs[i0] * b0 + m.tangent_signs[i1] * b1 + m.tangent_signs[i2] * b2;
   hit.bitangent = cross(n, hit.tangent) * (sign < 0 ? -1.0 : 1.0);
+  if (!m.triangle_materials.empty()) hit.part = m.triangle_materials[rh.hit.primID];
   return hit;
 }
 

@@ -27,7 +27,7 @@ double lobe_exponent_from_roughness(double roughness) {
   const double r = std::clamp(std::isfinite(roughness) ? roughness : 1.0, 0.0, 1.0);
   const double alpha = std::max(r * r, 1e-4);
   const double blinn = 2 / (alpha * alpha) - 2;
-  return std::clamp(blinn / 4, kMinExponent, kMaxExponent);
+  return std::min(1 + blinn / 4, kMaxExponent);
 }
 
 nlohmann::json material_json_from_file(const MeshMaterial& m, const std::string& model_path) {

@@ -9,7 +9,8 @@
 //   glTF 2.0 metallic-roughness: rho_d = baseColor (1 - metallic), rho_s = mix(0.04, baseColor,
 //     metallic); alpha = roughness^2, the Blinn-Phong exponent 2 / alpha^2 - 2 (Walter et al.
 //     2007), divided by 4 for a lobe about the mirror direction (the half vector turns half as
-//     far), held to [1, 10^4].
+//     far), plus 1: n = 1 + (2 / alpha^2 - 2) / 4, at most 10^4. Roughness 1 gives the cosine
+//     lobe (n = 1); a flatter one (n -> 0) would read as sharp in §4.2's band measure.
 //   Either: where rho_d + rho_s exceeds 1 in a channel, both are divided by their sum.
 //   Maps: the colour texture -> diffuse_map; a normal texture -> normal_map (glTF's scale ->
 //     normal_strength); a height (bump) texture -> normal_map {"height_map": ..., "amplitude":

@@ -2,7 +2,8 @@
 // Stage 1 of the pipeline — the Scene: everything the paper takes as input (§3.1).
 //
 //   input:  a JSON scene file (docs/SCENE.md) and the image/mesh files it names
-//   output: Scene {camera, object, material, lights, render and analysis settings, style, seed}
+//   output: Scene {camera, object, material (one per part of a model file), lights, render and
+//           analysis settings, style, seed}
 //
 // A Scene is fully loaded and validated: every file it names is read, every value is checked,
 // so later stages never see bad input. Camera space: x right, y up, z towards the camera.
@@ -65,6 +66,7 @@ struct Object {
 };
 
 struct Material {
+  std::string name;              // the model file's name for it ("" for the scene's own)
   std::string preset;            // name of the built-in preset it started from, or ""
   LafortuneBrdf brdf;
   /// Tangent-space unit normals (procedural.h layout, OpenGL convention, strength applied).
@@ -102,7 +104,14 @@ struct Scene {
   std::string base_dir;   // paths are relative to this
   Camera camera;
   Object object;
+  /// The object's material; for a model file with several (and no scene `material` covering
+  /// them all), its first part's.
   Material material;
+  /// That model's further parts, 1 .. N-1. Part k is drawn where the mesh's triangle_materials
+  /// is k (the scene reader makes it so); a sphere, a built-in mesh or one material: empty.
+  std::vector<Material> further_parts;
+  std::size_t part_count() const { return 1 + further_parts.size(); }
+  const Material& part(std::size_t k) const { return k == 0 ? material : further_parts.at(k - 1); }
   std::vector<Light> lights;
   RenderSettings render;
   AnalysisParameters analysis;  // the `analysis` section over the defaults (analysis_settings.h)

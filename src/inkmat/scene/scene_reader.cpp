@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 #include <inkmat/core/budget.h>
 #include <inkmat/core/error.h>
@@ -12,6 +14,7 @@
 #include <inkmat/material/procedural.h>
 #include <inkmat/scene/scene.h>
 #include <inkmat/scene/builtin_meshes.h>
+#include <inkmat/scene/mesh_materials.h>
 
 namespace inkmat {
 
@@ -29,9 +32,58 @@ constexpr double kMaxProceduralOperations = 2e9;  // one to two minutes
 constexpr int kMaxLobePeakExponent = 30;
 constexpr std::size_t kMaxLobes = 64;
 
+/// Decodes texture `index` of the model at `model_path` (an embedded PNG or JPEG, through a
+/// private temporary file, or raw BGRA texels).
+Image decode_embedded_texture(const TriangleMesh& mesh, const std::string& model_path, std::size_t index,
+                              const ImageSizeLimit& limit) {
+  if (index >= mesh.embedded_textures.size()) {
+    throw InputError(model_path, "", "names embedded texture " + std::to_string(index) + ", but holds " +
+                                         std::to_string(mesh.embedded_textures.size()));
+  }
+  const EmbeddedTexture& t = mesh.embedded_textures[index];
+  if (t.extension.empty()) {  // raw texels, BGRA, rows from the top
+    if (t.width <= 0 || t.height <= 0 || t.width > limit.max_side_px || t.height > limit.max_side_px ||
+        t.bytes.size() != std::size_t(t.width) * std::size_t(t.height) * 4)
+      throw InputError(model_path, "embedded texture " + std::to_string(index), "has a bad size");
+    Image img = Image::rgb(t.width, t.height);
+    for (int y = 0; y < t.height; ++y)
+      for (int x = 0; x < t.width; ++x) {
+        const auto* texel = reinterpret_cast<const unsigned char*>(t.bytes.data()) + 4 * (std::size_t(y) * t.width + x);
+        img.set_rgb(x, y, Vec3{texel[2] / 255.0, texel[1] / 255.0, texel[0] / 255.0});
+      }
+    return img;
+  }
+  static int counter = 0;
+  std::string ext;
+  for (const char c : t.extension)
+    if (std::isalnum(static_cast<unsigned char>(c))) ext += c;
+  const std::filesystem::path temp = std::filesystem::temp_directory_path() /
+      ("inkmat-texture-" + std::to_string(::getpid()) + "-" + std::to_string(++counter) + "." + (ext.empty() ? "bin" : ext));
+  struct Remove {
+    std::filesystem::path path;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+    }
+  } remove{temp};
+  {
+    std::ofstream out(temp, std::ios::binary);
+    out.write(t.bytes.data(), static_cast<std::streamsize>(t.bytes.size()));
+    if (!out) throw InputError(model_path, "embedded texture " + std::to_string(index), "cannot be unpacked to " + temp.string());
+  }
+  try {
+    return read_image(temp.string(), limit);
+  } catch (const InputError& e) {
+    throw InputError(model_path, "embedded texture " + std::to_string(index), e.expected());
+  }
+}
+
 struct Reader {
   std::string file;
   std::string base_dir;
+  // The model file's mesh, while its materials are read ("MODEL#N" names its embedded textures).
+  const TriangleMesh* model_mesh = nullptr;
+  std::string model_path;
 
   std::string resolve(const std::string& relative) const {
     const std::filesystem::path p(relative);
@@ -46,7 +98,11 @@ struct Reader {
     if (name.empty()) node.fail("expected a file name, got an empty string");
     resolved = resolve(name);
     try {
-      Image img = read_image(resolved, limit);
+      const std::string embedded_prefix = model_path + "#";
+      Image img = model_mesh && resolved.rfind(embedded_prefix, 0) == 0 && resolved.size() > embedded_prefix.size() && resolved.size() < embedded_prefix.size() + 10 &&
+                          resolved.find_first_not_of("0123456789", embedded_prefix.size()) == std::string::npos
+                      ? decode_embedded_texture(*model_mesh, model_path, std::stoul(resolved.substr(embedded_prefix.size())), limit)
+                      : read_image(resolved, limit);
       for (float v : img.data())
         if (!std::isfinite(v)) node.fail("image '" + resolved + "' holds NaN or infinite values (expected finite ones)");
       return img;
@@ -56,7 +112,55 @@ struct Reader {
     }
   }
 
-  Camera camera(const JsonNode& n) const {
+  /// `camera.frame`: "auto" or {"margin": m}; the margin, or nothing where the camera is as given.
+  std::optional<double> framing(const JsonNode& n) const {
+    const auto f = n.get("frame");
+    if (!f) return std::nullopt;
+    if (f->raw().is_string()) {
+      f->as_enum({"auto"});
+      return 0.05;
+    }
+    if (!f->is_object()) f->fail("expected \"auto\" or {\"margin\": FRACTION}, got " + describe_json(f->raw()));
+    const double margin = f->number_or("margin", 0.05, NumberRange::closed(0, 10));
+    f->finish();
+    return margin;
+  }
+
+  /// Fits the object in the view (camera.frame): the camera keeps its viewing direction (eye
+  /// minus target) and up, looks at the centre of the object's bounding sphere, and sees the
+  /// sphere, enlarged by the margin, whole in both width and height.
+  static void frame_camera(Camera& c, const Object& object, double margin) {
+    Vec3 centre;
+    double radius = 1;
+    if (const auto* sp = std::get_if<Sphere>(&object.shape)) {
+      centre = sp->center;
+      radius = sp->radius;
+    } else {
+      const TriangleMesh& m = *std::get<MeshObject>(object.shape).mesh;
+      Vec3 lo = m.positions.front(), hi = lo;
+      for (const Vec3& p : m.positions) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      }
+      centre = (lo + hi) * 0.5;
+      radius = 0;
+      for (const Vec3& p : m.positions) radius = std::max(radius, length(p - centre));
+      radius = std::max(radius, 1e-9 * std::max(1.0, length(centre)));
+    }
+    const double r = radius * (1 + margin);
+    const double aspect = static_cast<double>(c.width) / c.height;
+    const Vec3 back = normalize(c.eye - c.target);
+    c.target = centre;
+    if (c.projection == Camera::Projection::orthographic) {
+      c.extent = 2 * r / std::min(1.0, aspect);  // the visible height
+      c.eye = centre + back * (4 * r);
+    } else {
+      const double tan_half = std::tan(c.fov_deg * kPi / 360) * std::min(1.0, aspect);  // the narrower half-angle
+      c.eye = centre + back * (r / std::sin(std::atan(tan_half)));
+    }
+  }
+
+  Camera camera(const JsonNode& n, std::optional<double>& frame_margin) const {
     Camera c;
     const std::string proj = n.enum_or("projection", "orthographic", {"orthographic", "perspective"});
     c.projection = proj == "orthographic" ? Camera::Projection::orthographic : Camera::Projection::perspective;
@@ -79,11 +183,12 @@ struct Reader {
       c.width = res->element(0).as_int(1, kMaxResolution);
       c.height = res->element(1).as_int(1, kMaxResolution);
     }
+    frame_margin = framing(n);
     n.finish();
     return c;
   }
 
-  Object object(const JsonNode& n) const {
+  Object object(const JsonNode& n, std::shared_ptr<TriangleMesh>& loaded) const {
     Object o;
     n.require_object();
     const bool sphere = n.has("sphere"), mesh = n.has("mesh");
@@ -110,7 +215,8 @@ struct Reader {
         if (name.empty()) m.fail("expected a model file name, got an empty string");
         mo.path = resolve(name);
         try {
-          mo.mesh = std::make_shared<TriangleMesh>(load_mesh(mo.path));
+          loaded = std::make_shared<TriangleMesh>(load_mesh(mo.path));
+          mo.mesh = loaded;
         } catch (const InputError& e) {
           m.fail("cannot load mesh '" + mo.path + "'" + (e.where().empty() ? "" : " (" + e.where() + ")") + ": " + e.expected());
         }
@@ -172,6 +278,19 @@ struct Reader {
       return img;
     }
     if (!n.is_object()) n.fail("expected a file name or a {\"procedural\": ...} object, got " + describe_json(n.raw()));
+    if (normal_map && n.has("height_map")) {
+      // A height (bump) map file: its luminance, in [0, 1], turned into normals as the
+      // procedural maps are (SCENE.md).
+      const Image img = read_named_image(n.at("height_map"), source, {kMaxMapSize, std::int64_t{kMaxMapSize} * kMaxMapSize});
+      source = "height:" + source;
+      const double amplitude = n.number_or("amplitude", 2, NumberRange::closed(0, 100));
+      n.finish();
+      Image height = Image::gray(img.width(), img.height());
+      for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x)
+          height.at(x, y) = static_cast<float>(img.channels() >= 3 ? luminance(img.rgb_at(x, y)) : static_cast<double>(img.at(x, y)));
+      return normals_from_height(height, amplitude);
+    }
     const std::string kind = n.at("procedural").as_enum({"fbm", "bumps", "flat", "grain", "weave", "scratches"});
     source = "procedural:" + kind;
     const int size = n.int_or("size", 512, 8, kMaxMapSize);
@@ -311,7 +430,7 @@ struct Reader {
     }
     if (const auto nm = n.get("normal_map")) {
       const Image img = map_image(*nm, true, m.normal_map_source);
-      const bool procedural = m.normal_map_source.rfind("procedural:", 0) == 0;
+      const bool procedural = m.normal_map_source.rfind("procedural:", 0) == 0 || m.normal_map_source.rfind("height:", 0) == 0;
       const std::string ext = std::filesystem::path(m.normal_map_source).extension().string();
       const bool raw = procedural || ext == ".exr" || ext == ".EXR" || ext == ".hdr" || ext == ".HDR";
       m.normal_map = decode_normals(img, raw, !procedural && m.normal_map_convention == "directx", m.normal_strength);
@@ -326,6 +445,68 @@ struct Reader {
     }
     n.finish();
     return m;
+  }
+
+  // The object's materials (SCENE.md, "Materials from the model file"). The scene's `material`
+  // covers every part; without it a model file's own materials are used, mapped onto the
+  // paper's inputs (scene/mesh_materials.h). Either way `materials: {NAME: {...}}` merges over
+  // one named part, or replaces it where it names a `preset`. Parts that end up alike are not
+  // merged: each keeps its own place in the mesh's triangle_materials, which this rewrites to
+  // index the scene's parts.
+  void materials(const JsonNode& root, const std::shared_ptr<TriangleMesh>& mesh, Scene& s) {
+    const auto overrides = root.get("materials");
+    const bool from_file = mesh && !root.has("material");
+    if (!mesh || (root.has("material") && !overrides)) {
+      if (overrides) overrides->fail("'materials' names the parts of a model file; this object has none (use 'material')");
+      s.material = material(root.at("material"));
+      if (mesh) std::fill(mesh->triangle_materials.begin(), mesh->triangle_materials.end(), 0u);
+      return;
+    }
+    std::vector<std::string> names;
+    for (const MeshMaterial& m : mesh->materials) names.push_back(m.name);
+    if (overrides) {
+      overrides->require_object();
+      for (const auto& [name, value] : overrides->raw().items()) {
+        if (std::find(names.begin(), names.end(), name) == names.end()) {
+          std::string msg = "the model has no material \"" + name + "\"";
+          const std::string close = closest_match(name, names);
+          msg += close.empty() ? " (it has: " + join_names(names) + ")" : " (did you mean \"" + close + "\"?)";
+          overrides->at(name).fail(msg);
+        }
+        (void)value;
+      }
+    }
+    model_mesh = mesh.get();
+    model_path = std::get<MeshObject>(s.object.shape).path;
+    std::vector<Material> parts;
+    for (std::size_t k = 0; k < mesh->materials.size(); ++k) {
+      const std::string& name = mesh->materials[k].name;
+      const std::string label = "material '" + (name.empty() ? std::to_string(k) : name) + "' of " + model_path;
+      nlohmann::json base = from_file ? material_json_from_file(mesh->materials[k], model_path) : root.at("material").raw();
+      std::string path = from_file ? label : root.at("material").path();
+      if (overrides && overrides->has(name)) {
+        const JsonNode o = overrides->at(name);
+        o.require_object();
+        if (o.has("preset")) {
+          base = o.raw();  // a preset replaces what the file says
+        } else {
+          base.merge_patch(o.raw());
+        }
+        path = o.path();
+      }
+      Material m = material(JsonNode(base, file, path));
+      m.name = name;
+      parts.push_back(std::move(m));
+    }
+    model_mesh = nullptr;
+    s.material = std::move(parts.front());
+    for (std::size_t k = 1; k < parts.size(); ++k) s.further_parts.push_back(std::move(parts[k]));
+  }
+
+  static std::string join_names(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "\"" : ", \"") + n + "\"";
+    return out;
   }
 
   Light light(const JsonNode& n) const {
@@ -407,15 +588,18 @@ struct Reader {
     return r;
   }
 
-  Scene scene(const nlohmann::json& root) const {
+  Scene scene(const nlohmann::json& root) {
     const JsonNode n(root, file, "");
     n.require_object();
     Scene s;
     s.file = file;
     s.base_dir = base_dir;
-    s.camera = camera(n.at("camera"));
-    s.object = object(n.at("object"));
-    s.material = material(n.at("material"));
+    std::optional<double> frame_margin;
+    s.camera = camera(n.at("camera"), frame_margin);
+    std::shared_ptr<TriangleMesh> mesh;
+    s.object = object(n.at("object"), mesh);
+    materials(n, mesh, s);
+    if (frame_margin) frame_camera(s.camera, s.object, *frame_margin);
     const JsonNode lights = n.at("lights");
     if (lights.size() == 0) lights.fail("expected at least one light");
     for (const JsonNode& l : lights.elements()) s.lights.push_back(light(l));
@@ -435,13 +619,13 @@ struct Reader {
 
 Scene load_scene_json(const std::string& text, const std::string& file_label, const std::string& base_dir) {
   const nlohmann::json root = parse_json_text(text, file_label);
-  return Reader{file_label, base_dir}.scene(root);
+  return Reader{file_label, base_dir, nullptr, ""}.scene(root);
 }
 
 Scene load_scene(const std::string& path) {
   const nlohmann::json root = parse_json_file(path);
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return Reader{path, dir}.scene(root);
+  return Reader{path, dir, nullptr, ""}.scene(root);
 }
 
 }  // namespace inkmat
