@@ -10,10 +10,13 @@
 
 #include <gtest/gtest.h>
 
+#include <inkmat/abstraction/abstraction.h>
 #include <inkmat/abstraction/gloss.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
+#include <inkmat/ink/engine.h>
 #include <inkmat/material/procedural.h>
+#include <inkmat/pipeline/pipeline.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/scene/mesh_materials.h>
 #include <inkmat/scene/scene.h>
@@ -223,6 +226,88 @@ TEST(SceneMaterials, FrameAutoFitsTheObjectInTheView) {
     EXPECT_LT(y1, 63);
     EXPECT_GT(y1 - y0 + 1, 64 / 1.1 - 4);
   }
+}
+
+
+TEST(SceneMaterials, EachPartHasItsOwnAbstractionAndItRoundTrips) {
+  TempDir dir;
+  write_two_part_model(dir, kParts);
+  Scene s = load(dir, "");
+  s.camera.width = 128;
+  s.camera.height = 64;
+  PipelineOptions options;
+  options.until = PipelineStop::abstraction;
+  const Abstraction a = run_pipeline(s, options).abstraction;
+  ASSERT_EQ(a.part_count(), 2u);
+  EXPECT_EQ(a.part(0).name, "red");
+  EXPECT_EQ(a.part(1).name, "blue");
+  // Ns 120 against Ns 900: the blue part's highlight is the sharper (§4.2), and its lobe the
+  // stronger against its darker diffuse (Pellacini contrast).
+  EXPECT_GT(a.part(1).sharpness.sharpness, 1.5 * a.part(0).sharpness.sharpness);
+  EXPECT_GT(a.part(1).contrast.contrast, a.part(0).contrast.contrast);
+  EXPECT_FALSE(a.material_id.empty());
+  // Saved and read back exactly, parts and ids included.
+  save_abstraction(a, dir.file("abstraction"));
+  EXPECT_EQ(load_abstraction(dir.file("abstraction")), a);
+  // A part alone: its own measures, and the mask held to its pixels.
+  const Abstraction blue = part_view(a, 1);
+  EXPECT_EQ(blue.sharpness, a.part(1).sharpness);
+  EXPECT_TRUE(blue.further_materials.empty());
+  for (int x = 0; x < 128; ++x)
+    if (blue.mask.at(x, 32) > 0) {
+      EXPECT_GT(x, 60);
+    }
+}
+
+TEST(SceneMaterials, TheDrawingHasALineBetweenThePartsWhenAsked) {
+  TempDir dir;
+  write_two_part_model(dir, kParts);
+  Scene s = load(dir, "");
+  s.camera.width = 256;
+  s.camera.height = 128;
+  PipelineOptions options;
+  options.until = PipelineStop::abstraction;
+  const Abstraction a = run_pipeline(s, options).abstraction;
+  InkStyle style = scene_style(s);
+  style.sketchy_strokes = 1;
+  InkStats with_stats, without_stats;
+  const Drawing with = draw_ink(a, style, &with_stats);
+  style.material_boundaries = false;
+  const Drawing without = draw_ink(a, style, &without_stats);
+  // Without boundaries the contour is the object's outline alone; with them, strokes more,
+  // and they run down the middle, where the red part meets the blue.
+  EXPECT_GT(with_stats.contour_strokes, without_stats.contour_strokes);
+  double inside_length = 0;
+  for (const Polyline& stroke : with.layers[0].strokes)
+    for (std::size_t i = 1; i < stroke.points.size(); ++i) {
+      const Vec2 m = (stroke.points[i] + stroke.points[i - 1]) * 0.5;
+      if (std::abs(m.x - 128) < 6 && m.y > 30 && m.y < 98) inside_length += length(stroke.points[i] - stroke.points[i - 1]);
+    }
+  EXPECT_GT(inside_length, 50);  // the boundary is about 107 px long (one unit at 107 px per unit)
+  for (const Polyline& stroke : without.layers[0].strokes)
+    for (const Vec2& p : stroke.points) EXPECT_FALSE(std::abs(p.x - 128) < 4 && p.y > 40 && p.y < 88);
+  // Both parts have tone marks.
+  int left = 0, right = 0;
+  for (const Vec2& p : with.layers[2].dots) (p.x < 128 ? left : right) += 1;
+  EXPECT_GT(left, 20);
+  EXPECT_GT(right, 20);
+}
+
+TEST(SceneMaterials, AnalyzeWritesOneBlockPerMaterial) {
+  TempDir dir;
+  write_two_part_model(dir, kParts);
+  write_text(dir.file("scene.json"), scene_text(""));
+  const testing::CommandResult r =
+      testing::run_cli("analyze -q " + dir.file("scene.json") + " --no-figures --out " + dir.file("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("material 1 of 2: red"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("material 2 of 2: blue"), std::string::npos) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(testing::read_text(dir.file("out/abstraction.json")));
+  EXPECT_EQ(j.at("material_name"), "red");
+  ASSERT_EQ(j.at("further_materials").size(), 1u);
+  EXPECT_EQ(j.at("further_materials")[0].at("material_name"), "blue");
+  EXPECT_NE(j.at("specular_sharpness"), j.at("further_materials")[0].at("specular_sharpness"));
+  EXPECT_EQ(j.at("images").at("material_id"), "material_id.exr");
 }
 
 }  // namespace

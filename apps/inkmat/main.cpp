@@ -267,15 +267,21 @@ int main(int argc, char** argv) {
         if (!existed) std::filesystem::remove_all(an_out, ec);
         throw;
       }
-      std::printf("specular_contrast   %.4f\n", a.contrast.contrast);
-      std::printf("specular_sharpness  %.3f (lobe alone %.3f, band limit %d)\n", a.sharpness.sharpness,
-                  a.sharpness.lobe_cutoff, a.sharpness.band_limit);
-      if (a.roughness.roughness_px) std::printf("roughness_px        %.2f\n", *a.roughness.roughness_px);
-      else std::printf("roughness_px        none (flat normal map)\n");
-      std::printf("dominant_orientations_rad ");
-      if (a.orientations.dominant_orientations_rad.empty()) std::printf("none");
-      for (double d : a.orientations.dominant_orientations_rad) std::printf("%.4f ", d);
-      std::printf("\nfeature_lines       %zu\n", a.feature_lines.size());
+      // One block per material; a header line names each where the view has several.
+      for (std::size_t k = 0; k < a.part_count(); ++k) {
+        const inkmat::MaterialAbstraction& m = a.part(k);
+        if (a.part_count() > 1)
+          std::printf("%smaterial %zu of %zu: %s\n", k ? "\n" : "", k + 1, a.part_count(), m.name.empty() ? "(unnamed)" : m.name.c_str());
+        std::printf("specular_contrast   %.4f\n", m.contrast.contrast);
+        std::printf("specular_sharpness  %.3f (lobe alone %.3f, band limit %d)\n", m.sharpness.sharpness,
+                    m.sharpness.lobe_cutoff, m.sharpness.band_limit);
+        if (m.roughness.roughness_px) std::printf("roughness_px        %.2f\n", *m.roughness.roughness_px);
+        else std::printf("roughness_px        none (flat normal map)\n");
+        std::printf("dominant_orientations_rad ");
+        if (m.orientations.dominant_orientations_rad.empty()) std::printf("none");
+        for (double d : m.orientations.dominant_orientations_rad) std::printf("%.4f ", d);
+        std::printf("\nfeature_lines       %zu\n", m.feature_lines.size());
+      }
       if (!args.quiet)
         std::cerr << "wrote " << an_out << "/abstraction.json, its maps and " << figures << " pictures\n";
     }

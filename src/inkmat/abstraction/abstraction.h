@@ -11,6 +11,8 @@
 //              all measured on the flat material sample, in material-texture pixels
 //     view     mask, geometric normals and uv of the view, which the ink engine needs besides
 //     inputs   what it was computed from: material, map sources and sizes, every parameter
+//     parts    a view of several materials (a model file's): gloss, texture and inputs per
+//              material, and which material each pixel shows
 //
 // An Abstraction is a saved artefact: save_abstraction writes DIR/abstraction.json plus float
 // EXR images, load_abstraction reads them back exactly (load(save(a)) == a), so another engine
@@ -48,13 +50,11 @@ struct AbstractionInputs {
   bool operator==(const AbstractionInputs&) const = default;
 };
 
-struct Abstraction {
+/// What the abstraction measures of one material (§4.2 gloss, §4.3 texture): everything but the
+/// view. A view of several materials (a model file's parts) has one per part.
+struct MaterialAbstraction {
+  std::string name;  // the model file's name for the material ("" for the scene's own)
   AbstractionInputs inputs;
-  AnalysisParameters parameters;
-
-  // Tone (§4.1): view-sized, exposed with the one exposure of the G-buffer.
-  double exposure = 1;
-  Image tone, specular_textured, specular_untextured;
 
   // Gloss (§4.2).
   SpecularContrast contrast;
@@ -67,14 +67,40 @@ struct Abstraction {
   Orientations orientations;
   std::vector<Polyline> feature_lines;
 
+  bool operator==(const MaterialAbstraction&) const = default;
+};
+
+/// The abstraction of a view: its first (often only) material's measures, as the base, and the
+/// view's maps. Part k > 0 of a view of several materials is further_materials[k - 1], drawn
+/// where material_id is k.
+struct Abstraction : MaterialAbstraction {
+  AnalysisParameters parameters;
+
+  // Tone (§4.1): view-sized, exposed with the one exposure of the G-buffer.
+  double exposure = 1;
+  Image tone, specular_textured, specular_untextured;
+
   // The view, for the ink engine (camera space normals: x right, y up, z towards the camera).
   Image mask, normal, uv;
+
+  // Several materials: the part of each pixel (0 .. further_materials.size()), and the measures
+  // of parts 1 and up. Both empty for one material.
+  Image material_id;
+  std::vector<MaterialAbstraction> further_materials;
+
+  std::size_t part_count() const { return 1 + further_materials.size(); }
+  const MaterialAbstraction& part(std::size_t k) const { return k == 0 ? *this : further_materials.at(k - 1); }
 
   bool operator==(const Abstraction&) const = default;
 };
 
+/// Part k of a view alone, as an abstraction of one material: its measures, and the view's
+/// maps with the mask held to the part's pixels. What the ink engine draws part by part.
+Abstraction part_view(const Abstraction& a, std::size_t k);
+
 /// Writes DIR/abstraction.json and the images as 32-bit float EXR (tone, specular_textured,
-/// specular_untextured, intensity, mask, normal, uv). Creates DIR; every file is atomic.
+/// specular_untextured, intensity, mask, normal, uv; with several materials also material_id
+/// and intensity_K for part K's). Creates DIR; every file is atomic.
 void save_abstraction(const Abstraction& a, const std::string& dir);
 /// Reads what save_abstraction wrote; `path` is the JSON file or its folder. Any missing or
 /// malformed part throws InputError naming the file and the field.

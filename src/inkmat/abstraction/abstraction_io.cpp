@@ -36,6 +36,7 @@ constexpr ImageSlot kImages[] = {
     {"mask", &Abstraction::mask, 1},
     {"normal", &Abstraction::normal, 3},
     {"uv", &Abstraction::uv, 2},
+    {"material_id", &Abstraction::material_id, 1},
 };
 
 nlohmann::json parameters_json(const AnalysisParameters& p) {
@@ -181,19 +182,16 @@ std::vector<Polyline> read_lines(const JsonNode& n) {
 
 }  // namespace
 
-nlohmann::json abstraction_to_json(const Abstraction& a) {
+namespace {
+
+/// The keys of one material's measures (the top level holds part 0's, further_materials the rest).
+nlohmann::json material_json(const MaterialAbstraction& a) {
   const SpecularSharpness& s = a.sharpness;
   const Roughness& r = a.roughness;
-  nlohmann::json images = nlohmann::json::object();
-  for (const ImageSlot& slot : kImages)
-    if (!(a.*slot.member).empty()) images[slot.name] = std::string(slot.name) + ".exr";
   return {
-      {"format", kFormat},
-      {"version", kVersion},
+      {"material_name", a.name},
       {"inputs", inputs_json(a.inputs)},
-      {"parameters", parameters_json(a.parameters)},
       // The headline parameters (the paper's Fig. 4, middle column).
-      {"exposure", a.exposure},
       {"specular_contrast", a.contrast.contrast},
       {"specular_sharpness", s.sharpness},
       {"roughness_px", r.roughness_px ? nlohmann::json(*r.roughness_px) : nlohmann::json(nullptr)},
@@ -216,8 +214,38 @@ nlohmann::json abstraction_to_json(const Abstraction& a) {
                    {"intensity_source", a.intensity_source},
                    {"orientation_histogram", a.orientations.histogram},
                    {"orientation_tophat", a.orientations.tophat}}},
-      {"images", images},
   };
+}
+
+/// File stem of part k's intensity image (part 0's is "intensity").
+std::string intensity_stem(std::size_t k) { return k == 0 ? "intensity" : "intensity_" + std::to_string(k); }
+
+}  // namespace
+
+nlohmann::json abstraction_to_json(const Abstraction& a) {
+  nlohmann::json images = nlohmann::json::object();
+  for (const ImageSlot& slot : kImages)
+    if (!(a.*slot.member).empty()) images[slot.name] = std::string(slot.name) + ".exr";
+  nlohmann::json root = {
+      {"format", kFormat},
+      {"version", kVersion},
+      {"parameters", parameters_json(a.parameters)},
+      {"exposure", a.exposure},
+  };
+  root.update(material_json(a));
+  if (!a.further_materials.empty()) {
+    nlohmann::json further = nlohmann::json::array();
+    for (std::size_t k = 1; k < a.part_count(); ++k) {
+      nlohmann::json m = material_json(a.part(k));
+      nlohmann::json part_images = nlohmann::json::object();
+      if (!a.part(k).intensity.empty()) part_images["intensity"] = intensity_stem(k) + ".exr";
+      m["images"] = part_images;
+      further.push_back(std::move(m));
+    }
+    root["further_materials"] = std::move(further);
+  }
+  root["images"] = images;
+  return root;
 }
 
 void save_abstraction(const Abstraction& a, const std::string& dir) {
@@ -242,6 +270,12 @@ void save_abstraction(const Abstraction& a, const std::string& dir) {
       write_exr(a.*slot.member, path);
       written.push_back(path);
     }
+    for (std::size_t k = 1; k < a.part_count(); ++k) {
+      if (a.part(k).intensity.empty()) continue;
+      const std::string path = dir + "/" + intensity_stem(k) + ".exr";
+      write_exr(a.part(k).intensity, path);
+      written.push_back(path);
+    }
     const std::string text = abstraction_to_json(a).dump(1) + "\n";
     write_atomically(dir + "/abstraction.json", [&](const std::string& tmp) {
       std::ofstream out(tmp, std::ios::binary);
@@ -256,20 +290,12 @@ void save_abstraction(const Abstraction& a, const std::string& dir) {
   }
 }
 
-Abstraction load_abstraction(const std::string& path) {
-  const std::string file =
-      std::filesystem::is_directory(path) ? (std::filesystem::path(path) / "abstraction.json").string() : path;
-  const std::string dir = std::filesystem::path(file).parent_path().string();
-  const nlohmann::json root = parse_json_file(file);
-  const JsonNode n(root, file, "");
-  n.require_object();
-  if (n.at("format").as_string() != kFormat) n.at("format").fail(std::string("expected \"") + kFormat + "\"");
-  if (n.at("version").as_int(0, 1000) != kVersion) n.at("version").fail("expected version " + std::to_string(kVersion));
+namespace {
 
-  Abstraction a;
+/// Reads one material's measures from the keys material_json wrote.
+void read_material(const JsonNode& n, MaterialAbstraction& a) {
+  if (const auto name = n.get("material_name")) a.name = name->as_string();  // absent before several materials
   a.inputs = read_inputs(n.at("inputs"));
-  a.parameters = read_parameters(n.at("parameters"));
-  a.exposure = n.at("exposure").as_number(NumberRange::positive());
   a.contrast.contrast = n.at("specular_contrast").as_number();
   SpecularSharpness& s = a.sharpness;
   s.sharpness = n.at("specular_sharpness").as_number(NumberRange::non_negative());
@@ -298,51 +324,113 @@ Abstraction load_abstraction(const std::string& path) {
   a.orientations.histogram = numbers(texture.at("orientation_histogram"));
   a.orientations.tophat = numbers(texture.at("orientation_tophat"));
   texture.finish();
+}
+
+/// An image an `images` entry names, beside abstraction.json: checked for its channels and
+/// finite values.
+Image read_entry_image(const JsonNode& entry, const std::string& dir, int channels) {
+  const std::string name = entry.as_string();
+  if (name.empty() || name.find('/') != std::string::npos || name.find("..") != std::string::npos)
+    entry.fail("expected a file name beside abstraction.json");
+  Image img = read_image((std::filesystem::path(dir) / name).string());
+  if (channels && img.channels() != channels)
+    entry.fail("expected an image with " + std::to_string(channels) + " channel(s), " + name + " has " +
+               std::to_string(img.channels()));
+  for (float v : img.data())
+    if (!std::isfinite(v)) entry.fail("expected finite values; " + name + " holds NaN or infinity");
+  return img;
+}
+
+/// Feature lines lie on the intensity image (material-texture pixels), give or take a pixel.
+void check_feature_lines(const MaterialAbstraction& a, const JsonNode& lines) {
+  for (std::size_t l = 0; l < a.feature_lines.size(); ++l)
+    for (const Vec2& p : a.feature_lines[l].points)
+      if (a.intensity.empty() || p.x < -2 || p.y < -2 || p.x > a.intensity.width() + 2 || p.y > a.intensity.height() + 2)
+        lines.element(l).fail(a.intensity.empty() ? std::string("expected no feature lines without an intensity image")
+                                                  : "expected points on the " + std::to_string(a.intensity.width()) + "x" +
+                                                        std::to_string(a.intensity.height()) + " intensity image");
+}
+
+}  // namespace
+
+Abstraction load_abstraction(const std::string& path) {
+  const std::string file =
+      std::filesystem::is_directory(path) ? (std::filesystem::path(path) / "abstraction.json").string() : path;
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+  const nlohmann::json root = parse_json_file(file);
+  const JsonNode n(root, file, "");
+  n.require_object();
+  if (n.at("format").as_string() != kFormat) n.at("format").fail(std::string("expected \"") + kFormat + "\"");
+  if (n.at("version").as_int(0, 1000) != kVersion) n.at("version").fail("expected version " + std::to_string(kVersion));
+
+  Abstraction a;
+  a.parameters = read_parameters(n.at("parameters"));
+  a.exposure = n.at("exposure").as_number(NumberRange::positive());
+  read_material(n, a);
+  std::vector<JsonNode> further_elements;
+  if (const auto further = n.get("further_materials")) {
+    further_elements = further->elements();
+    if (further_elements.empty()) further->fail("expected at least one further material (or no 'further_materials')");
+    if (further_elements.size() > 4096) further->fail("expected at most 4096 materials");
+    for (const JsonNode& m : further_elements) {
+      m.require_object();
+      a.further_materials.emplace_back();
+      read_material(m, a.further_materials.back());
+    }
+  }
 
   const JsonNode images = n.at("images");
   images.require_object();
   {
-    // The view's maps as read (core/budget.h): 9 floats a view pixel, each decoded once more.
+    // The view's maps as read (core/budget.h): 10 floats a view pixel, each decoded once more.
     const double px = static_cast<double>(a.inputs.view_width) * a.inputs.view_height;
     JobEstimate job;
     job.add("the maps of the " + std::to_string(a.inputs.view_width) + "x" + std::to_string(a.inputs.view_height) + " view",
-            px * 9 * 2 * sizeof(float), 0, "analyse a smaller view");
+            px * 10 * 2 * sizeof(float), 0, "analyse a smaller view");
     enforce_budget(job, file, "inputs.view");
   }
   for (const ImageSlot& slot : kImages) {
-    const auto entry = images.get(slot.name);
-    // The view's maps are what any engine reads; the intensity image exists with its source.
-    const bool required = std::string(slot.name) != "intensity" || a.intensity_source != "none";
+    const std::string slot_name = slot.name;
+    const auto entry = images.get(slot_name);
+    // The view's maps are what any engine reads; the intensity image exists with its source,
+    // the material ids with several materials.
+    const bool required = slot_name == "intensity" ? a.intensity_source != "none"
+                          : slot_name == "material_id" ? !a.further_materials.empty()
+                                                       : true;
     if (!entry) {
-      if (required) images.fail(std::string("expected the image \"") + slot.name + "\" (every view map" +
-                                (std::string(slot.name) == "intensity" ? ", and the intensity image unless its source is \"none\")" : ")"));
+      if (required) images.fail("expected the image \"" + slot_name + "\" (every view map" +
+                                (slot_name == "intensity"     ? ", and the intensity image unless its source is \"none\")"
+                                 : slot_name == "material_id" ? ", and the material ids with further_materials)"
+                                                              : ")"));
       continue;
     }
-    const std::string name = entry->as_string();
-    if (name.empty() || name.find('/') != std::string::npos || name.find("..") != std::string::npos)
-      entry->fail("expected a file name beside abstraction.json");
-    Image img = read_image((std::filesystem::path(dir) / name).string());
-    if (slot.channels && img.channels() != slot.channels)
-      entry->fail("expected an image with " + std::to_string(slot.channels) + " channel(s), " + name + " has " +
-                  std::to_string(img.channels()));
-    for (float v : img.data())
-      if (!std::isfinite(v)) entry->fail("expected finite values; " + name + " holds NaN or infinity");
-    if (std::string(slot.name) == "mask")
+    if (slot_name == "material_id" && a.further_materials.empty())
+      entry->fail("expected no material ids without further_materials");
+    Image img = read_entry_image(*entry, dir, slot.channels);
+    if (slot_name == "mask")
       for (float v : img.data())
-        if (v < 0 || v > 1) entry->fail("expected mask values in [0, 1]; " + name + " holds " + std::to_string(v));
+        if (v < 0 || v > 1) entry->fail("expected mask values in [0, 1]; " + entry->as_string() + " holds " + std::to_string(v));
+    if (slot_name == "material_id")
+      for (float v : img.data())
+        if (!(v >= 0 && v <= static_cast<float>(a.further_materials.size()) && v == std::round(v)))
+          entry->fail("expected part numbers 0 .. " + std::to_string(a.further_materials.size()) + "; " + entry->as_string() +
+                      " holds " + std::to_string(v));
     a.*slot.member = std::move(img);
   }
   images.finish();
+  for (std::size_t k = 0; k < further_elements.size(); ++k) {
+    MaterialAbstraction& m = a.further_materials[k];
+    const JsonNode part_images = further_elements[k].at("images");
+    part_images.require_object();
+    if (const auto entry = part_images.get("intensity")) m.intensity = read_entry_image(*entry, dir, 1);
+    else if (m.intensity_source != "none")
+      part_images.fail("expected the image \"intensity\" (its source is \"" + m.intensity_source + "\")");
+    part_images.finish();
+    further_elements[k].finish();
+    check_feature_lines(m, further_elements[k].at("feature_lines"));
+  }
   n.finish();
-
-  // Feature lines lie on the intensity image (material-texture pixels), give or take a pixel.
-  for (std::size_t l = 0; l < a.feature_lines.size(); ++l)
-    for (const Vec2& p : a.feature_lines[l].points)
-      if (a.intensity.empty() || p.x < -2 || p.y < -2 || p.x > a.intensity.width() + 2 || p.y > a.intensity.height() + 2)
-        n.at("feature_lines").element(l).fail(
-            a.intensity.empty() ? std::string("expected no feature lines without an intensity image")
-                                : "expected points on the " + std::to_string(a.intensity.width()) + "x" +
-                                      std::to_string(a.intensity.height()) + " intensity image");
+  check_feature_lines(a, n.at("feature_lines"));
 
   // The view's images must agree with the view size they claim.
   for (const ImageSlot& slot : kImages) {
@@ -354,6 +442,26 @@ Abstraction load_abstraction(const std::string& path) {
                                 std::to_string(img.width()) + "x" + std::to_string(img.height()));
   }
   return a;
+}
+
+Abstraction part_view(const Abstraction& a, std::size_t k) {
+  INKMAT_CHECK(k < a.part_count(), "part " << k << " of " << a.part_count());
+  Abstraction v;
+  static_cast<MaterialAbstraction&>(v) = a.part(k);
+  v.parameters = a.parameters;
+  v.exposure = a.exposure;
+  v.tone = a.tone;
+  v.specular_textured = a.specular_textured;
+  v.specular_untextured = a.specular_untextured;
+  v.normal = a.normal;
+  v.uv = a.uv;
+  v.mask = a.mask;
+  if (!a.material_id.empty()) {
+    const auto part = static_cast<float>(k);
+    for (std::size_t i = 0; i < v.mask.pixel_count(); ++i)
+      if (a.material_id.data()[i] != part) v.mask.data()[i] = 0;
+  }
+  return v;
 }
 
 }  // namespace inkmat

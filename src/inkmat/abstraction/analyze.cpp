@@ -31,19 +31,11 @@ double mean_luminance(const Image& rgb) {
   return rgb.empty() ? 1.0 : sum / static_cast<double>(rgb.pixel_count());
 }
 
-}  // namespace
-
-Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimings* timings, Progress* progress) {
-  INKMAT_CHECK(g.width() == scene.camera.width && g.height() == scene.camera.height,
-               "G-buffer " << g.width() << "x" << g.height() << " is not of the scene's view");
-  StageTimer watch(timings);
-  NullProgress no_progress;
-  // Tone, contrast, sharpness, roughness, intensity, orientations + feature lines.
-  ProgressCounter measures(progress ? *progress : no_progress, "analysing", 6);
-  const Material& m = scene.material;
+/// The measures of one material (§4.2, §4.3): they depend on the material alone, not the view.
+void measure_material(const Scene& scene, const Material& m, const GBuffer& g, const AnalysisParameters& p,
+                      MaterialAbstraction& a, ProgressCounter& measures) {
   const Image* normal_map = m.normal_map ? &*m.normal_map : nullptr;
-
-  Abstraction a;
+  a.name = m.name;
   AbstractionInputs& in = a.inputs;
   in.scene_file = scene.file;
   in.material_preset = m.preset;
@@ -65,19 +57,6 @@ Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimin
   in.uv_scale_v = m.uv_scale_v;
   in.view_width = g.width();
   in.view_height = g.height();
-  a.parameters = scene.analysis;
-  const AnalysisParameters& p = a.parameters;
-
-  // Tone (§4.1): the G-buffer's maps as they are; one exposure for all three.
-  a.exposure = g.exposure;
-  a.tone = g.tone;
-  a.specular_textured = g.specular_textured;
-  a.specular_untextured = g.specular_untextured;
-  a.mask = g.mask;
-  a.normal = g.normal_geometric;
-  a.uv = g.uv;
-  watch.lap("tone maps");
-  measures.add(1);
 
   // The two longest measures (sharpness and the texture chain) are independent; each is
   // parallel inside, but only partly, so running them side by side keeps both cores busy.
@@ -108,6 +87,37 @@ Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimin
         measures.add(1);
       },
       texture_chain);
+}
+
+}  // namespace
+
+Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimings* timings, Progress* progress) {
+  INKMAT_CHECK(g.width() == scene.camera.width && g.height() == scene.camera.height,
+               "G-buffer " << g.width() << "x" << g.height() << " is not of the scene's view");
+  StageTimer watch(timings);
+  NullProgress no_progress;
+  const std::size_t parts = scene.part_count();
+  // Tone, then per part contrast, sharpness, roughness, intensity, orientations + feature lines.
+  ProgressCounter measures(progress ? *progress : no_progress, "analysing", 1 + 5 * parts);
+
+  Abstraction a;
+  a.parameters = scene.analysis;
+
+  // Tone (§4.1): the G-buffer's maps as they are; one exposure for all three.
+  a.exposure = g.exposure;
+  a.tone = g.tone;
+  a.specular_textured = g.specular_textured;
+  a.specular_untextured = g.specular_untextured;
+  a.mask = g.mask;
+  a.normal = g.normal_geometric;
+  a.uv = g.uv;
+  if (parts > 1) a.material_id = g.material_id;
+  watch.lap("tone maps");
+  measures.add(1);
+
+  measure_material(scene, scene.material, g, a.parameters, a, measures);
+  a.further_materials.resize(parts - 1);
+  for (std::size_t k = 1; k < parts; ++k) measure_material(scene, scene.part(k), g, a.parameters, a.further_materials[k - 1], measures);
   watch.lap("gloss and texture");
   measures.done();
   return a;

@@ -546,8 +546,114 @@ void enforce_tone_mark_budget(const Image& coverage, const InkStyle& style, doub
 }
 }  // namespace
 
+namespace {
+Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages,
+                          Progress* progress, const std::string& progress_stage);
+
+/// The boundaries between parts, each once: part k's outline where a part above k lies within
+/// 1.5 px across it (the object's own outline, against the paper, is the contour's).
+std::vector<Polyline> material_boundaries(const Abstraction& a, double pen) {
+  std::vector<Polyline> out;
+  const int W = a.mask.width(), H = a.mask.height();
+  for (std::size_t k = 0; k + 1 < a.part_count(); ++k) {
+    const auto part = static_cast<float>(k);
+    Image mask = Image::gray(W, H);
+    for (std::size_t i = 0; i < mask.pixel_count(); ++i)
+      mask.data()[i] = a.mask.data()[i] >= 0.5f && a.material_id.data()[i] == part ? 1.0f : 0.0f;
+    const auto beside_a_higher_part = [&](const Vec2& p) {
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = static_cast<int>(std::floor(p.x + 1.5 * dx)), y = static_cast<int>(std::floor(p.y + 1.5 * dy));
+          if (x >= 0 && y >= 0 && x < W && y < H && a.mask.at(x, y) >= 0.5f && a.material_id.at(x, y) > part) return true;
+        }
+      return false;
+    };
+    for (const Polyline& loop : object_contour(mask, 2 * pen)) {
+      std::vector<Vec2> points = loop.points;
+      if (loop.closed && !points.empty()) points.push_back(points.front());
+      split_runs(points, 2 * pen, beside_a_higher_part, out);
+    }
+  }
+  return out;
+}
+
+void add_stats(InkStats& total, const InkStats& part) {
+  total.prototype_lines += part.prototype_lines;
+  total.texture_marks += part.texture_marks;
+  total.texture_dropped_prototypes += part.texture_dropped_prototypes;
+  total.initial_tone_marks += part.initial_tone_marks;
+  total.highlight_marks += part.highlight_marks;
+  total.small_highlights += part.small_highlights;
+  total.swaps += part.swaps;
+  total.clipped_by_texture += part.clipped_by_texture;
+  total.tone_marks += part.tone_marks;
+  total.demarcation = total.demarcation || part.demarcation;
+  total.demarcation_strokes += part.demarcation_strokes;
+  for (const auto& [name, seconds] : part.timings) {
+    const auto same = std::find_if(total.timings.begin(), total.timings.end(), [&](const auto& t) { return t.first == name; });
+    if (same == total.timings.end()) total.timings.emplace_back(name, seconds);
+    else same->second += seconds;
+  }
+}
+}  // namespace
+
 Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages,
                  Progress* progress, const std::string& progress_stage) {
+  if (a.further_materials.empty()) return draw_one_material(a, style, stats_out, stages, progress, progress_stage);
+  // Several materials: each part is drawn alone, with its own tone, gloss and texture
+  // parameters, over its own pixels (part_view); the contour round the whole object and the
+  // boundaries between the parts are drawn once, after them. Parts after the first take seeds
+  // of their own, so that their texture tiles and stipples do not repeat the first's.
+  Drawing d;
+  d.width = a.mask.width();
+  d.height = a.mask.height();
+  for (const std::string& id : drawing_layer_ids()) d.layers.push_back({id, {}, {}});
+  InkStats stats;
+  InkStyle part_style = style;
+  part_style.contour = false;
+  const std::size_t parts = a.part_count();
+  for (std::size_t k = 0; k < parts; ++k) {
+    const Abstraction view = part_view(a, k);
+    if (std::none_of(view.mask.data().begin(), view.mask.data().end(), [](float m) { return m >= 0.5f; })) continue;
+    part_style.seed = k == 0 ? style.seed : mix64(style.seed ^ (0x9e3779b97f4a7c15ull * k));
+    InkStats part_stats;
+    const Drawing part = draw_one_material(view, part_style, &part_stats, k == 0 ? stages : nullptr, progress,
+                                           progress_stage + " part " + std::to_string(k + 1) + " of " + std::to_string(parts));
+    for (std::size_t l = 0; l < d.layers.size(); ++l) {
+      d.layers[l].strokes.insert(d.layers[l].strokes.end(), part.layers[l].strokes.begin(), part.layers[l].strokes.end());
+      d.layers[l].dots.insert(d.layers[l].dots.end(), part.layers[l].dots.begin(), part.layers[l].dots.end());
+    }
+    if (k == 0) {
+      const StageTimings timings = std::move(stats.timings);
+      stats = part_stats;  // part 0's scale, sharpness and fractions stand for the view's
+      stats.timings = timings;
+      stats.prototype_lines = stats.texture_marks = stats.texture_dropped_prototypes = stats.initial_tone_marks = 0;
+      stats.highlight_marks = stats.small_highlights = stats.swaps = stats.clipped_by_texture = stats.tone_marks = 0;
+      stats.demarcation_strokes = 0;
+    }
+    add_stats(stats, part_stats);
+  }
+  StageTimer timer(&stats.timings);
+  if (style.contour) {
+    const double pen = pen_width_px(d, style.page);
+    std::vector<Polyline> curves = object_and_occluding_contours(a.mask, a.normal, 4 * pen);
+    if (style.material_boundaries) {
+      const std::vector<Polyline> boundaries = material_boundaries(a, pen);
+      curves.insert(curves.end(), boundaries.begin(), boundaries.end());
+    }
+    d.layers[0].strokes = to_strokes(sketchy_strokes(curves, sketchy_options(style, mm_per_pixel(d, style.page)),
+                                                     sub_seed(style.seed, SeedStream::contour)));
+  }
+  stats.contour_strokes = static_cast<int>(d.layers[0].strokes.size());
+  timer.lap("contour and material boundaries (§5.3)");
+  if (stages) stages->drawing = d;
+  if (stats_out) *stats_out = stats;
+  return d;
+}
+
+namespace {
+Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages,
+                          Progress* progress, const std::string& progress_stage) {
   const int W = a.mask.width(), H = a.mask.height();
   Drawing d;
   d.width = W;
@@ -835,6 +941,7 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   stages_done.done();
   return d;
 }
+}  // namespace
 
 Drawing draw_tone_image(const Image& tone, const InkStyle& style, InkStats* stats, InkStages* stages) {
   const int W = tone.width(), H = tone.height();

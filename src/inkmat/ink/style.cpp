@@ -223,6 +223,8 @@ const SettingsTable<InkStyle>& style_table() {
         "from texture marks");
     t.boolean("contour.enabled", &S::contour,
         "draw the object's outline");
+    t.boolean("contour.material_boundaries", &S::material_boundaries,
+        "with the outline, a line between the parts of a model of several materials");
     t.integer("sketchy.strokes", &S::sketchy_strokes, 1, 20,
         "strokes per contour or demarcation curve");
     t.number("sketchy.jitter_mm", &S::sketchy_jitter_mm, NumberRange::closed(0, 100),

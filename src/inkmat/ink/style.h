@@ -69,6 +69,7 @@ struct InkStyle {
 
   // Contour and demarcation strokes, loose and sketchy (millimetres on paper).
   bool contour = true;
+  bool material_boundaries = true;  // several materials: a line between the parts (with the contour)
   int sketchy_strokes = 3;
   double sketchy_jitter_mm = 0.3;
   double sketchy_wobble_mm = 6;
