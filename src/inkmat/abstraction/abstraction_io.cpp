@@ -446,6 +446,10 @@ Abstraction load_abstraction(const std::string& path) {
 
 Abstraction part_view(const Abstraction& a, std::size_t k) {
   INKMAT_CHECK(k < a.part_count(), "part " << k << " of " << a.part_count());
+  INKMAT_CHECK(a.further_materials.empty() ||
+                   (a.material_id.width() == a.mask.width() && a.material_id.height() == a.mask.height()),
+               "material ids of " << a.material_id.width() << "x" << a.material_id.height() << " for a "
+                                  << a.mask.width() << "x" << a.mask.height() << " view");
   Abstraction v;
   static_cast<MaterialAbstraction&>(v) = a.part(k);
   v.parameters = a.parameters;
