@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/figures/: the paper's Figs. 10, 12 and 13, hatching on meshes and the highlights, made by inkmat
+# Regenerates docs/figures/: the paper's Figs. 10, 12 and 13, hatching on meshes, real models and the highlights, made by inkmat
 # from the scenes in scripts/figures/. Needs only the built CLI (make build); runs in about two minutes.
 #   usage: scripts/make-figures.sh [path/to/inkmat]
 set -euo pipefail
@@ -76,6 +76,31 @@ if [ -f "$OBJ" ]; then
 fi
 "$INKMAT" sheet -o "$OUT/hatching_on_meshes.png" --columns 4 --cell 360 \
   --title "Flow hatching on meshes: lines follow the form, crossing families in the shadows" "${shapes[@]}"
+# --- Real models of several materials (issue 13): each part drawn with its own parameters,
+# from Debian's assimp-testmodels when it is installed ---------------------------------------
+MODELS=/usr/share/assimp/models
+if [ -f "$MODELS/glTF/CesiumMilkTruck/CesiumMilkTruck.gltf" ] && [ -f "$MODELS/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb" ]; then
+  model() {  # model NAME FILE EYE LIGHT
+    cat >"$TMP/model_$1.json" <<JSON
+{"camera": {"frame": {"margin": 0.02}, "eye": $3, "resolution": [768, 768]},
+ "object": {"mesh": "$2"}, "lights": [$4]}
+JSON
+    "$INKMAT" photoreal -q "$TMP/model_$1.json" -o "$TMP/model_$1_photo.png"
+    render "$TMP/model_$1.json" -o "$TMP/model_$1.svg" --png "$TMP/model_$1_stipple.png"
+    render "$TMP/model_$1.json" --style hatch -o "$TMP/model_$1_hatch.svg" --png "$TMP/model_$1_hatch.png"
+  }
+  model truck "$MODELS/glTF/CesiumMilkTruck/CesiumMilkTruck.gltf" "[2, 1, 2.5]" '{"type": "environment", "builtin": "sky"}'
+  model engine "$MODELS/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb" "[1, 0.6, 1.5]" \
+    '{"type": "environment", "builtin": "studio"}'
+  "$INKMAT" sheet -o "$OUT/real_models.png" --columns 3 --cell 520 \
+    --title "Real models, each material its own part: the file's materials mapped to the paper's inputs, parts drawn with their own tone, gloss and texture, a line between them" \
+    "$TMP/model_truck_photo.png" "CesiumMilkTruck.gltf: 4 materials (body, glass, trim, wheels)" \
+    "$TMP/model_truck_stipple.png" "stipples" \
+    "$TMP/model_truck_hatch.png" "flow hatching" \
+    "$TMP/model_engine_photo.png" "2CylinderEngine.glb: 34 materials" \
+    "$TMP/model_engine_stipple.png" "stipples" \
+    "$TMP/model_engine_hatch.png" "flow hatching"
+fi
 
 # --- Fig. 13: rising specular sharpness reads as rising gloss -----------------------------
 args=()
