@@ -280,6 +280,29 @@ TEST(LoadMesh, GltfWithAMissingBufferNamesIt) {
   }
 }
 
+TEST(LoadMesh, AMalformedPlyHeaderIsRefusedBeforeAssimpReadsIt) {
+  // Found by fuzz_mesh: Assimp's PLY reader never returns on this header (a property line
+  // with a name but no type, then body lines before any end_header).
+  TempDir dir;
+  write_text(dir.file("hang.ply"),
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "element face 1\nproperty list uchar int vertex_iv\r\nv 0 1 0\r\nf 2 2 3\r\n 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  try {
+    load_mesh(dir.file("hang.ply"));
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "header line 9") << e.what();
+    EXPECT_NE(e.expected().find("PLY header statement"), std::string::npos) << e.what();
+  }
+  write_text(dir.file("endless.ply"), "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n");
+  try {
+    load_mesh(dir.file("endless.ply"));
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.expected().find("no end_header"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LoadMesh, PointsAndLinesOnlyHaveNoTriangles) {
   TempDir dir;
   write_text(dir.file("points.ply"),

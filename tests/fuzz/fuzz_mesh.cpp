@@ -1,5 +1,6 @@
-// libFuzzer target: the mesh reader (scene/mesh.h: load_mesh, an OBJ through the text check and Assimp) and the Embree scene built on
-// what it returns.
+// libFuzzer target: the mesh reader (scene/mesh.h: load_mesh: an OBJ through the text check,
+// glTF, PLY and STL through Assimp) and the Embree scene built on what it returns.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -16,8 +17,19 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   return 0;
 }
 
+/// The file name the input is written under, by its first bytes, so that one target drives
+/// Assimp's glTF, binary glTF, PLY and STL readers as well as the OBJ check and reader.
+std::string name_for(const std::uint8_t* data, std::size_t size) {
+  const std::string head(reinterpret_cast<const char*>(data), std::min<std::size_t>(size, 8));
+  if (head.rfind("{", 0) == 0) return "input.gltf";
+  if (head.rfind("glTF", 0) == 0) return "input.glb";
+  if (head.rfind("ply", 0) == 0) return "input.ply";
+  if (head.rfind("solid", 0) == 0 || head.rfind("STL", 0) == 0) return "input.stl";
+  return "input.obj";
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string path = inkmat_fuzz::write_scratch_file("input.obj", data, size);
+  const std::string path = inkmat_fuzz::write_scratch_file(name_for(data, size), data, size);
   try {
     const inkmat::TriangleMesh mesh = inkmat::load_mesh(path);
     // What the reader promises (mesh.h): indices in range, unit normals, finite positions.

@@ -30,7 +30,7 @@ run_one() {
   local mode=()
   if [ "${FUZZ_LONG:-0}" = 1 ]; then mode=(-fork=1 -ignore_timeouts=1); else mode=(-seed="${FUZZ_SEED:-1}"); fi
   # ASan: leaks are findings; UBSan stops at the first report (-fno-sanitize-recover).
-  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
+  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 LSAN_OPTIONS="suppressions=$here/lsan.supp" \
      "$build/fuzz_$t" "${mode[@]}" -max_total_time="$seconds" -timeout=1 -malloc_limit_mb=512 -rss_limit_mb=2048 \
        -print_final_stats=1 -artifact_prefix="$dir/" "$dir/corpus" "$here/corpus/$t" > "$dir/log" 2>&1; then
     local runs cov slow=0

@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <assimp/GltfMaterial.h>
 #include <assimp/IOStream.hpp>
@@ -110,6 +112,52 @@ MeshMaterial read_material(const aiScene& scene, const aiMaterial& m, const std:
   return out;
 }
 
+/// A PLY header, checked before Assimp reads the file: its PLY reader loops for ever on some
+/// malformed headers (found by fuzz_mesh). Every line up to end_header must be one of the
+/// header's statements, with known types.
+void check_ply_header(const std::string& path, const std::string& text) {
+  const std::vector<std::string> types = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                          "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  const auto is_type = [&](const std::string& t) { return std::find(types.begin(), types.end(), t) != types.end(); };
+  std::size_t pos = 0, line_no = 0;
+  while (pos < text.size()) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> words;
+    for (std::size_t i = 0; i < line.size();) {
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      const std::size_t start = i;
+      while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+      if (i > start) words.push_back(line.substr(start, i - start));
+    }
+    const std::string where = "header line " + std::to_string(line_no);
+    if (line_no == 1) {
+      if (words.size() != 1 || words[0] != "ply") throw InputError(path, where, "expected 'ply'");
+      continue;
+    }
+    if (words.empty()) throw InputError(path, where, "an empty line in the PLY header");
+    const std::string& key = words[0];
+    if (key == "end_header") return;
+    if (key == "comment" || key == "obj_info") continue;
+    bool ok = false;
+    if (key == "format") {
+      ok = words.size() == 3 && (words[1] == "ascii" || words[1] == "binary_little_endian" || words[1] == "binary_big_endian");
+    } else if (key == "element") {
+      ok = words.size() == 3 && words[2].size() <= 10 && words[2].find_first_not_of("0123456789") == std::string::npos;
+    } else if (key == "property") {
+      ok = (words.size() == 3 && is_type(words[1])) ||
+           (words.size() == 5 && words[1] == "list" && is_type(words[2]) && is_type(words[3]));
+    }
+    if (!ok) throw InputError(path, where, "expected a PLY header statement (format, element, property, comment, end_header), found '" +
+                                               line.substr(0, 80) + "'");
+    if (line_no > 10000) break;
+  }
+  throw InputError(path, "", "the PLY header has no end_header");
+}
+
 /// Assimp's messages for a file that holds no triangles, said in our words.
 std::string plain_reason(const std::string& assimp_message) {
   if (assimp_message.find("No meshes remaining") != std::string::npos ||
@@ -126,6 +174,13 @@ TriangleMesh load_mesh(const std::string& path) {
   const std::string ext = extension_of(path);
   ObjTextFacts obj;
   if (ext == ".obj") obj = check_obj_text(path, read_input_file(path, kMeshFileLimit));
+  if (ext == ".ply") {  // the header alone: its first megabyte at most
+    std::ifstream in(path, std::ios::binary);
+    std::string head(1 << 20, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    check_ply_header(path, head);
+  }
 
   Assimp::Importer importer;
   auto* io = new GatedIOSystem;  // the importer owns and deletes it
