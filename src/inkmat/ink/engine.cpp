@@ -589,10 +589,11 @@ void add_stats(InkStats& total, const InkStats& part) {
   total.tone_marks += part.tone_marks;
   total.demarcation = total.demarcation || part.demarcation;
   total.demarcation_strokes += part.demarcation_strokes;
-  for (const auto& [name, seconds] : part.timings) {
-    const auto same = std::find_if(total.timings.begin(), total.timings.end(), [&](const auto& t) { return t.first == name; });
-    if (same == total.timings.end()) total.timings.emplace_back(name, seconds);
-    else same->second += seconds;
+  for (const auto& stage : part.timings) {
+    const auto same =
+        std::find_if(total.timings.begin(), total.timings.end(), [&](const auto& t) { return t.first == stage.first; });
+    if (same == total.timings.end()) total.timings.push_back(stage);
+    else same->second += stage.second;
   }
 }
 }  // namespace
