@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <unistd.h>
 
 #include <inkmat/core/budget.h>
@@ -84,6 +85,9 @@ struct Reader {
   // The model file's mesh, while its materials are read ("MODEL#N" names its embedded textures).
   const TriangleMesh* model_mesh = nullptr;
   std::string model_path;
+  // Procedural heights made so far, by their generator's keys: a preset's normal and diffuse
+  // maps are often one height (oak's grain), made once.
+  mutable std::map<std::string, Image> heights;
 
   std::string resolve(const std::string& relative) const {
     const std::filesystem::path p(relative);
@@ -305,13 +309,21 @@ struct Reader {
               texels * 8 * sizeof(float), operations * kSecondsPerTexelOperation, lower);
       enforce_budget(job, file, n.path());
     };
+    nlohmann::json generator = n.raw();
+    for (const char* key : {"amplitude", "low", "high"}) generator.erase(key);
+    const std::string generator_key = generator.dump();
+    const auto made = [&](auto&& make) -> Image {
+      const auto found = heights.find(generator_key);
+      if (found != heights.end()) return found->second;
+      return heights.emplace(generator_key, make()).first->second;
+    };
     Image height;
     if (kind == "fbm") {
       const int freq = n.int_or("frequency", 8, 1, size);
       const int octaves = n.int_or("octaves", 4, 1, 12);
       const double gain = n.number_or("gain", 0.5, NumberRange::closed(0, 1));
       check_cost(texels * octaves, "lower 'size' or 'octaves'");
-      height = fbm_noise(size, freq, octaves, gain, seed);
+      height = made([&] { return fbm_noise(size, freq, octaves, gain, seed); });
     } else if (kind == "bumps") {
       const int count = n.int_or("count", 200, 1, 1000000);
       const double radius = n.number_or("radius_px", 12, {0.5, static_cast<double>(size), false, true});
@@ -323,14 +335,14 @@ struct Reader {
                " texel visits (one to two minutes), got " + std::to_string(static_cast<long long>(operations)) +
                ": lower 'count' or 'radius_px'");
       check_cost(operations, "lower 'count', 'radius_px' or 'size'");
-      height = dome_bumps(size, count, radius, seed);
+      height = made([&] { return dome_bumps(size, count, radius, seed); });
     } else if (kind == "grain") {
       const int ridges = n.int_or("ridges", std::min(24, size / 4), 1, size / 4);
       const double angle = n.number_or("angle_deg", 90, NumberRange::any());
       const double waviness = n.number_or("waviness", 0.8, NumberRange::closed(0, 10));
       const int octaves = n.int_or("octaves", 3, 1, 12);
       check_cost(texels * (4.0 * octaves + 14), "lower 'size' or 'octaves'");  // four fbm fields, twelve waves
-      height = grain_height(size, ridges, angle, waviness, octaves, seed);
+      height = made([&] { return grain_height(size, ridges, angle, waviness, octaves, seed); });
     } else if (kind == "weave") {
       const int threads = n.int_or("threads", std::min(32, size / 4) / 2 * 2, 2, size / 4);
       if (threads % 2 != 0)
@@ -339,7 +351,7 @@ struct Reader {
       const double irregularity = n.number_or("irregularity", 0.3, NumberRange::closed(0, 1));
       const double fuzz = n.number_or("fuzz", 0.15, NumberRange::closed(0, 1));
       check_cost(texels * 10, "lower 'size'");
-      height = weave_height(size, threads, gap, irregularity, fuzz, seed);
+      height = made([&] { return weave_height(size, threads, gap, irregularity, fuzz, seed); });
     } else if (kind == "scratches") {
       const int density = n.int_or("density", 400, 1, 1000000);
       const double angle = n.number_or("angle_deg", 0, NumberRange::any());
@@ -350,7 +362,7 @@ struct Reader {
                " texel visits (one to two minutes), got " + std::to_string(static_cast<long long>(operations)) +
                ": lower 'density' or 'size'");
       check_cost(operations, "lower 'density' or 'size'");
-      height = scratches_height(size, density, angle, seed);
+      height = made([&] { return scratches_height(size, density, angle, seed); });
     } else {
       check_cost(texels, "lower 'size'");
       height = Image::gray(size, size, 0.5f);
@@ -619,13 +631,13 @@ struct Reader {
 
 Scene load_scene_json(const std::string& text, const std::string& file_label, const std::string& base_dir) {
   const nlohmann::json root = parse_json_text(text, file_label);
-  return Reader{file_label, base_dir, nullptr, ""}.scene(root);
+  return Reader{file_label, base_dir, nullptr, "", {}}.scene(root);
 }
 
 Scene load_scene(const std::string& path) {
   const nlohmann::json root = parse_json_file(path);
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return Reader{path, dir, nullptr, ""}.scene(root);
+  return Reader{path, dir, nullptr, "", {}}.scene(root);
 }
 
 }  // namespace inkmat
