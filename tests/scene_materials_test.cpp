@@ -205,6 +205,42 @@ TEST(SceneMaterials, EmbeddedTexturesOfAGlbAreDecoded) {
   EXPECT_EQ(s.material.diffuse_map_source, model + "#0");
 }
 
+TEST(SceneMaterials, FromFileTakesTheModelFilesCamera) {
+  TempDir dir;
+  // One triangle in z = 0, and a camera "Side" placed by its node 4 units along +z and
+  // 1 along +x, looking down -z (glTF cameras look along their node's -z).
+  const std::string base64 = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAA=";
+  write_text(dir.file("camera.gltf"),
+             R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+  "nodes": [{"mesh": 0}, {"name": "Side", "camera": 0, "translation": [1, 0, 4]}],
+  "cameras": [{"name": "Side", "type": "perspective", "perspective": {"yfov": 0.5, "aspectRatio": 1, "znear": 0.1}}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+  "buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,)" +
+                 base64 + R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}]})");
+  const auto scene = [&](const std::string& camera) {
+    write_text(dir.file("scene.json"), R"({"camera": )" + camera + R"(, "object": {"mesh": "camera.gltf"},
+                                          "lights": [{"type": "directional", "to_light": [0, 0, 1]}]})");
+    return load_scene(dir.file("scene.json"));
+  };
+  const Scene s = scene(R"({"from_file": "Side", "resolution": [64, 64]})");
+  EXPECT_EQ(s.camera.projection, Camera::Projection::perspective);
+  EXPECT_NEAR(s.camera.eye.x, 1, 1e-6);
+  EXPECT_NEAR(s.camera.eye.z, 4, 1e-6);
+  EXPECT_NEAR(normalize(s.camera.target - s.camera.eye).z, -1, 1e-6);
+  EXPECT_NEAR(s.camera.fov_deg, 0.5 * 180 / kPi, 1e-4);
+  // A name the file does not have, and a scene object not read from a file, are errors.
+  try {
+    scene(R"({"from_file": "Sid"})");
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "camera.from_file");
+    EXPECT_NE(e.expected().find("did you mean \"Side\""), std::string::npos) << e.what();
+  }
+}
+
 TEST(SceneMaterials, FrameAutoFitsTheObjectInTheView) {
   for (const std::string projection : {"orthographic", "perspective"}) {
     SCOPED_TRACE(projection);

@@ -400,6 +400,7 @@ TriangleMesh build_mesh(const std::string& path, MeshSource source) {
   mesh.triangle_materials.reserve(source.triangle_materials.size());
   for (const std::uint32_t k : source.triangle_materials) mesh.triangle_materials.push_back(kept_as[k]);
   mesh.embedded_textures = std::move(source.embedded_textures);
+  mesh.cameras = std::move(source.cameras);
   const std::size_t position_count = unique_position.size();
   const std::size_t vertex_count = mesh.positions.size();
   const std::size_t tri_count = mesh.indices.size() / 3;

@@ -4,7 +4,8 @@
 //
 // Loading rules (documented in docs/SCENE.md):
 //  * every mesh the file's node graph places forms one object, each with its node's transform
-//    applied; polygons are triangulated; points and lines are left out;
+//    applied (a mesh placed twice is there twice); polygons are triangulated; points and lines
+//    are left out; the file's cameras are kept, placed by their nodes;
 //  * an OBJ file first passes a strict line-by-line check (numbers, indices, face corners), so
 //    that its errors name the line;
 //  * vertex normals from the file when every mesh has them, else smooth area-weighted normals
@@ -57,6 +58,17 @@ struct EmbeddedTexture {
   int width = 0, height = 0;
 };
 
+/// A camera stored in the model file (world space, its node's transform applied), for
+/// `camera.from_file`.
+struct MeshCamera {
+  std::string name;
+  Vec3 position, direction{0, 0, -1}, up{0, 1, 0};
+  bool orthographic = false;
+  double horizontal_fov_rad = 0;       // perspective
+  double orthographic_half_width = 0;  // orthographic
+  double aspect = 0;                   // width / height as the file says (0: not given)
+};
+
 struct TriangleMesh {
   std::vector<Vec3> positions;   // per vertex
   std::vector<Vec3> normals;     // per vertex, unit
@@ -67,6 +79,7 @@ struct TriangleMesh {
   std::vector<std::uint32_t> triangle_materials;  // per triangle: index into materials
   std::vector<MeshMaterial> materials;            // at least one (a default where the file has none)
   std::vector<EmbeddedTexture> embedded_textures;
+  std::vector<MeshCamera> cameras;
   bool automatic_uvs = false;
   bool automatic_normals = false;
   std::size_t triangle_count() const { return indices.size() / 3; }
@@ -89,6 +102,7 @@ struct MeshSource {
   std::vector<std::uint32_t> triangle_materials;  // one per triangle
   std::vector<MeshMaterial> materials;
   std::vector<EmbeddedTexture> embedded_textures;
+  std::vector<MeshCamera> cameras;
 };
 TriangleMesh build_mesh(const std::string& path, MeshSource source);
 

@@ -158,6 +158,63 @@ void check_ply_header(const std::string& path, const std::string& text) {
   throw InputError(path, "", "the PLY header has no end_header");
 }
 
+/// A mesh as one node places it.
+struct Placement {
+  unsigned mesh = 0;
+  aiMatrix4x4 transform;  // the node's, composed with its parents'
+};
+
+constexpr std::size_t kMaxPlacedVertices = 50'000'000;  // ~3.6 GB as the mesh holds them
+constexpr std::size_t kMaxNodes = 1'000'000;
+
+/// Every (mesh, transform) the node graph places, depth first, without recursion (a graph may
+/// be deep); a graph that visits more than kMaxNodes nodes (a cycle, or an explosion of
+/// instances) is refused.
+std::vector<Placement> placed_meshes(const std::string& path, const aiScene& scene) {
+  std::vector<Placement> out;
+  if (scene.mRootNode == nullptr) return out;
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene.mRootNode, scene.mRootNode->mTransformation}};
+  std::size_t visited = 0;
+  while (!stack.empty()) {
+    const auto [node, transform] = stack.back();
+    stack.pop_back();
+    if (++visited > kMaxNodes) throw InputError(path, "", "the node graph visits more than a million nodes (a cycle?)");
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+      if (node->mMeshes[i] >= scene.mNumMeshes) throw InputError(path, "node '" + std::string(node->mName.C_Str()) + "'", "places a mesh that does not exist");
+      out.push_back({node->mMeshes[i], transform});
+    }
+    for (unsigned c = node->mNumChildren; c-- > 0;)
+      if (node->mChildren[c]) stack.emplace_back(node->mChildren[c], transform * node->mChildren[c]->mTransformation);
+  }
+  return out;
+}
+
+/// The file's cameras, placed by their nodes (world space), for camera.from_file.
+void source_cameras(const aiScene& scene, MeshSource& source) {
+  for (unsigned i = 0; i < scene.mNumCameras; ++i) {
+    const aiCamera& c = *scene.mCameras[i];
+    aiMatrix4x4 transform;
+    const aiNode* node = scene.mRootNode ? scene.mRootNode->FindNode(c.mName) : nullptr;
+    for (const aiNode* n = node; n; n = n->mParent) transform = n->mTransformation * transform;
+    const aiMatrix3x3 rotation(transform);
+    // The position is relative to the node, but Assimp's glTF reader also copies the node's
+    // own translation into it: counted once.
+    aiVector3D relative = c.mPosition;
+    if (node && relative == aiVector3D(node->mTransformation.a4, node->mTransformation.b4, node->mTransformation.c4))
+      relative = aiVector3D(0, 0, 0);
+    MeshCamera cam;
+    cam.name = c.mName.C_Str();
+    cam.position = to_vec3(transform * relative);
+    cam.direction = normalize(to_vec3(rotation * c.mLookAt));
+    cam.up = normalize(to_vec3(rotation * c.mUp));
+    cam.aspect = static_cast<double>(c.mAspect);
+    cam.orthographic = c.mHorizontalFOV == 0 && c.mOrthographicWidth > 0;
+    cam.horizontal_fov_rad = static_cast<double>(c.mHorizontalFOV);
+    cam.orthographic_half_width = static_cast<double>(c.mOrthographicWidth);
+    source.cameras.push_back(cam);
+  }
+}
+
 /// Assimp's messages for a file that holds no triangles, said in our words.
 std::string plain_reason(const std::string& assimp_message) {
   if (assimp_message.find("No meshes remaining") != std::string::npos ||
@@ -186,10 +243,10 @@ TriangleMesh load_mesh(const std::string& path) {
   auto* io = new GatedIOSystem;  // the importer owns and deletes it
   importer.SetIOHandler(io);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Triangulate polygons, leave out points and lines, place every mesh by its node's
-  // transform, and check every index against its array before we read one.
-  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices |
-                         aiProcess_ValidateDataStructure;
+  // Triangulate polygons, leave out points and lines, and check every index against its array
+  // before we read one. The node graph is walked here (placed_meshes), not flattened by
+  // Assimp, so that cameras keep their names.
+  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(path, flags);
   if (io->failure && io->failure->file() != path) {
     throw InputError(io->failure->file(), io->failure->where(),
@@ -218,26 +275,35 @@ TriangleMesh load_mesh(const std::string& path) {
     source.embedded_textures.push_back(std::move(e));
   }
 
-  // Every mesh Assimp kept has triangles only (SortByPType removed the rest); normals and UVs
-  // are taken from the file only when every mesh has them.
+  // Every mesh placed by a node, with the node's transform (its parents' composed): a mesh
+  // placed twice is kept twice. Normals and UVs are taken from the file only when every
+  // placed mesh has them.
+  const std::vector<Placement> placements = placed_meshes(path, *scene);
   bool all_normals = obj.every_corner_has_normal, all_uvs = obj.every_corner_has_uv;
   std::size_t vertex_total = 0;
-  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
-    const aiMesh& m = *scene->mMeshes[k];
+  for (const Placement& pl : placements) {
+    const aiMesh& m = *scene->mMeshes[pl.mesh];
     all_normals = all_normals && m.HasNormals();
     all_uvs = all_uvs && m.HasTextureCoords(0);
     vertex_total += m.mNumVertices;
   }
-  if (vertex_total >= std::numeric_limits<std::uint32_t>::max()) throw InputError(path, "", "the mesh has too many vertices");
+  if (placements.empty()) throw InputError(path, "", "the file has no triangles (no node places a mesh)");
+  if (vertex_total > kMaxPlacedVertices)
+    throw InputError(path, "", "the model places " + std::to_string(vertex_total) + " vertices (at most " +
+                                   std::to_string(kMaxPlacedVertices) + ")");
   source.positions.reserve(vertex_total);
   if (all_normals) source.normals.reserve(vertex_total);
   if (all_uvs) source.us.reserve(vertex_total), source.vs.reserve(vertex_total);
-  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
-    const aiMesh& m = *scene->mMeshes[k];
+  for (const Placement& pl : placements) {
+    const aiMesh& m = *scene->mMeshes[pl.mesh];
     const auto base = static_cast<std::uint32_t>(source.positions.size());
+    // Normals go by the inverse transpose; a mirroring transform keeps them outward because
+    // the winding flips with it (build_mesh's smooth normals follow the winding).
+    aiMatrix3x3 normal_matrix(pl.transform);
+    normal_matrix.Inverse().Transpose();
     for (unsigned v = 0; v < m.mNumVertices; ++v) {
-      source.positions.push_back(to_vec3(m.mVertices[v]));
-      if (all_normals) source.normals.push_back(to_vec3(m.mNormals[v]));
+      source.positions.push_back(to_vec3(pl.transform * m.mVertices[v]));
+      if (all_normals) source.normals.push_back(to_vec3(normal_matrix * m.mNormals[v]));
       if (all_uvs) {
         source.us.push_back(static_cast<double>(m.mTextureCoords[0][v].x));
         source.vs.push_back(static_cast<double>(m.mTextureCoords[0][v].y));
@@ -246,6 +312,7 @@ TriangleMesh load_mesh(const std::string& path) {
     if (m.mMaterialIndex >= source.materials.size()) {
       throw InputError(path, "mesh '" + std::string(m.mName.C_Str()) + "'", "its material index is out of range");
     }
+    const bool mirrored = pl.transform.Determinant() < 0;
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
       if (face.mNumIndices != 3) continue;  // a point or line left by a lenient importer
@@ -253,11 +320,14 @@ TriangleMesh load_mesh(const std::string& path) {
         if (face.mIndices[c] >= m.mNumVertices) {
           throw InputError(path, "mesh '" + std::string(m.mName.C_Str()) + "'", "a face index is out of range");
         }
-        source.indices.push_back(base + face.mIndices[c]);
       }
+      source.indices.push_back(base + face.mIndices[0]);
+      source.indices.push_back(base + face.mIndices[mirrored ? 2 : 1]);
+      source.indices.push_back(base + face.mIndices[mirrored ? 1 : 2]);
       source.triangle_materials.push_back(m.mMaterialIndex);
     }
   }
+  source_cameras(*scene, source);
   return build_mesh(path, std::move(source));
 }
 

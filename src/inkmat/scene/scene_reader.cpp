@@ -164,6 +164,38 @@ struct Reader {
     }
   }
 
+  /// Takes the view of the model file's camera `name` (camera.from_file): its position,
+  /// direction, up and field of view (the file's horizontal one, made vertical by the view's
+  /// aspect), or its orthographic width.
+  static void camera_from_file(Camera& c, const TriangleMesh& mesh, const JsonNode& node) {
+    const std::string name = node.as_string();
+    std::vector<std::string> names;
+    for (const MeshCamera& m : mesh.cameras) names.push_back(m.name);
+    const auto found = std::find(names.begin(), names.end(), name);
+    if (found == names.end()) {
+      if (names.empty()) node.fail("the model file has no camera");
+      const std::string close = closest_match(name, names);
+      node.fail("the model file has no camera \"" + name + "\" (" +
+                (close.empty() ? "it has: " + join_names(names) : "did you mean \"" + close + "\"?") + ")");
+    }
+    const MeshCamera& m = mesh.cameras[static_cast<std::size_t>(found - names.begin())];
+    if (!all_finite(m.position) || !(length(m.direction) > 0.5) || !(length(cross(m.up, m.direction)) > 1e-6))
+      node.fail("the model file's camera \"" + name + "\" has no usable position, direction or up");
+    const double aspect = static_cast<double>(c.width) / c.height;
+    c.eye = m.position;
+    c.target = m.position + m.direction;
+    c.up = m.up;
+    if (m.orthographic) {
+      c.projection = Camera::Projection::orthographic;
+      c.extent = 2 * m.orthographic_half_width / aspect;
+    } else {
+      c.projection = Camera::Projection::perspective;
+      const double vertical = 2 * std::atan(std::tan(m.horizontal_fov_rad / 2) / aspect);
+      if (!(vertical > 0 && vertical < kPi)) node.fail("the model file's camera \"" + name + "\" has no usable field of view");
+      c.fov_deg = vertical * 180 / kPi;
+    }
+  }
+
   Camera camera(const JsonNode& n, std::optional<double>& frame_margin) const {
     Camera c;
     const std::string proj = n.enum_or("projection", "orthographic", {"orthographic", "perspective"});
@@ -188,6 +220,7 @@ struct Reader {
       c.height = res->element(1).as_int(1, kMaxResolution);
     }
     frame_margin = framing(n);
+    if (const auto f = n.get("from_file")) f->as_string();  // applied once the object is read
     n.finish();
     return c;
   }
@@ -608,9 +641,15 @@ struct Reader {
     s.base_dir = base_dir;
     std::optional<double> frame_margin;
     s.camera = camera(n.at("camera"), frame_margin);
+    const auto from_file = n.at("camera").get("from_file");
     std::shared_ptr<TriangleMesh> mesh;
     s.object = object(n.at("object"), mesh);
     materials(n, mesh, s);
+    if (from_file) {
+      if (!mesh) from_file->fail("'from_file' names a camera of the model file; this object is not read from one");
+      if (frame_margin) n.at("camera").at("frame").fail("expected 'frame' or 'from_file', not both");
+      camera_from_file(s.camera, *mesh, *from_file);
+    }
     if (frame_margin) frame_camera(s.camera, s.object, *frame_margin);
     const JsonNode lights = n.at("lights");
     if (lights.size() == 0) lights.fail("expected at least one light");
