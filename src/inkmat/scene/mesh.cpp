@@ -1,6 +1,7 @@
 #include <inkmat/scene/mesh.h>
 
 #include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -9,7 +10,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
-#include <unordered_map>
 
 #include <embree3/rtcore.h>
 
@@ -277,18 +277,41 @@ namespace {
 // Building the mesh.
 // ---------------------------------------------------------------------------------------------
 
-/// A vertex as the welding sees it: a position, and the file's normal and UV where they are
-/// taken from the file (left at 0 otherwise, so that vertices stay shared by position).
-struct VertexKey {
-  std::array<double, 8> values;
-  bool operator==(const VertexKey& o) const { return values == o.values; }
-};
-struct VertexKeyHash {
-  std::size_t operator()(const VertexKey& k) const {
-    std::size_t h = 1469598103934665603ull;
-    for (const double x : k.values) h = (h ^ std::hash<double>()(x == 0 ? 0.0 : x)) * 1099511628211ull;  // -0 == 0
-    return h;
+/// Welding's table: open addressing over source vertex indices, each slot the first source
+/// vertex of its class (+1; 0 is empty), hashed and compared through `key(i)`, an array of
+/// doubles. Twice the vertices in slots, so it never fills. (std::unordered_map of the keys
+/// themselves took 0.5 s and 200 MB for a million triangles, whose OBJ Assimp unindexes.)
+template <std::size_t N, typename Key>
+class Welder {
+ public:
+  Welder(std::size_t vertices, Key key) : key_(std::move(key)) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * vertices) capacity <<= 1;
+    slots_.assign(capacity, 0);
+    mask_ = capacity - 1;
   }
+  /// The first source vertex equal to source vertex i (i itself where it is the first).
+  std::uint32_t first_equal(std::uint32_t i) {
+    const std::array<double, N> k = key_(i);
+    for (std::size_t h = hash(k) & mask_;; h = (h + 1) & mask_) {
+      const std::uint32_t slot = slots_[h];
+      if (slot == 0) {
+        slots_[h] = i + 1;
+        return i;
+      }
+      if (key_(slot - 1) == k) return slot - 1;
+    }
+  }
+
+ private:
+  static std::size_t hash(const std::array<double, N>& k) {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (const double x : k) h = (h ^ std::bit_cast<std::uint64_t>(x == 0 ? 0.0 : x)) * 0xBF58476D1CE4E5B9ull;  // -0 == 0
+    return static_cast<std::size_t>(h ^ (h >> 31));
+  }
+  Key key_;
+  std::vector<std::uint32_t> slots_;
+  std::size_t mask_ = 0;
 };
 
 /// Sphere mapping of geometry.h about `centre`.
@@ -349,15 +372,11 @@ TriangleMesh build_mesh(const std::string& path, MeshSource source) {
   TriangleMesh mesh;
   mesh.automatic_normals = !file_normals;
   mesh.automatic_uvs = !file_uvs;
-  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> unique_vertex, unique_position;
-  unique_vertex.reserve(nv);
-  unique_position.reserve(nv);
+  // Every used source vertex is checked once, in the order the triangles first use them.
   std::vector<std::uint32_t> vertex_of(nv, std::numeric_limits<std::uint32_t>::max());  // source -> output
-  std::vector<std::uint32_t> position_of;  // per output vertex: its position id
-  std::vector<Vec3> file_normal;
-  std::vector<double> file_u, file_v;
   for (const std::uint32_t i : source.indices) {
     if (vertex_of[i] != std::numeric_limits<std::uint32_t>::max()) continue;
+    vertex_of[i] = 0;
     const Vec3& p = source.positions[i];
     if (!all_finite(p)) throw InputError(path, "", "non-finite vertex coordinate (vertex " + std::to_string(i + 1) + ")");
     if (!(std::fabs(p.x) <= kMaxPositionMagnitude && std::fabs(p.y) <= kMaxPositionMagnitude &&
@@ -365,25 +384,46 @@ TriangleMesh build_mesh(const std::string& path, MeshSource source) {
       throw InputError(path, "", "vertex " + std::to_string(i + 1) +
                                      " is too far out (at most 1e18 in magnitude, the ray tracer's range)");
     }
-    const Vec3 n = file_normals ? source.normals[i] : Vec3{};
-    if (file_normals && !all_finite(n)) throw InputError(path, "", "non-finite normal (vertex " + std::to_string(i + 1) + ")");
-    const double u = file_uvs ? source.us[i] : 0, v = file_uvs ? source.vs[i] : 0;
-    if (!std::isfinite(u) || !std::isfinite(v)) {
+    if (file_normals && !all_finite(source.normals[i]))
+      throw InputError(path, "", "non-finite normal (vertex " + std::to_string(i + 1) + ")");
+    if (file_uvs && (!std::isfinite(source.us[i]) || !std::isfinite(source.vs[i])))
       throw InputError(path, "", "non-finite texture coordinate (vertex " + std::to_string(i + 1) + ")");
+  }
+  const auto vertex_key = [&](std::uint32_t i) {
+    const Vec3& p = source.positions[i];
+    const Vec3 n = file_normals ? source.normals[i] : Vec3{};
+    const double u = file_uvs ? source.us[i] : 0, v = file_uvs ? source.vs[i] : 0;
+    return std::array<double, 8>{p.x == 0 ? 0.0 : p.x, p.y == 0 ? 0.0 : p.y, p.z == 0 ? 0.0 : p.z, n.x == 0 ? 0.0 : n.x,
+                                 n.y == 0 ? 0.0 : n.y, n.z == 0 ? 0.0 : n.z, u == 0 ? 0.0 : u, v == 0 ? 0.0 : v};
+  };
+  const auto position_key = [&](std::uint32_t i) {
+    const Vec3& p = source.positions[i];
+    return std::array<double, 3>{p.x == 0 ? 0.0 : p.x, p.y == 0 ? 0.0 : p.y, p.z == 0 ? 0.0 : p.z};
+  };
+  Welder<8, decltype(vertex_key)> vertices(nv, vertex_key);
+  Welder<3, decltype(position_key)> positions(nv, position_key);
+  std::vector<std::uint32_t> position_id(nv, std::numeric_limits<std::uint32_t>::max());  // per source position class
+  std::vector<std::uint32_t> position_of;  // per output vertex: its position id
+  std::vector<Vec3> file_normal;
+  std::vector<double> file_u, file_v;
+  std::size_t position_count = 0;
+  std::fill(vertex_of.begin(), vertex_of.end(), std::numeric_limits<std::uint32_t>::max());
+  for (const std::uint32_t i : source.indices) {
+    if (vertex_of[i] != std::numeric_limits<std::uint32_t>::max()) continue;
+    const std::uint32_t first = vertices.first_equal(i);
+    if (first != i) {
+      vertex_of[i] = vertex_of[first];
+      continue;
     }
-    const VertexKey key{{p.x, p.y, p.z, n.x, n.y, n.z, u, v}};
-    auto [it, inserted] = unique_vertex.try_emplace(key, static_cast<std::uint32_t>(mesh.positions.size()));
-    if (inserted) {
-      const auto [pos_it, pos_new] =
-          unique_position.try_emplace(VertexKey{{p.x, p.y, p.z, 0, 0, 0, 0, 0}}, static_cast<std::uint32_t>(unique_position.size()));
-      (void)pos_new;
-      position_of.push_back(pos_it->second);
-      mesh.positions.push_back(p);
-      file_normal.push_back(n);
-      file_u.push_back(u);
-      file_v.push_back(v);
-    }
-    vertex_of[i] = it->second;
+    const std::uint32_t first_position = positions.first_equal(i);
+    if (position_id[first_position] == std::numeric_limits<std::uint32_t>::max())
+      position_id[first_position] = static_cast<std::uint32_t>(position_count++);
+    vertex_of[i] = static_cast<std::uint32_t>(mesh.positions.size());
+    position_of.push_back(position_id[first_position]);
+    mesh.positions.push_back(source.positions[i]);
+    file_normal.push_back(file_normals ? source.normals[i] : Vec3{});
+    file_u.push_back(file_uvs ? source.us[i] : 0);
+    file_v.push_back(file_uvs ? source.vs[i] : 0);
   }
   mesh.indices.reserve(source.indices.size());
   for (const std::uint32_t i : source.indices) mesh.indices.push_back(vertex_of[i]);
@@ -401,7 +441,6 @@ TriangleMesh build_mesh(const std::string& path, MeshSource source) {
   for (const std::uint32_t k : source.triangle_materials) mesh.triangle_materials.push_back(kept_as[k]);
   mesh.embedded_textures = std::move(source.embedded_textures);
   mesh.cameras = std::move(source.cameras);
-  const std::size_t position_count = unique_position.size();
   const std::size_t vertex_count = mesh.positions.size();
   const std::size_t tri_count = mesh.indices.size() / 3;
 

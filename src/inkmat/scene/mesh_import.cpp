@@ -32,7 +32,36 @@ namespace inkmat {
 
 namespace {
 
+/// A file's bytes, held, as Assimp reads them.
+class StringIOStream final : public Assimp::IOStream {
+ public:
+  explicit StringIOStream(std::string bytes) : bytes_(std::move(bytes)) {}
+  std::size_t Read(void* out, std::size_t size, std::size_t count) override {
+    if (size == 0) return 0;
+    const std::size_t n = std::min(count, (bytes_.size() - pos_) / size);
+    std::memcpy(out, bytes_.data() + pos_, n * size);
+    pos_ += n * size;
+    return n;
+  }
+  std::size_t Write(const void*, std::size_t, std::size_t) override { return 0; }
+  aiReturn Seek(std::size_t offset, aiOrigin origin) override {
+    const std::size_t base = origin == aiOrigin_SET ? 0 : origin == aiOrigin_CUR ? pos_ : bytes_.size();
+    if (origin == aiOrigin_END ? offset > bytes_.size() : base + offset > bytes_.size()) return AI_FAILURE;
+    pos_ = origin == aiOrigin_END ? bytes_.size() - offset : base + offset;
+    return AI_SUCCESS;
+  }
+  std::size_t Tell() const override { return pos_; }
+  std::size_t FileSize() const override { return bytes_.size(); }
+  void Flush() override {}
+
+ private:
+  std::string bytes_;
+  std::size_t pos_ = 0;
+};
+
 /// Assimp's file access, through our gate. The first file that fails is kept for the message.
+/// The model's own bytes, where load_mesh has read them already (an OBJ's check), are handed
+/// over rather than read again.
 class GatedIOSystem final : public Assimp::IOSystem {
  public:
   bool Exists(const char* file) const override {
@@ -43,11 +72,12 @@ class GatedIOSystem final : public Assimp::IOSystem {
 
   Assimp::IOStream* Open(const char* file, const char* mode) override {
     if (file == nullptr || mode == nullptr || std::strpbrk(mode, "wa+") != nullptr) return nullptr;  // read only
+    if (preloaded && file == preloaded_path) {
+      preloaded = false;
+      return new StringIOStream(std::move(preloaded_bytes));
+    }
     try {
-      const std::string bytes = read_input_file(file, kMeshFileLimit);
-      auto buffer = std::make_unique<std::uint8_t[]>(std::max<std::size_t>(bytes.size(), 1));
-      std::memcpy(buffer.get(), bytes.data(), bytes.size());
-      return new Assimp::MemoryIOStream(buffer.release(), bytes.size(), /*own=*/true);
+      return new StringIOStream(read_input_file(file, kMeshFileLimit));
     } catch (const InputError& e) {
       if (!failure) failure = e;
       return nullptr;
@@ -56,6 +86,8 @@ class GatedIOSystem final : public Assimp::IOSystem {
   void Close(Assimp::IOStream* stream) override { delete stream; }
 
   std::optional<InputError> failure;  // the first file the model needed and could not have
+  bool preloaded = false;
+  std::string preloaded_path, preloaded_bytes;
 };
 
 std::string extension_of(const std::string& path) {
@@ -230,7 +262,11 @@ TriangleMesh load_mesh(const std::string& path) {
   check_input_file(path, kMeshFileLimit);  // the model itself, before Assimp touches it
   const std::string ext = extension_of(path);
   ObjTextFacts obj;
-  if (ext == ".obj") obj = check_obj_text(path, read_input_file(path, kMeshFileLimit));
+  std::string obj_text;
+  if (ext == ".obj") {
+    obj_text = read_input_file(path, kMeshFileLimit);
+    obj = check_obj_text(path, obj_text);
+  }
   if (ext == ".ply") {  // the header alone: its first megabyte at most
     std::ifstream in(path, std::ios::binary);
     std::string head(1 << 20, '\0');
@@ -242,6 +278,11 @@ TriangleMesh load_mesh(const std::string& path) {
   Assimp::Importer importer;
   auto* io = new GatedIOSystem;  // the importer owns and deletes it
   importer.SetIOHandler(io);
+  if (!obj_text.empty()) {
+    io->preloaded = true;
+    io->preloaded_path = path;
+    io->preloaded_bytes = std::move(obj_text);
+  }
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Triangulate polygons, leave out points and lines, and check every index against its array
   // before we read one. The node graph is walked here (placed_meshes), not flattened by
