@@ -99,5 +99,5 @@ BENCHMARK(BM_LoadMesh_ObjMillionTriangles)->Unit(benchmark::kMillisecond)->UseRe
 BENCHMARK(BM_Pipeline_MillionTriangles1024)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_LoadScene_OakPreset)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadScene_OakPresetUnderSky)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Render768_Orthographic)->Arg(20)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Render768_Perspective)->Arg(20)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Render768_Orthographic)->Arg(2)->Arg(20)->Arg(60)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Render768_Perspective)->Arg(2)->Arg(20)->Arg(60)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -1,6 +1,7 @@
 // Environment lighting against brute-force Monte Carlo (issue: ≤ 2% relative error on the tone
 // and specular maps for a diffuse, a glossy n≈50 and a sharp n≈1000 lobe).
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <random>
 
@@ -124,6 +125,53 @@ TEST(EnvLighting, MatchesMonteCarloUnderHighResolutionExr) {
   INKMAT_REQUIRE_SHARED(path, "envmaps/openexr_KernerEnvLatLong.exr");
   auto env = std::make_shared<EnvironmentMap>(read_image(path), EnvMapping::latlong);
   check_environment(env, "kerner");
+}
+
+// A perspective camera's wide lobes (the table at the camera's axis plus each view's
+// correction) against the same lobes filtered per pixel (which the test above holds within 2%
+// of Monte Carlo): views up to 20 degrees off the axis (a 40-degree field of view), every
+// normal that faces the view. Relative L1 error of the specular luminance over all of them
+// (without the correction, the axis's table alone: 22-90%).
+double perspective_error(const std::shared_ptr<const EnvironmentMap>& env, double n_exp) {
+  const LafortuneBrdf brdf = ngan_lobe(0.3, 0.5, n_exp);
+  const Vec3 back = normalize(Vec3{0.2, 0.3, 1});
+  const Vec3 right = normalize(cross(Vec3{0, 1, 0}, back)), up = cross(back, right);
+  const EnvironmentIntegrator corrected(env, brdf, std::nullopt, right, up, back);
+  const EnvironmentIntegrator per_pixel(env, brdf, std::nullopt, right, up);
+  const int grid = testing::sanitized() ? 5 : 9;
+  double error = 0, total = 0;
+  for (int vy = 0; vy < 5; ++vy)
+    for (int vx = 0; vx < 5; ++vx) {
+      const double ax = (vx - 2) * 0.17, ay = (vy - 2) * 0.17;  // up to 0.34 rad (20 degrees) off
+      const Vec3 wo = normalize(back + right * std::tan(ax) + up * std::tan(ay));
+      for (int j = 0; j < grid; ++j)
+        for (int i = 0; i < grid; ++i) {
+          const double x = -1 + (i + 0.5) * 2 / grid, y = -1 + (j + 0.5) * 2 / grid;
+          if (x * x + y * y >= 0.995) continue;
+          const Frame f = Frame::around(wo);
+          const Vec3 n = f.to_world({x, y, std::sqrt(1 - x * x - y * y)});
+          const double ours = luminance(corrected.lobe_radiance(n, wo)), ref = luminance(per_pixel.lobe_radiance(n, wo));
+          error += std::abs(ours - ref);
+          total += std::abs(ref);
+        }
+    }
+  return total > 0 ? error / total : 0;
+}
+
+TEST(EnvLighting, PerspectiveWideLobesMatchThePerPixelFilteredOnes) {
+  std::vector<std::pair<std::string, std::shared_ptr<const EnvironmentMap>>> envs = {
+      {"sky", std::make_shared<EnvironmentMap>(make_sky_image(), EnvMapping::latlong)},
+      {"studio", std::make_shared<EnvironmentMap>(make_studio_image(), EnvMapping::latlong)}};
+  if (!testing::shared_data_dir().empty() && !testing::sanitized()) {
+    const std::string grace = testing::shared_data_dir() + "/envmaps/probulator_grace.hdr";
+    if (std::filesystem::exists(grace)) envs.push_back({"grace", std::make_shared<EnvironmentMap>(read_image(grace), EnvMapping::latlong)});
+  }
+  for (const auto& [name, env] : envs)
+    for (const double n : {2.0, 10.0, 30.0, 60.0}) {
+      const double e = perspective_error(env, n);
+      std::printf("  %-7s n = %-4g perspective specular error %.4f\n", name.c_str(), n, e);
+      EXPECT_LE(e, 0.025) << name << " n = " << n;  // measured: sky 0.5-1.2%, studio 1.6-2.0%, Grace 1.1-1.4%
+    }
 }
 
 TEST(EnvLighting, ConstantEnvironmentHasClosedForms) {

@@ -14,7 +14,8 @@ namespace {
 constexpr int kWideSamples = 160;    // filtered-importance samples per wide-lobe evaluation
 constexpr int kSharpSamples = 32;    // samples per texel of a pre-convolved sharp-lobe map
 constexpr double kFilterBias = 0.5;  // extra mip level (in log2 of solid angle) against aliasing
-constexpr double kSharpTexelsPerSigma = 0.5;  // pre-convolved map texel size over the lobe width
+constexpr double kSharpTexelsPerSigma = 0.5;
+constexpr double kWideMomentTexelsPerSigma = 8;  // the perspective correction's maps (texels per lobe width)  // pre-convolved map texel size over the lobe width
 
 // A stratified set of directions distributed as cos^n about +z: Fibonacci lattice in
 // (cos^(n+1) theta, phi), so the radial density is uniform in the lobe's CDF.
@@ -126,8 +127,11 @@ Vec3 octahedral_direction(double s, double t) {
 
 EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMap> env, const LafortuneBrdf& brdf,
                                              std::optional<Vec3> camera_back, const Vec3& camera_right,
-                                             const Vec3& camera_up)
-    : env_(std::move(env)), cam_right_(camera_right), cam_up_(camera_up), cam_back_(camera_back.value_or(Vec3{0, 0, 1})) {
+                                             const Vec3& camera_up, std::optional<Vec3> view_axis)
+    : env_(std::move(env)),
+      cam_right_(camera_right),
+      cam_up_(camera_up),
+      cam_back_(camera_back.value_or(view_axis.value_or(Vec3{0, 0, 1}))) {
   // --- irradiance: each coarse source texel is a point light at the radiance-weighted
   // centroid of its level-0 texels, which keeps its first moment exact (so normals that see
   // the whole texel get the exact cosine integral).
@@ -184,25 +188,8 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
     if (sigma < 0.5 * texel) {
       s.direct = true;
     } else {
-      int w = static_cast<int>(std::ceil(2 * kPi / (kSharpTexelsPerSigma * sigma)));
-      w = std::clamp(w + (w & 1), 16, std::max(16, std::min(2048, 2 * base.width())));
-      const int h = std::max(8, w / 2);
-      s.convolved = moment_image(w, h);
-      const LobeSamples samples(l.n, kSharpSamples);
-      parallel_for_rows(h, 4, [&](int y0, int y1, int) {
-        for (int y = y0; y < y1; ++y)
-          for (int x = 0; x < w; ++x) {
-            const Vec3 r = latlong_direction((x + 0.5) / w, (y + 0.5) / h);  // map space
-            const Frame f = Frame::around(r);
-            LobeMoments m;
-            for (std::size_t i = 0; i < samples.local.size(); ++i) {
-              const Vec3 d = f.to_world(samples.local[i]);
-              m.add(residual_->radiance_filtered(env_->to_world(d), samples.solid_angle[i] * std::exp2(kFilterBias)), d);
-            }
-            m.scale(1.0 / static_cast<double>(samples.local.size()));
-            m.store(s.convolved, x, y);
-          }
-      });
+      s.convolved = convolved_moments(l, 1 / kSharpTexelsPerSigma);
+      const int w = s.convolved.width();
       if (!spikes_.empty()) {
         // The spikes' part is as sharp as the lobe itself: twice the resolution, so that
         // bilinear interpolation stays within ~1% of the peak.
@@ -214,7 +201,20 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
     sharp_.push_back(std::move(s));
   }
 
-  if (!wide_.empty() && camera_back) {
+  // Perspective (view_axis): the same table at the camera's axis, and per wide lobe a
+  // pre-convolved moment map for the correction from the axis to each pixel's view.
+  if (!wide_.empty() && !camera_back && view_axis) {
+    corrected_ = true;
+    for (const SpecularLobe& l : wide_) {
+      SharpLobe m;
+      m.lobe = l;
+      // Finer than a sharp lobe's: the correction is a difference of two lookups, whose
+      // interpolation errors do not cancel.
+      m.convolved = convolved_moments(l, kWideMomentTexelsPerSigma);
+      wide_moments_.push_back(std::move(m));
+    }
+  }
+  if (!wide_.empty() && (camera_back || view_axis)) {
     has_table_ = true;
     const int r = std::clamp(static_cast<int>(std::ceil(32 * std::sqrt(max_wide_n + 1))), 32, 256);
     wide_table_ = Image::rgb(r, r);
@@ -223,10 +223,36 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
         for (int x = 0; x < r; ++x) {
           const Vec3 nc = octahedral_direction((x + 0.5) / r, (y + 0.5) / r);
           const Vec3 n = cam_right_ * nc.x + cam_up_ * nc.y + cam_back_ * nc.z;
-          wide_table_.set_rgb(x, y, wide_lobes_sampled(n, cam_back_));
+          // Perspective: less the terms each pixel adds back at its own view (view_terms).
+          wide_table_.set_rgb(x, y, wide_lobes_sampled(n, cam_back_) - (corrected_ ? view_terms(n, cam_back_) : Vec3{}));
         }
     });
   }
+}
+
+Image EnvironmentIntegrator::convolved_moments(const SpecularLobe& l, double texels_per_sigma) const {
+  const Image& base = env_->level(0);
+  const double sigma = 1 / std::sqrt(l.n);
+  int w = static_cast<int>(std::ceil(2 * kPi * texels_per_sigma / sigma));
+  w = std::clamp(w + (w & 1), 16, std::max(16, std::min(2048, 2 * base.width())));
+  const int h = std::max(8, w / 2);
+  Image convolved = moment_image(w, h);
+  const LobeSamples samples(l.n, kSharpSamples);
+  parallel_for_rows(h, 4, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        const Vec3 r = latlong_direction((x + 0.5) / w, (y + 0.5) / h);  // map space
+        const Frame f = Frame::around(r);
+        LobeMoments m;
+        for (std::size_t i = 0; i < samples.local.size(); ++i) {
+          const Vec3 d = f.to_world(samples.local[i]);
+          m.add(residual_->radiance_filtered(env_->to_world(d), samples.solid_angle[i] * std::exp2(kFilterBias)), d);
+        }
+        m.scale(1.0 / static_cast<double>(samples.local.size()));
+        m.store(convolved, x, y);
+      }
+  });
+  return convolved;
 }
 
 void EnvironmentIntegrator::extract_spikes() {
@@ -403,6 +429,24 @@ Vec3 EnvironmentIntegrator::sharp_lobe(const SharpLobe& s, const Vec3& n, const 
   return mul(s.lobe.scaled_power(dl), reflected) * norm;
 }
 
+Vec3 EnvironmentIntegrator::view_terms(const Vec3& n, const Vec3& wo) const {
+  // A control variate: the moment approximation's errors (the horizon's clipping, read as if
+  // the light were uniform over the lobe) change slowly with the view, so the table holds the
+  // exact value less this at the camera's axis, and each pixel adds this at its own view. The
+  // small bright sources are exact point lights, here as in the table.
+  Vec3 total;
+  for (const SharpLobe& m : wide_moments_) total += sharp_lobe(m, n, wo);
+  for (const SpecularLobe& l : wide_) {
+    const Vec3 d = l.axis_world(n, wo);
+    for (const Spike& sp : clusters_) {
+      const Vec3 w = env_->to_world(sp.direction);
+      const double c = dot(w, n);
+      if (c > 0) total += mul(l.scaled_power(dot(w, d)), sp.power) * c;
+    }
+  }
+  return total;
+}
+
 Vec3 EnvironmentIntegrator::lobe_radiance(const Vec3& n, const Vec3& wo) const {
   Vec3 total;
   if (!wide_.empty()) {
@@ -410,6 +454,7 @@ Vec3 EnvironmentIntegrator::lobe_radiance(const Vec3& n, const Vec3& wo) const {
       double s, t;
       octahedral_coords({dot(n, cam_right_), dot(n, cam_up_), dot(n, cam_back_)}, s, t);
       total += table_bilinear(wide_table_, s, t, Edge::clamp);
+      if (corrected_) total += view_terms(n, wo);
     } else {
       total += wide_lobes_sampled(n, wo);
     }

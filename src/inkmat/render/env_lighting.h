@@ -18,7 +18,10 @@
 //    looked up in the mip level whose texel matches the sample's solid angle. It handles the
 //    cosine and the horizon exactly. With an orthographic camera wo is the same at every
 //    pixel, so the result depends on n alone and is tabulated once on an octahedral grid of
-//    camera-space normals (bilinear), which makes it free per pixel.
+//    camera-space normals (bilinear), which makes it free per pixel. With a perspective
+//    camera the table is made at the camera's axis, less the sharp lobes' moment
+//    approximation (below) there, and each pixel adds that approximation at its own view: a
+//    control variate, exact at the axis, whose error grows slowly off it (<= 2% at 20 degrees).
 //  * sharp lobes: a lat-long map of the environment pre-convolved with the lobe,
 //    P(r) = ∫ L(w) max(0, w·r)^n dw, at the resolution the lobe width needs; then
 //    lobe_radiance ≈ |D|^n e^{log_scale} P(D̂) (D̂·n)(n+1)/(n+2), where (n+1)/(n+2) is the
@@ -40,8 +43,12 @@ class EnvironmentIntegrator {
  public:
   /// `camera_back` (unit, world): with an orthographic camera, the direction towards the
   /// camera, the same at every pixel; it enables the per-normal table for wide lobes.
+  /// `view_axis` (unit, world), given instead of camera_back: a perspective camera's axis
+  /// (towards the camera). Wide lobes then take the same table at the axis, corrected for each
+  /// pixel's own view by the moment approximation's change from the axis (a control variate).
   EnvironmentIntegrator(std::shared_ptr<const EnvironmentMap> env, const LafortuneBrdf& brdf,
-                        std::optional<Vec3> camera_back, const Vec3& camera_right, const Vec3& camera_up);
+                        std::optional<Vec3> camera_back, const Vec3& camera_right, const Vec3& camera_up,
+                        std::optional<Vec3> view_axis = std::nullopt);
 
   Vec3 irradiance(const Vec3& n) const;
   Vec3 lobe_radiance(const Vec3& n, const Vec3& wo) const;
@@ -64,6 +71,10 @@ class EnvironmentIntegrator {
   void splat_spikes(const SpecularLobe& lobe, Image& convolved) const;
   Vec3 wide_lobes_sampled(const Vec3& n, const Vec3& wo) const;
   Vec3 sharp_lobe(const SharpLobe& s, const Vec3& n, const Vec3& wo) const;
+  Vec3 view_terms(const Vec3& n, const Vec3& wo) const;
+  /// The lat-long map of the residual environment convolved with the lobe (moments), at the
+  /// resolution its width needs.
+  Image convolved_moments(const SpecularLobe& l, double texels_per_sigma) const;
 
   std::shared_ptr<const EnvironmentMap> env_;
   std::shared_ptr<const EnvironmentMap> residual_;  // env_ with the spikes clipped off
@@ -75,6 +86,9 @@ class EnvironmentIntegrator {
   // Orthographic table of the wide lobes over camera-space normals (octahedral).
   bool has_table_ = false;
   Image wide_table_;
+  // Perspective: the wide lobes' moment maps for view_correction.
+  bool corrected_ = false;
+  std::vector<SharpLobe> wide_moments_;
   Vec3 cam_right_, cam_up_, cam_back_;
 };
 

@@ -44,7 +44,9 @@ class Shader {
     if (cam.projection == Camera::Projection::orthographic) fixed_view = cam.back();
     for (const auto& light : scene.lights)
       if (const auto* env = std::get_if<EnvironmentLight>(&light))
-        envs_.push_back(std::make_unique<EnvironmentIntegrator>(env->map, brdf_, fixed_view, cam.right(), cam.true_up()));
+        envs_.push_back(std::make_unique<EnvironmentIntegrator>(
+            env->map, brdf_, fixed_view, cam.right(), cam.true_up(),
+            fixed_view ? std::nullopt : std::optional<Vec3>(cam.back())));
   }
 
   Reflected shade(const Vec3& n, const Vec3& wo, const Vec3& position) const {
