@@ -329,6 +329,34 @@ TEST(SceneMaterials, TheDrawingHasALineBetweenThePartsWhenAsked) {
   EXPECT_GT(right, 20);
 }
 
+TEST(SceneMaterials, ABrokenModelExitsWith2AndWritesNothing) {
+  // Broken files of assimp-testmodels, and ones the test writes: each a message naming the
+  // file, exit 2, and nothing in the output folder.
+  std::vector<std::string> models = {"missing_mtl.obj", "utf16.obj", "points.ply", "nan.obj"};
+  const std::string set = "/usr/share/assimp/models";
+  for (const char* broken : {"glTF2/MissingBin/BoxTextured.gltf", "glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf",
+                             "glTF2/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "glTF2/wrongTypes/badArray.gltf",
+                             "invalid/malformed.obj", "invalid/empty.ply"})
+    if (std::filesystem::exists(set + "/" + broken)) models.push_back(set + "/" + broken);
+  TempDir dir;
+  write_text(dir.file("missing_mtl.obj"), "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  write_text(dir.file("utf16.obj"), std::string("\xff\xfev\0 \0" "0\0", 8));
+  write_text(dir.file("points.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                     "property float z\nend_header\n0 0 0\n");
+  write_text(dir.file("nan.obj"), "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+  for (const std::string& model : models) {
+    SCOPED_TRACE(model);
+    const std::string out = dir.file("out");
+    std::filesystem::create_directories(out);
+    write_text(dir.file("scene.json"), R"({"camera": {"frame": "auto"}, "object": {"mesh": ")" + model +
+                                           R"("}, "lights": [{"type": "directional", "to_light": [0, 0, 1]}]})");
+    const testing::CommandResult r = testing::run_cli("render -q " + dir.file("scene.json") + " -o " + out + "/d.svg --png " + out + "/d.png");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::is_empty(out)) << r.output;
+  }
+}
+
 TEST(SceneMaterials, AnalyzeWritesOneBlockPerMaterial) {
   TempDir dir;
   write_two_part_model(dir, kParts);
