@@ -196,6 +196,20 @@ TEST(LoadMesh, ObjMaterialsArePerTriangleAndReadFromTheMtl) {
   EXPECT_TRUE(m.automatic_normals);
 }
 
+TEST(LoadMesh, MtlBumpAndNormKeywordsNameTheirMaps) {
+  TempDir dir;
+  write_text(dir.file("maps.mtl"), "newmtl a\nKd 0.5 0.5 0.5\nbump height.png\nnewmtl b\nKd 0.5 0.5 0.5\nnorm normals.png\n");
+  write_text(dir.file("maps.obj"), "mtllib maps.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                   "usemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\n");
+  const TriangleMesh m = load_mesh(dir.file("maps.obj"));
+  ASSERT_EQ(m.materials.size(), 2u);
+  const MeshMaterial& a = m.materials[0].name == "a" ? m.materials[0] : m.materials[1];
+  const MeshMaterial& b = m.materials[0].name == "b" ? m.materials[0] : m.materials[1];
+  EXPECT_EQ(a.height_texture, dir.file("height.png"));
+  EXPECT_EQ(a.normal_texture, "");
+  EXPECT_EQ(b.normal_texture, dir.file("normals.png"));
+}
+
 TEST(LoadMesh, AMissingOrUnreadableMaterialLibraryIsNamed) {
   TempDir dir;
   write_text(dir.file("parts.obj"), two_part_obj("absent.mtl"));
