@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -315,6 +316,49 @@ TEST(LoadMesh, AMalformedPlyHeaderIsRefusedBeforeAssimpReadsIt) {
   } catch (const InputError& e) {
     EXPECT_NE(e.expected().find("no end_header"), std::string::npos) << e.what();
   }
+}
+
+TEST(LoadMesh, AReaderThatCrashesOrHangsIsAnInputError) {
+  // The model is read in a child process: a crash there, or a reader that never ends, is an
+  // error naming the file (faults injected into the child, docs/RELIABILITY.md).
+  TempDir dir;
+  write_text(dir.file("t.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  struct Env {
+    const char* name;
+    ~Env() { unsetenv(name); }
+  };
+  {
+    setenv("INKMAT_MESH_READER_FAULT", "crash", 1);
+    const Env restore{"INKMAT_MESH_READER_FAULT"};
+    try {
+      load_mesh(dir.file("t.obj"));
+      ADD_FAILURE() << "loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), dir.file("t.obj"));
+      EXPECT_NE(e.expected().find("crashed"), std::string::npos) << e.what();
+    }
+  }
+  {
+    setenv("INKMAT_MESH_READER_FAULT", "hang", 1);
+    setenv("INKMAT_MESH_READER_SECONDS", "1", 1);
+    const Env restore{"INKMAT_MESH_READER_FAULT"}, restore_seconds{"INKMAT_MESH_READER_SECONDS"};
+    try {
+      load_mesh(dir.file("t.obj"));
+      ADD_FAILURE() << "loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(e.expected().find("longer than 1 s"), std::string::npos) << e.what();
+    }
+  }
+  // Without a fault, the child's mesh is the one read here, bit for bit.
+  const TriangleMesh isolated = load_mesh(dir.file("t.obj")), here = load_mesh_in_process(dir.file("t.obj"));
+  EXPECT_EQ(isolated.positions.size(), here.positions.size());
+  for (std::size_t i = 0; i < here.positions.size(); ++i) {
+    EXPECT_EQ(isolated.positions[i].x, here.positions[i].x);
+    EXPECT_EQ(isolated.normals[i].z, here.normals[i].z);
+    EXPECT_EQ(isolated.tangents[i].x, here.tangents[i].x);
+  }
+  EXPECT_EQ(isolated.indices, here.indices);
+  EXPECT_EQ(isolated.triangle_materials, here.triangle_materials);
 }
 
 TEST(LoadMesh, PointsAndLinesOnlyHaveNoTriangles) {

@@ -1,4 +1,4 @@
-// libFuzzer target: the mesh reader (scene/mesh.h: load_mesh: an OBJ through the text check,
+// libFuzzer target: the mesh reader (scene/mesh.h: load_mesh_in_process: an OBJ through the text check,
 // glTF, PLY and STL through Assimp) and the Embree scene built on what it returns.
 #include <algorithm>
 #include <cmath>
@@ -31,7 +31,7 @@ std::string name_for(const std::uint8_t* data, std::size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = inkmat_fuzz::write_scratch_file(name_for(data, size), data, size);
   try {
-    const inkmat::TriangleMesh mesh = inkmat::load_mesh(path);
+    const inkmat::TriangleMesh mesh = inkmat::load_mesh_in_process(path);
     // What the reader promises (mesh.h): indices in range, unit normals, finite positions.
     if (mesh.triangle_count() == 0) __builtin_trap();
     for (std::uint32_t i : mesh.indices)

@@ -89,7 +89,12 @@ struct TriangleMesh {
 /// InputError(path, part, what) on any problem: part is "line N" for an OBJ, the mesh or
 /// material's name, or "" for the whole file; path is the file at fault (a .mtl or .bin the
 /// model names is named itself).
+/// The model is read in a child process (fork): a crash of the reader, or a reader that does
+/// not finish within 60 s + 1 s per 16 MiB, is an InputError naming the file.
 TriangleMesh load_mesh(const std::string& path);
+/// The same in this process, unprotected from the reader's own faults: for the fuzzer, which
+/// must see them.
+TriangleMesh load_mesh_in_process(const std::string& path);
 
 /// What a mesh is built from: triangles indexing per-vertex arrays (normals and uvs empty when
 /// the file lacks them). build_mesh welds equal vertices, makes the missing normals, UVs and

@@ -1,4 +1,5 @@
-// load_mesh: a model file through Assimp into a MeshSource, then build_mesh (mesh.cpp).
+// load_mesh_in_process: a model file through Assimp into a MeshSource, then build_mesh
+// (mesh.cpp). load_mesh (mesh_isolation.cpp) runs it in a child process.
 //
 // Every file Assimp opens (the model, an OBJ's .mtl, a glTF's .bin) goes through the input
 // gate of core/input_file.h, so a FIFO, a folder or an oversized file is refused by name, and
@@ -258,7 +259,7 @@ std::string plain_reason(const std::string& assimp_message) {
 
 }  // namespace
 
-TriangleMesh load_mesh(const std::string& path) {
+TriangleMesh load_mesh_in_process(const std::string& path) {
   check_input_file(path, kMeshFileLimit);  // the model itself, before Assimp touches it
   const std::string ext = extension_of(path);
   ObjTextFacts obj;

@@ -1,0 +1,312 @@
+// load_mesh: the model read in a child process (load_mesh_in_process there), the mesh sent
+// back through a pipe. Assimp's readers of some fifty formats are not all proof against
+// malformed files (fuzzing found an endless loop in its PLY reader in a minute); a crash or a
+// hang of the child is an InputError naming the file, never the end of the caller.
+#include <inkmat/scene/mesh.h>
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <inkmat/core/error.h>
+#include <inkmat/core/input_file.h>
+
+namespace inkmat {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The mesh as bytes: sizes as 64-bit, arrays as their raw bytes (both ends are this program).
+// ---------------------------------------------------------------------------------------------
+
+class Writer {
+ public:
+  template <typename T>
+  void pod(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void text(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    out_ += s;
+  }
+  template <typename T>
+  void array(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  const std::string& bytes() const { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& in, std::size_t start) : in_(in), pos_(start) {}
+  template <typename T>
+  T pod() {
+    T v;
+    take(&v, sizeof v);
+    return v;
+  }
+  std::string text() {
+    std::string s(count(1), '\0');
+    take(s.data(), s.size());
+    return s;
+  }
+  template <typename T>
+  std::vector<T> array() {
+    std::vector<T> v(count(sizeof(T)));
+    take(v.data(), v.size() * sizeof(T));
+    return v;
+  }
+
+ private:
+  std::size_t count(std::size_t item) {
+    const auto n = pod<std::uint64_t>();
+    if (n > (in_.size() - pos_) / item) throw std::runtime_error("mesh reader: truncated reply");
+    return static_cast<std::size_t>(n);
+  }
+  void take(void* out, std::size_t n) {
+    if (n > in_.size() - pos_) throw std::runtime_error("mesh reader: truncated reply");
+    std::memcpy(out, in_.data() + pos_, n);
+    pos_ += n;
+  }
+  const std::string& in_;
+  std::size_t pos_;
+};
+
+void write_vec3s(Writer& w, const std::vector<Vec3>& v) { w.array(v); }
+
+std::string encode(const TriangleMesh& m) {
+  Writer w;
+  write_vec3s(w, m.positions);
+  write_vec3s(w, m.normals);
+  w.array(m.us);
+  w.array(m.vs);
+  write_vec3s(w, m.tangents);
+  w.array(m.tangent_signs);
+  w.array(m.indices);
+  w.array(m.triangle_materials);
+  w.pod<std::uint64_t>(m.materials.size());
+  for (const MeshMaterial& mat : m.materials) {
+    w.text(mat.name);
+    w.pod(mat.model);
+    w.pod(mat.diffuse);
+    w.pod(mat.specular);
+    w.pod(mat.shininess);
+    w.pod(mat.base_color);
+    w.pod(mat.metallic);
+    w.pod(mat.roughness);
+    w.text(mat.diffuse_texture);
+    w.text(mat.normal_texture);
+    w.text(mat.height_texture);
+    w.pod(mat.normal_scale);
+    w.pod(mat.bump_scale);
+  }
+  w.pod<std::uint64_t>(m.embedded_textures.size());
+  for (const EmbeddedTexture& t : m.embedded_textures) {
+    w.text(t.extension);
+    w.text(t.bytes);
+    w.pod(t.width);
+    w.pod(t.height);
+  }
+  w.pod<std::uint64_t>(m.cameras.size());
+  for (const MeshCamera& c : m.cameras) {
+    w.text(c.name);
+    w.pod(c.position);
+    w.pod(c.direction);
+    w.pod(c.up);
+    w.pod(c.orthographic);
+    w.pod(c.horizontal_fov_rad);
+    w.pod(c.orthographic_half_width);
+    w.pod(c.aspect);
+  }
+  w.pod(m.automatic_uvs);
+  w.pod(m.automatic_normals);
+  return w.bytes();
+}
+
+TriangleMesh decode(Reader& r) {
+  TriangleMesh m;
+  m.positions = r.array<Vec3>();
+  m.normals = r.array<Vec3>();
+  m.us = r.array<double>();
+  m.vs = r.array<double>();
+  m.tangents = r.array<Vec3>();
+  m.tangent_signs = r.array<double>();
+  m.indices = r.array<std::uint32_t>();
+  m.triangle_materials = r.array<std::uint32_t>();
+  const auto materials = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < materials && k < (1u << 20); ++k) {
+    MeshMaterial mat;
+    mat.name = r.text();
+    mat.model = r.pod<MeshMaterial::Model>();
+    mat.diffuse = r.pod<Vec3>();
+    mat.specular = r.pod<Vec3>();
+    mat.shininess = r.pod<double>();
+    mat.base_color = r.pod<Vec3>();
+    mat.metallic = r.pod<double>();
+    mat.roughness = r.pod<double>();
+    mat.diffuse_texture = r.text();
+    mat.normal_texture = r.text();
+    mat.height_texture = r.text();
+    mat.normal_scale = r.pod<double>();
+    mat.bump_scale = r.pod<double>();
+    m.materials.push_back(std::move(mat));
+  }
+  const auto textures = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < textures && k < (1u << 20); ++k) {
+    EmbeddedTexture t;
+    t.extension = r.text();
+    t.bytes = r.text();
+    t.width = r.pod<int>();
+    t.height = r.pod<int>();
+    m.embedded_textures.push_back(std::move(t));
+  }
+  const auto cameras = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < cameras && k < (1u << 20); ++k) {
+    MeshCamera c;
+    c.name = r.text();
+    c.position = r.pod<Vec3>();
+    c.direction = r.pod<Vec3>();
+    c.up = r.pod<Vec3>();
+    c.orthographic = r.pod<bool>();
+    c.horizontal_fov_rad = r.pod<double>();
+    c.orthographic_half_width = r.pod<double>();
+    c.aspect = r.pod<double>();
+    m.cameras.push_back(std::move(c));
+  }
+  m.automatic_uvs = r.pod<bool>();
+  m.automatic_normals = r.pod<bool>();
+  return m;
+}
+
+// The reply's first byte.
+enum class Reply : char { mesh = 0, input_error = 1, other_error = 2 };
+
+/// The child: reads the model, writes the reply, and leaves at once (_exit: no atexit
+/// handlers, no leak check, no flushing of the parent's buffers).
+[[noreturn]] void serve(int fd, const std::string& path) {
+  // The parent's SIGINT/SIGTERM handlers remove its staged outputs: not the child's to run.
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  // Fault injection for the tests (docs/RELIABILITY.md): a reader that crashes or never ends.
+  if (const char* fault = std::getenv("INKMAT_MESH_READER_FAULT")) {
+    if (std::strcmp(fault, "crash") == 0) std::raise(SIGSEGV);
+    if (std::strcmp(fault, "hang") == 0)
+      for (;;) ::pause();
+  }
+  std::string reply;
+  try {
+    const TriangleMesh mesh = load_mesh_in_process(path);
+    reply = std::string(1, static_cast<char>(Reply::mesh)) + encode(mesh);
+  } catch (const InputError& e) {
+    Writer w;
+    w.text(e.file());
+    w.text(e.where());
+    w.text(e.expected());
+    reply = std::string(1, static_cast<char>(Reply::input_error)) + w.bytes();
+  } catch (const std::exception& e) {
+    Writer w;
+    w.text(e.what());
+    reply = std::string(1, static_cast<char>(Reply::other_error)) + w.bytes();
+  } catch (...) {
+    _exit(3);
+  }
+  for (std::size_t done = 0; done < reply.size();) {
+    const ssize_t n = ::write(fd, reply.data() + done, reply.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) _exit(4);
+    done += static_cast<std::size_t>(n);
+  }
+  _exit(0);
+}
+
+/// How long the child may take: generous for the largest files (a 1 GiB model), a bound for
+/// an endless loop.
+std::chrono::seconds time_limit(std::uintmax_t bytes) {
+  if (const char* s = std::getenv("INKMAT_MESH_READER_SECONDS")) return std::chrono::seconds(std::max(1, std::atoi(s)));  // tests
+  return std::chrono::seconds(60 + static_cast<long long>(bytes >> 24));  // + 1 s per 16 MiB
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::string& path) {
+  const std::uintmax_t bytes = check_input_file(path, kMeshFileLimit);
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("load_mesh: pipe failed: " + std::string(std::strerror(errno)));
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw std::runtime_error("load_mesh: fork failed: " + std::string(std::strerror(errno)));
+  }
+  if (child == 0) {
+    ::close(fds[0]);
+    serve(fds[1], path);
+  }
+  ::close(fds[1]);
+
+  // Read the reply as it comes (it may exceed the pipe's buffer), within the time limit.
+  std::string reply;
+  const auto deadline = std::chrono::steady_clock::now() + time_limit(bytes);
+  bool timed_out = false;
+  std::vector<char> chunk(1 << 20);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) continue;
+    const ssize_t n = ::read(fds[0], chunk.data(), chunk.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // the child closed its end (done, or dead)
+    reply.append(chunk.data(), static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(child, SIGKILL);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    throw InputError(path, "", "reading the model took longer than " + std::to_string(time_limit(bytes).count()) +
+                                   " s and was stopped (Assimp does not finish on this file)");
+  }
+  if (WIFSIGNALED(status)) {
+    throw InputError(path, "", "the model reader crashed on this file (Assimp " + std::string("5.2, signal ") +
+                                   std::to_string(WTERMSIG(status)) + "): it is malformed or of a kind Assimp mishandles");
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || reply.empty()) {
+    throw std::runtime_error("load_mesh: the reader process failed (exit " +
+                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  }
+  Reader r(reply, 1);
+  switch (static_cast<Reply>(reply[0])) {
+    case Reply::mesh: return decode(r);
+    case Reply::input_error: {
+      std::string file = r.text(), where = r.text(), what = r.text();
+      throw InputError(std::move(file), std::move(where), std::move(what));
+    }
+    default: throw std::runtime_error(r.text());
+  }
+}
+
+}  // namespace inkmat
