@@ -225,10 +225,18 @@ inkmat_stage(inkmat_reports FOLDERS reports
   PUBLIC inkmat::inkmat
   PRIVATE PkgConfig::CAIRO PkgConfig::PLPLOT opencv::imgproc opencv::core)
 
+# The model reader program, which load_mesh runs so that a fault of Assimp's ends there
+# (scene/mesh_isolation.cpp); every program that may read a model depends on it.
+add_executable(inkmat_mesh_reader apps/mesh_reader/main.cpp)
+target_link_libraries(inkmat_mesh_reader PRIVATE inkmat_scene)
+inkmat_defaults(inkmat_mesh_reader)
+target_compile_definitions(inkmat_scene PRIVATE INKMAT_MESH_READER="$<TARGET_FILE:inkmat_mesh_reader>")
+
 add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp apps/inkmat/schema_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
 target_link_libraries(inkmat_cli PRIVATE inkmat_reports CLI11::CLI11)
 inkmat_defaults(inkmat_cli)
+add_dependencies(inkmat_cli inkmat_mesh_reader)
 
 if(INKMAT_BUILD_TESTS)
   enable_testing()
@@ -284,6 +292,7 @@ if(INKMAT_BUILD_TESTS)
     INKMAT_CLI="$<TARGET_FILE:inkmat_cli>")
   add_dependencies(inkmat_tests inkmat_cli)
   inkmat_defaults(inkmat_tests)
+  add_dependencies(inkmat_tests inkmat_mesh_reader)
   include(cmake/InkmatTestSuites.cmake)
   inkmat_add_test_suites(inkmat_tests TIMEOUT 900)
   # The image IO tests write their fixtures with OpenImageIO itself (tiled, mip-mapped files):
@@ -352,5 +361,6 @@ if(INKMAT_BUILD_BENCH)
   add_executable(inkmat_bench bench/render_bench.cpp bench/analysis_bench.cpp bench/stipple_bench.cpp bench/hatch_bench.cpp bench/flow_hatch_bench.cpp bench/engine_bench.cpp bench/image_io_bench.cpp bench/plot_output_bench.cpp bench/plot_paths_bench.cpp bench/model_bench.cpp)
   target_link_libraries(inkmat_bench PRIVATE inkmat_reports benchmark::benchmark)
   inkmat_defaults(inkmat_bench)
+  add_dependencies(inkmat_bench inkmat_mesh_reader)
   target_compile_definitions(inkmat_bench PRIVATE INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
 endif()

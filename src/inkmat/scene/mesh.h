@@ -89,12 +89,16 @@ struct TriangleMesh {
 /// InputError(path, part, what) on any problem: part is "line N" for an OBJ, the mesh or
 /// material's name, or "" for the whole file; path is the file at fault (a .mtl or .bin the
 /// model names is named itself).
-/// The model is read in a child process (fork): a crash of the reader, or a reader that does
-/// not finish within 60 s + 1 s per 16 MiB, is an InputError naming the file.
+/// The model is read by a separate program (inkmat_mesh_reader, beside the executable or where
+/// the build put it): a crash of the reader, or a reader that does not finish within 60 s +
+/// 1 s per 16 MiB, is an InputError naming the file.
 TriangleMesh load_mesh(const std::string& path);
 /// The same in this process, unprotected from the reader's own faults: for the fuzzer, which
-/// must see them.
+/// must see them, and the reader program.
 TriangleMesh load_mesh_in_process(const std::string& path);
+/// The reader program's work: load_mesh_in_process, the mesh or the error written to `fd` for
+/// load_mesh to decode. Returns the program's exit code.
+int serve_mesh_reply(int fd, const std::string& path);
 
 /// What a mesh is built from: triangles indexing per-vertex arrays (normals and uvs empty when
 /// the file lacks them). build_mesh welds equal vertices, makes the missing normals, UVs and

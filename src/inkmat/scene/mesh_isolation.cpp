@@ -1,13 +1,16 @@
-// load_mesh: the model read in a child process (load_mesh_in_process there), the mesh sent
-// back through a pipe. Assimp's readers of some fifty formats are not all proof against
+// load_mesh: the model read by a separate program, inkmat_mesh_reader (load_mesh_in_process
+// there, serve_mesh_reply), the mesh sent back through a pipe. Assimp's readers of some fifty formats are not all proof against
 // malformed files (fuzzing found an endless loop in its PLY reader in a minute); a crash or a
 // hang of the child is an InputError naming the file, never the end of the caller.
 #include <inkmat/scene/mesh.h>
 
 #include <poll.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <filesystem>
 
 #include <algorithm>
 #include <cerrno>
@@ -198,45 +201,7 @@ TriangleMesh decode(Reader& r) {
 // The reply's first byte.
 enum class Reply : char { mesh = 0, input_error = 1, other_error = 2 };
 
-/// The child: reads the model, writes the reply, and leaves at once (_exit: no atexit
-/// handlers, no leak check, no flushing of the parent's buffers).
-[[noreturn]] void serve(int fd, const std::string& path) {
-  // The parent's SIGINT/SIGTERM handlers remove its staged outputs: not the child's to run.
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  // Fault injection for the tests (docs/RELIABILITY.md): a reader that crashes or never ends.
-  if (const char* fault = std::getenv("INKMAT_MESH_READER_FAULT")) {
-    if (std::strcmp(fault, "crash") == 0) std::raise(SIGSEGV);
-    if (std::strcmp(fault, "hang") == 0)
-      for (;;) ::pause();
-  }
-  std::string reply;
-  try {
-    const TriangleMesh mesh = load_mesh_in_process(path);
-    reply = std::string(1, static_cast<char>(Reply::mesh)) + encode(mesh);
-  } catch (const InputError& e) {
-    Writer w;
-    w.text(e.file());
-    w.text(e.where());
-    w.text(e.expected());
-    reply = std::string(1, static_cast<char>(Reply::input_error)) + w.bytes();
-  } catch (const std::exception& e) {
-    Writer w;
-    w.text(e.what());
-    reply = std::string(1, static_cast<char>(Reply::other_error)) + w.bytes();
-  } catch (...) {
-    _exit(3);
-  }
-  for (std::size_t done = 0; done < reply.size();) {
-    const ssize_t n = ::write(fd, reply.data() + done, reply.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) _exit(4);
-    done += static_cast<std::size_t>(n);
-  }
-  _exit(0);
-}
-
-/// How long the child may take: generous for the largest files (a 1 GiB model), a bound for
+/// How long the reader may take: generous for the largest files (a 1 GiB model), a bound for
 /// an endless loop.
 std::chrono::seconds time_limit(std::uintmax_t bytes) {
   if (const char* s = std::getenv("INKMAT_MESH_READER_SECONDS")) return std::chrono::seconds(std::max(1, std::atoi(s)));  // tests
@@ -245,21 +210,106 @@ std::chrono::seconds time_limit(std::uintmax_t bytes) {
 
 }  // namespace
 
+int serve_mesh_reply(int fd, const std::string& path) {
+  // Fault injection for the tests (docs/RELIABILITY.md): a reader that crashes or never ends.
+  if (const char* fault = std::getenv("INKMAT_MESH_READER_FAULT")) {
+    if (std::strcmp(fault, "crash") == 0) std::raise(SIGSEGV);
+    if (std::strcmp(fault, "hang") == 0)
+      for (;;) ::pause();
+  }
+  std::string reply(1, static_cast<char>(Reply::mesh));
+  try {
+    reply += encode(load_mesh_in_process(path));
+  } catch (const InputError& e) {
+    Writer w;
+    w.text(e.file());
+    w.text(e.where());
+    w.text(e.expected());
+    reply.assign(1, static_cast<char>(Reply::input_error));
+    reply += w.bytes();
+  } catch (const std::exception& e) {
+    Writer w;
+    w.text(e.what());
+    reply.assign(1, static_cast<char>(Reply::other_error));
+    reply += w.bytes();
+  }
+  for (std::size_t done = 0; done < reply.size();) {
+    const ssize_t n = ::write(fd, reply.data() + done, reply.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return 4;
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
+namespace {
+/// The reader program: beside this program's own executable when installed (bin/), else where
+/// the build put it.
+std::string reader_program() {
+#ifndef INKMAT_MESH_READER
+#define INKMAT_MESH_READER ""
+#endif
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path beside = self.parent_path() / "inkmat_mesh_reader";
+    if (std::filesystem::is_regular_file(beside, ec)) return beside.string();
+  }
+  return INKMAT_MESH_READER;
+}
+}  // namespace
+
 TriangleMesh load_mesh(const std::string& path) {
   const std::uintmax_t bytes = check_input_file(path, kMeshFileLimit);
+  const std::string program = reader_program();
+  std::error_code ec;
+  // Without the reader program (a library copied without it), read here, unprotected.
+  if (program.empty() || !std::filesystem::is_regular_file(program, ec)) return load_mesh_in_process(path);
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("load_mesh: pipe failed: " + std::string(std::strerror(errno)));
-  const pid_t child = ::fork();
-  if (child < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw std::runtime_error("load_mesh: fork failed: " + std::string(std::strerror(errno)));
+  // posix_spawn, not fork: a process that has loaded the image codec maps hundreds of
+  // libraries, and copying its page tables cost 0.1-0.3 s a model.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t defaults;  // the caller's SIGINT/SIGTERM handlers remove its outputs: not the reader's
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  sigaddset(&defaults, SIGPIPE);
+  posix_spawnattr_setsigdefault(&attributes, &defaults);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  std::string arg0 = program, arg1 = path;
+  char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  // The reader's environment is ours, with transparent huge pages for malloc: a fresh process
+  // faults in every page of its ~600 MB for a million triangles, 3.4 s in all with 4 KiB pages
+  // against 2.2 s with 2 MiB ones.
+  std::vector<std::string> env_strings;
+  std::string tunables = "GLIBC_TUNABLES=glibc.malloc.hugetlb=1";
+  for (char** e = environ; *e; ++e) {
+    if (std::strncmp(*e, "GLIBC_TUNABLES=", 15) == 0) tunables = std::string(*e) + ":glibc.malloc.hugetlb=1";
+    else env_strings.emplace_back(*e);
   }
-  if (child == 0) {
-    ::close(fds[0]);
-    serve(fds[1], path);
-  }
+  env_strings.push_back(tunables);
+  std::vector<char*> envp;
+  for (std::string& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t child = 0;
+  const int spawned = ::posix_spawn(&child, program.c_str(), &actions, &attributes, argv, envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   ::close(fds[1]);
+  if (spawned != 0) {
+    ::close(fds[0]);
+    throw std::runtime_error("load_mesh: cannot run " + program + ": " + std::strerror(spawned));
+  }
 
   // Read the reply as it comes (it may exceed the pipe's buffer), within the time limit.
   std::string reply;
