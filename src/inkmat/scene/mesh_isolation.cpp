@@ -340,9 +340,13 @@ TriangleMesh load_mesh(const std::string& path) {
     throw InputError(path, "", "reading the model took longer than " + std::to_string(time_limit(bytes).count()) +
                                    " s and was stopped (Assimp does not finish on this file)");
   }
-  if (WIFSIGNALED(status)) {
-    throw InputError(path, "", "the model reader crashed on this file (Assimp " + std::string("5.2, signal ") +
-                                   std::to_string(WTERMSIG(status)) + "): it is malformed or of a kind Assimp mishandles");
+  // A crash: killed by a signal, or (a sanitized build catches the signal itself) an exit
+  // without a reply.
+  if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) != 0 && reply.empty())) {
+    const std::string how = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
+                                                : "exit " + std::to_string(WEXITSTATUS(status));
+    throw InputError(path, "", "the model reader crashed on this file (Assimp 5.2, " + how +
+                                   "): it is malformed or of a kind Assimp mishandles");
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || reply.empty()) {
     throw std::runtime_error("load_mesh: the reader process failed (exit " +
