@@ -37,18 +37,24 @@ namespace {
 class Writer {
  public:
   template <typename T>
-  void pod(const T& v) {
+  void operator()(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     out_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
-  void text(const std::string& s) {
-    pod<std::uint64_t>(s.size());
+  void operator()(const std::string& s) {
+    (*this)(std::uint64_t{s.size()});
     out_ += s;
   }
+  void operator()(const char*) = delete;  // a pointer would be written, not its text
   template <typename T>
-  void array(const std::vector<T>& v) {
-    pod<std::uint64_t>(v.size());
+  void operator()(const std::vector<T>& v) {
+    (*this)(std::uint64_t{v.size()});
     out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  template <typename T, typename Each>
+  void list(const std::vector<T>& items, Each each) {
+    (*this)(std::uint64_t{items.size()});
+    for (const T& item : items) each(item);
   }
   const std::string& bytes() const { return out_; }
 
@@ -60,26 +66,29 @@ class Reader {
  public:
   Reader(const std::string& in, std::size_t start) : in_(in), pos_(start) {}
   template <typename T>
-  T pod() {
-    T v;
+  void operator()(T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
     take(&v, sizeof v);
-    return v;
   }
-  std::string text() {
-    std::string s(count(1), '\0');
+  void operator()(std::string& s) {
+    s.assign(count(1), '\0');
     take(s.data(), s.size());
-    return s;
   }
   template <typename T>
-  std::vector<T> array() {
-    std::vector<T> v(count(sizeof(T)));
+  void operator()(std::vector<T>& v) {
+    v.resize(count(sizeof(T)));
     take(v.data(), v.size() * sizeof(T));
-    return v;
+  }
+  template <typename T, typename Each>
+  void list(std::vector<T>& items, Each each) {
+    items.resize(count(1));  // each item takes a byte at least
+    for (T& item : items) each(item);
   }
 
  private:
   std::size_t count(std::size_t item) {
-    const auto n = pod<std::uint64_t>();
+    std::uint64_t n = 0;
+    (*this)(n);
     if (n > (in_.size() - pos_) / item) throw std::runtime_error("mesh reader: truncated reply");
     return static_cast<std::size_t>(n);
   }
@@ -92,109 +101,61 @@ class Reader {
   std::size_t pos_;
 };
 
-void write_vec3s(Writer& w, const std::vector<Vec3>& v) { w.array(v); }
+/// Every field of the mesh, in one order, for the Writer (Mesh const) and the Reader alike.
+template <typename IO, typename Mesh>
+void transfer(IO& io, Mesh& m) {
+  io(m.positions);
+  io(m.normals);
+  io(m.us);
+  io(m.vs);
+  io(m.tangents);
+  io(m.tangent_signs);
+  io(m.indices);
+  io(m.triangle_materials);
+  io.list(m.materials, [&](auto& mat) {
+    io(mat.name);
+    io(mat.model);
+    io(mat.diffuse);
+    io(mat.specular);
+    io(mat.shininess);
+    io(mat.base_color);
+    io(mat.metallic);
+    io(mat.roughness);
+    io(mat.diffuse_texture);
+    io(mat.normal_texture);
+    io(mat.height_texture);
+    io(mat.normal_scale);
+    io(mat.bump_scale);
+  });
+  io.list(m.embedded_textures, [&](auto& t) {
+    io(t.extension);
+    io(t.bytes);
+    io(t.width);
+    io(t.height);
+  });
+  io.list(m.cameras, [&](auto& c) {
+    io(c.name);
+    io(c.position);
+    io(c.direction);
+    io(c.up);
+    io(c.orthographic);
+    io(c.horizontal_fov_rad);
+    io(c.orthographic_half_width);
+    io(c.aspect);
+  });
+  io(m.automatic_uvs);
+  io(m.automatic_normals);
+}
 
 std::string encode(const TriangleMesh& m) {
   Writer w;
-  write_vec3s(w, m.positions);
-  write_vec3s(w, m.normals);
-  w.array(m.us);
-  w.array(m.vs);
-  write_vec3s(w, m.tangents);
-  w.array(m.tangent_signs);
-  w.array(m.indices);
-  w.array(m.triangle_materials);
-  w.pod<std::uint64_t>(m.materials.size());
-  for (const MeshMaterial& mat : m.materials) {
-    w.text(mat.name);
-    w.pod(mat.model);
-    w.pod(mat.diffuse);
-    w.pod(mat.specular);
-    w.pod(mat.shininess);
-    w.pod(mat.base_color);
-    w.pod(mat.metallic);
-    w.pod(mat.roughness);
-    w.text(mat.diffuse_texture);
-    w.text(mat.normal_texture);
-    w.text(mat.height_texture);
-    w.pod(mat.normal_scale);
-    w.pod(mat.bump_scale);
-  }
-  w.pod<std::uint64_t>(m.embedded_textures.size());
-  for (const EmbeddedTexture& t : m.embedded_textures) {
-    w.text(t.extension);
-    w.text(t.bytes);
-    w.pod(t.width);
-    w.pod(t.height);
-  }
-  w.pod<std::uint64_t>(m.cameras.size());
-  for (const MeshCamera& c : m.cameras) {
-    w.text(c.name);
-    w.pod(c.position);
-    w.pod(c.direction);
-    w.pod(c.up);
-    w.pod(c.orthographic);
-    w.pod(c.horizontal_fov_rad);
-    w.pod(c.orthographic_half_width);
-    w.pod(c.aspect);
-  }
-  w.pod(m.automatic_uvs);
-  w.pod(m.automatic_normals);
+  transfer(w, m);
   return w.bytes();
 }
 
 TriangleMesh decode(Reader& r) {
   TriangleMesh m;
-  m.positions = r.array<Vec3>();
-  m.normals = r.array<Vec3>();
-  m.us = r.array<double>();
-  m.vs = r.array<double>();
-  m.tangents = r.array<Vec3>();
-  m.tangent_signs = r.array<double>();
-  m.indices = r.array<std::uint32_t>();
-  m.triangle_materials = r.array<std::uint32_t>();
-  const auto materials = r.pod<std::uint64_t>();
-  for (std::uint64_t k = 0; k < materials && k < (1u << 20); ++k) {
-    MeshMaterial mat;
-    mat.name = r.text();
-    mat.model = r.pod<MeshMaterial::Model>();
-    mat.diffuse = r.pod<Vec3>();
-    mat.specular = r.pod<Vec3>();
-    mat.shininess = r.pod<double>();
-    mat.base_color = r.pod<Vec3>();
-    mat.metallic = r.pod<double>();
-    mat.roughness = r.pod<double>();
-    mat.diffuse_texture = r.text();
-    mat.normal_texture = r.text();
-    mat.height_texture = r.text();
-    mat.normal_scale = r.pod<double>();
-    mat.bump_scale = r.pod<double>();
-    m.materials.push_back(std::move(mat));
-  }
-  const auto textures = r.pod<std::uint64_t>();
-  for (std::uint64_t k = 0; k < textures && k < (1u << 20); ++k) {
-    EmbeddedTexture t;
-    t.extension = r.text();
-    t.bytes = r.text();
-    t.width = r.pod<int>();
-    t.height = r.pod<int>();
-    m.embedded_textures.push_back(std::move(t));
-  }
-  const auto cameras = r.pod<std::uint64_t>();
-  for (std::uint64_t k = 0; k < cameras && k < (1u << 20); ++k) {
-    MeshCamera c;
-    c.name = r.text();
-    c.position = r.pod<Vec3>();
-    c.direction = r.pod<Vec3>();
-    c.up = r.pod<Vec3>();
-    c.orthographic = r.pod<bool>();
-    c.horizontal_fov_rad = r.pod<double>();
-    c.orthographic_half_width = r.pod<double>();
-    c.aspect = r.pod<double>();
-    m.cameras.push_back(std::move(c));
-  }
-  m.automatic_uvs = r.pod<bool>();
-  m.automatic_normals = r.pod<bool>();
+  transfer(r, m);
   return m;
 }
 
@@ -222,14 +183,14 @@ int serve_mesh_reply(int fd, const std::string& path) {
     reply += encode(load_mesh_in_process(path));
   } catch (const InputError& e) {
     Writer w;
-    w.text(e.file());
-    w.text(e.where());
-    w.text(e.expected());
+    w(e.file());
+    w(e.where());
+    w(e.expected());
     reply.assign(1, static_cast<char>(Reply::input_error));
     reply += w.bytes();
   } catch (const std::exception& e) {
     Writer w;
-    w.text(e.what());
+    w(std::string(e.what()));
     reply.assign(1, static_cast<char>(Reply::other_error));
     reply += w.bytes();
   }
@@ -356,10 +317,17 @@ TriangleMesh load_mesh(const std::string& path) {
   switch (static_cast<Reply>(reply[0])) {
     case Reply::mesh: return decode(r);
     case Reply::input_error: {
-      std::string file = r.text(), where = r.text(), what = r.text();
+      std::string file, where, what;
+      r(file);
+      r(where);
+      r(what);
       throw InputError(std::move(file), std::move(where), std::move(what));
     }
-    default: throw std::runtime_error(r.text());
+    default: {
+      std::string what;
+      r(what);
+      throw std::runtime_error(what);
+    }
   }
 }
 
