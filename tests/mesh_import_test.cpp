@@ -361,6 +361,21 @@ TEST(LoadMesh, AReaderThatCrashesOrHangsIsAnInputError) {
   EXPECT_EQ(isolated.triangle_materials, here.triangle_materials);
 }
 
+TEST(LoadMesh, AMalformedPlyFaceDoesNotAbortTheReader) {
+  // Found by fuzz_mesh in CI: on this face line Assimp's triangulation step failed its
+  // assertion and aborted the process; polygons are now triangulated by us.
+  TempDir dir;
+  write_text(dir.file("face.ply"),
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n[3 0 1 2*");
+  try {
+    const TriangleMesh m = load_mesh_in_process(dir.file("face.ply"));
+    expect_valid(m, "face.ply");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir.file("face.ply"));
+  }
+}
+
 TEST(LoadMesh, PointsAndLinesOnlyHaveNoTriangles) {
   TempDir dir;
   write_text(dir.file("points.ply"),

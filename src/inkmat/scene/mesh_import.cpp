@@ -285,10 +285,11 @@ TriangleMesh load_mesh_in_process(const std::string& path) {
     io->preloaded_bytes = std::move(obj_text);
   }
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Triangulate polygons, leave out points and lines, and check every index against its array
-  // before we read one. The node graph is walked here (placed_meshes), not flattened by
+  // Leave out points and lines, and check every index against its array before we read one. The node graph is walked here (placed_meshes), not flattened by
   // Assimp, so that cameras keep their names.
-  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+  // Polygons are triangulated here (below), not by Assimp's step, whose assertion aborts the
+  // process on a malformed PLY face (found by fuzz_mesh in CI).
+  const unsigned flags = aiProcess_SortByPType | aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(path, flags);
   if (io->failure && io->failure->file() != path) {
     throw InputError(io->failure->file(), io->failure->where(),
@@ -357,16 +358,20 @@ TriangleMesh load_mesh_in_process(const std::string& path) {
     const bool mirrored = pl.transform.Determinant() < 0;
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // a point or line left by a lenient importer
-      for (unsigned c = 0; c < 3; ++c) {
+      if (face.mNumIndices < 3 || face.mIndices == nullptr) continue;  // a point or line left by a lenient importer
+      for (unsigned c = 0; c < face.mNumIndices; ++c) {
         if (face.mIndices[c] >= m.mNumVertices) {
           throw InputError(path, "mesh '" + std::string(m.mName.C_Str()) + "'", "a face index is out of range");
         }
       }
-      source.indices.push_back(base + face.mIndices[0]);
-      source.indices.push_back(base + face.mIndices[mirrored ? 2 : 1]);
-      source.indices.push_back(base + face.mIndices[mirrored ? 1 : 2]);
-      source.triangle_materials.push_back(m.mMaterialIndex);
+      // A polygon as a fan from its first corner (exact for convex ones, which exporters write;
+      // a concave polygon's fan may fold over).
+      for (unsigned c = 1; c + 1 < face.mNumIndices; ++c) {
+        source.indices.push_back(base + face.mIndices[0]);
+        source.indices.push_back(base + face.mIndices[mirrored ? c + 1 : c]);
+        source.indices.push_back(base + face.mIndices[mirrored ? c : c + 1]);
+        source.triangle_materials.push_back(m.mMaterialIndex);
+      }
     }
   }
   source_cameras(*scene, source);
