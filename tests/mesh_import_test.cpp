@@ -376,6 +376,19 @@ TEST(LoadMesh, AMalformedPlyFaceDoesNotAbortTheReader) {
   }
 }
 
+TEST(LoadMesh, AGlbChunkLongerThanTheFileIsRefusedBeforeItIsAllocated) {
+  // Found by fuzz_mesh: a 32-byte .glb whose JSON chunk claims 1.2 GB, which Assimp allocated.
+  TempDir dir;
+  const std::string glb("glTF\x02\0\0\0\x4c\x02\0\0\x04\x02\0\x4aJSON{\"assplety\nf", 32);
+  write_text(dir.file("big.glb"), glb);
+  try {
+    load_mesh_in_process(dir.file("big.glb"));
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "header") << e.what();  // its total length (588) is past the file's 32 bytes too
+  }
+}
+
 TEST(LoadMesh, PointsAndLinesOnlyHaveNoTriangles) {
   TempDir dir;
   write_text(dir.file("points.ply"),

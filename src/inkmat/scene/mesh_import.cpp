@@ -248,6 +248,35 @@ void source_cameras(const aiScene& scene, MeshSource& source) {
   }
 }
 
+/// A binary glTF's header and chunk lengths against the file's size, before Assimp reads it:
+/// its reader allocates a chunk at its declared length first (a 32-byte file claiming a
+/// 1.2 GB JSON chunk, found by fuzz_mesh).
+void check_glb_header(const std::string& path, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[28] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  const auto got = static_cast<std::size_t>(in.gcount());
+  const auto u32 = [&](std::size_t at) {
+    return std::uint32_t{h[at]} | std::uint32_t{h[at + 1]} << 8 | std::uint32_t{h[at + 2]} << 16 | std::uint32_t{h[at + 3]} << 24;
+  };
+  if (got < 20 || std::memcmp(h, "glTF", 4) != 0) throw InputError(path, "header", "not a binary glTF (no 'glTF' header)");
+  if (u32(8) > size) throw InputError(path, "header", "declares " + std::to_string(u32(8)) + " bytes; the file has " + std::to_string(size));
+  const std::uint64_t json = u32(12);
+  if (20 + json > size) throw InputError(path, "JSON chunk", "declares " + std::to_string(json) + " bytes, more than the file holds");
+  const std::uint64_t bin_at = 20 + ((json + 3) & ~std::uint64_t{3});
+  if (bin_at + 8 <= size && bin_at + 8 <= sizeof h) {
+    // (the BIN chunk's length is checked when its header lies in what was read)
+    if (bin_at + 8 + u32(static_cast<std::size_t>(bin_at)) > size) throw InputError(path, "BIN chunk", "declares more bytes than the file holds");
+  } else if (bin_at + 8 <= size) {
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(bin_at));
+    unsigned char b[4] = {};
+    in.read(reinterpret_cast<char*>(b), 4);
+    const std::uint64_t bin = std::uint32_t{b[0]} | std::uint32_t{b[1]} << 8 | std::uint32_t{b[2]} << 16 | std::uint32_t{b[3]} << 24;
+    if (in.gcount() == 4 && bin_at + 8 + bin > size) throw InputError(path, "BIN chunk", "declares " + std::to_string(bin) + " bytes, more than the file holds");
+  }
+}
+
 /// Assimp's messages for a file that holds no triangles, said in our words.
 std::string plain_reason(const std::string& assimp_message) {
   if (assimp_message.find("No meshes remaining") != std::string::npos ||
@@ -268,6 +297,7 @@ TriangleMesh load_mesh_in_process(const std::string& path) {
     obj_text = read_input_file(path, kMeshFileLimit);
     obj = check_obj_text(path, obj_text);
   }
+  if (ext == ".glb") check_glb_header(path, check_input_file(path, kMeshFileLimit));
   if (ext == ".ply") {  // the header alone: its first megabyte at most
     std::ifstream in(path, std::ios::binary);
     std::string head(1 << 20, '\0');
