@@ -306,7 +306,7 @@ class Welder {
  private:
   static std::size_t hash(const std::array<double, N>& k) {
     std::uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (const double x : k) h = (h ^ std::bit_cast<std::uint64_t>(x == 0 ? 0.0 : x)) * 0xBF58476D1CE4E5B9ull;  // -0 == 0
+    for (const double x : k) h = (h ^ std::bit_cast<std::uint64_t>(x)) * 0xBF58476D1CE4E5B9ull;  // keys hold +0 for -0
     return static_cast<std::size_t>(h ^ (h >> 31));
   }
   Key key_;

@@ -289,7 +289,7 @@ std::string plain_reason(const std::string& assimp_message) {
 }  // namespace
 
 TriangleMesh load_mesh_in_process(const std::string& path) {
-  check_input_file(path, kMeshFileLimit);  // the model itself, before Assimp touches it
+  const std::uintmax_t bytes = check_input_file(path, kMeshFileLimit);  // the model itself, before Assimp touches it
   const std::string ext = extension_of(path);
   ObjTextFacts obj;
   std::string obj_text;
@@ -297,7 +297,7 @@ TriangleMesh load_mesh_in_process(const std::string& path) {
     obj_text = read_input_file(path, kMeshFileLimit);
     obj = check_obj_text(path, obj_text);
   }
-  if (ext == ".glb") check_glb_header(path, check_input_file(path, kMeshFileLimit));
+  if (ext == ".glb") check_glb_header(path, bytes);
   if (ext == ".ply") {  // the header alone: its first megabyte at most
     std::ifstream in(path, std::ios::binary);
     std::string head(1 << 20, '\0');
