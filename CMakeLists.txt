@@ -143,6 +143,7 @@ inkmat_stage(inkmat_scene FOLDERS scene material
     src/inkmat/scene/geometry.cpp
     src/inkmat/scene/mesh.cpp
     src/inkmat/scene/mesh_import.cpp
+    src/inkmat/scene/obj_reader.cpp
     src/inkmat/scene/mesh_isolation.cpp
     src/inkmat/scene/mesh_materials.cpp
     src/inkmat/scene/builtin_meshes.cpp

@@ -197,6 +197,64 @@ TEST(LoadMesh, ObjMaterialsArePerTriangleAndReadFromTheMtl) {
   EXPECT_TRUE(m.automatic_normals);
 }
 
+// Our OBJ reader keeps the geometry, Assimp says what each usemtl group means: the groups in
+// any order, repeated, with spaces in a name or a comment after it, unknown to the library,
+// or before any usemtl.
+TEST(LoadMesh, ObjGroupsKeepTheirMaterialsInTheLibrarysOrder) {
+  TempDir dir;
+  write_text(dir.file("groups.mtl"), "newmtl b\nKd 0.1 0.2 0.3\nnewmtl a\nKd 0.4 0.5 0.6\nnewmtl two words\nKd 0.7 0.8 0.9\n");
+  // Triangle t lies at x = t (its centroid's x = t + 1/3), so each is told apart by its place.
+  std::string obj = "mtllib groups.mtl\n";
+  for (int t = 0; t < 6; ++t) obj += "v " + std::to_string(t) + " 0 0\nv " + std::to_string(t + 1) + " 0 0\nv " + std::to_string(t) + " 1 0\n";
+  const auto face = [](int t) { return "f " + std::to_string(3 * t + 1) + " " + std::to_string(3 * t + 2) + " " + std::to_string(3 * t + 3) + "\n"; };
+  obj += face(0) + "usemtl a\n" + face(1) + "usemtl b  # a comment\n" + face(2) + "usemtl a\n" + face(3) +
+         "usemtl two words\n" + face(4) + "usemtl nowhere\n" + face(5);
+  write_text(dir.file("groups.obj"), obj);
+  const TriangleMesh m = load_mesh(dir.file("groups.obj"));
+  expect_valid(m, "groups.obj");
+  ASSERT_EQ(m.triangle_count(), 6u);
+  const std::vector<std::string> expected{"DefaultMaterial", "a", "b", "a", "two words", "nowhere"};
+  std::vector<std::string> names;
+  for (std::size_t t = 0; t < 6; ++t) {
+    const std::uint32_t i = m.indices[3 * t];
+    const auto place = static_cast<std::size_t>(std::lround(m.positions[i].x));
+    ASSERT_LT(place, 6u);
+    EXPECT_EQ(m.materials[m.triangle_materials[t]].name, expected[place]) << "triangle at x = " << place;
+  }
+  for (const MeshMaterial& mat : m.materials) names.push_back(mat.name);
+  // The library's order (b before a), as Assimp lists the materials, whatever order they are used in.
+  const auto at = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  EXPECT_LT(at("b"), at("a"));
+  EXPECT_LT(at("a"), at("two words"));
+  for (const MeshMaterial& mat : m.materials) {
+    if (mat.name == "a") {
+      EXPECT_NEAR(mat.diffuse.y, 0.5, 1e-6);
+    }
+    if (mat.name == "two words") {
+      EXPECT_NEAR(mat.diffuse.z, 0.9, 1e-6);
+    }
+  }
+}
+
+// The reader keeps the file's numbers in double precision, and corners that repeat a
+// (v, vt, vn) triple share one vertex while a position with two UVs (a seam) gives two.
+TEST(LoadMesh, ObjCornersWeldByTheirTripleAndKeepDoublePrecision) {
+  TempDir dir;
+  write_text(dir.file("seam.obj"),
+             "v 0 0 0\nv 1.6575 0 0\nv 0 1 0\nv 1.6575 1 0.1234567890123\n"
+             "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nvt 0.5 0.5\n"
+             "vn 0 0 1\n"
+             "f 1/1/1 2/2/1 3/3/1\nf 2/2/1 4/4/1 3/3/1\nf 2/5/1 4/4/1 3/3/1\n");
+  const TriangleMesh m = load_mesh(dir.file("seam.obj"));
+  // Triples: 1/1, 2/2, 3/3, 4/4, 2/5: five vertices for nine corners.
+  EXPECT_EQ(m.positions.size(), 5u);
+  bool found = false;
+  for (const Vec3& p : m.positions) found = found || (p.x == 1.6575 && p.z == 0.1234567890123);
+  EXPECT_TRUE(found) << "the file's decimal values, as doubles";
+  EXPECT_FALSE(m.automatic_uvs);
+  EXPECT_FALSE(m.automatic_normals);
+}
+
 TEST(LoadMesh, MtlBumpAndNormKeywordsNameTheirMaps) {
   TempDir dir;
   write_text(dir.file("maps.mtl"), "newmtl a\nKd 0.5 0.5 0.5\nbump height.png\nnewmtl b\nKd 0.5 0.5 0.5\nnorm normals.png\n");

@@ -1,5 +1,5 @@
-// libFuzzer target: the mesh reader (scene/mesh.h: load_mesh_in_process: an OBJ through the text check,
-// glTF, PLY and STL through Assimp) and the Embree scene built on what it returns.
+// libFuzzer target: the mesh reader (scene/mesh.h: load_mesh_in_process: an OBJ through our reader and
+// its .mtl through Assimp, glTF, PLY and STL through Assimp) and the Embree scene built on what it returns.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

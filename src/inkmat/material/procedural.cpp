@@ -72,6 +72,18 @@ Image fbm_noise(int size, int base_frequency, int octaves, double gain, std::uin
   Image img = Image::gray(size, size);
   double total_amp = 0;
   for (int o = 0, amp_i = 0; o < octaves; ++o, ++amp_i) total_amp += std::pow(gain, o);
+  // Each octave's lattice values, hashed once rather than four times per pixel (the same
+  // values: the drawing does not change). An octave with more cells than the map has pixels
+  // has no table: its lattice is hashed where it is used.
+  const int kMaxTableFrequency = size;
+  std::vector<std::vector<double>> tables(static_cast<std::size_t>(std::max(0, octaves)));
+  for (int o = 0, freq = std::max(1, base_frequency); o < octaves; ++o, freq = freq <= kMaxTableFrequency ? 2 * freq : freq) {
+    if (freq > kMaxTableFrequency) continue;
+    auto& t = tables[static_cast<std::size_t>(o)];
+    t.resize(static_cast<std::size_t>(freq) * static_cast<std::size_t>(freq));
+    for (int b = 0; b < freq; ++b)
+      for (int a = 0; a < freq; ++a) t[static_cast<std::size_t>(b) * static_cast<std::size_t>(freq) + static_cast<std::size_t>(a)] = lattice(seed, o, a, b);
+  }
   parallel_for_rows(size, 16, [&](int y0, int y1, int) {
     for (int y = y0; y < y1; ++y)
       for (int x = 0; x < size; ++x) {
@@ -81,7 +93,12 @@ Image fbm_noise(int size, int base_frequency, int octaves, double gain, std::uin
           const double fx = (x + 0.5) * freq / size, fy = (y + 0.5) * freq / size;
           const int ix = static_cast<int>(std::floor(fx)), iy = static_cast<int>(std::floor(fy));
           const double tx = smooth(fx - ix), ty = smooth(fy - iy);
-          auto L = [&](int a, int b) { return lattice(seed, o, ((a % freq) + freq) % freq, ((b % freq) + freq) % freq); };
+          const std::vector<double>& table = tables[static_cast<std::size_t>(o)];
+          auto L = [&](int a, int b) {
+            a = ((a % freq) + freq) % freq, b = ((b % freq) + freq) % freq;
+            return table.empty() ? lattice(seed, o, a, b)
+                                 : table[static_cast<std::size_t>(b) * static_cast<std::size_t>(freq) + static_cast<std::size_t>(a)];
+          };
           const double top = L(ix, iy) * (1 - tx) + L(ix + 1, iy) * tx;
           const double bottom = L(ix, iy + 1) * (1 - tx) + L(ix + 1, iy + 1) * tx;
           v += amp * (top * (1 - ty) + bottom * ty);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <inkmat/core/parallel.h>
 #include <inkmat/core/sampling.h>
@@ -171,28 +172,43 @@ Image make_sky_image(const SkyParams& p) {
   const Vec3 sun = normalize(p.to_sun);
   const double sun_r = p.sun_radius_deg * kPi / 180;
   const Vec3 zenith{0.35, 0.55, 1.0}, horizon{1.0, 1.0, 1.0}, ground{0.30, 0.26, 0.22};
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      // Average 4x4 sub-samples so that the sun's edge is antialiased into the texels.
-      Vec3 sum;
-      for (int sy = 0; sy < 4; ++sy)
-        for (int sx = 0; sx < 4; ++sx) {
-          const Vec3 d = latlong_direction((x + (sx + 0.5) / 4) / w, (y + (sy + 0.5) / 4) / h);
-          Vec3 c;
-          if (d.y >= 0) {
-            const double k = std::pow(d.y, 0.45);
-            c = (horizon * (1 - k) + zenith * k) * 1.0;
+  // latlong_direction's factors, per sub-sample column and row (the same expressions, so the
+  // same texels as computing them per sample, at a fraction of the sines).
+  std::vector<double> sin_lon(4 * static_cast<std::size_t>(w)), cos_lon(sin_lon.size());
+  for (std::size_t i = 0; i < sin_lon.size(); ++i) {
+    const double lon = kPi - 2 * kPi * ((static_cast<double>(i / 4) + (static_cast<double>(i % 4) + 0.5) / 4) / w);
+    sin_lon[i] = std::sin(lon);
+    cos_lon[i] = std::cos(lon);
+  }
+  parallel_for_rows(h, 8, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        // Average 4x4 sub-samples so that the sun's edge is antialiased into the texels.
+        Vec3 sum;
+        for (int sy = 0; sy < 4; ++sy) {
+          const double lat = kPi / 2 - kPi * ((y + (sy + 0.5) / 4) / h);
+          const double cos_lat = std::cos(lat), sin_lat = std::sin(lat);
+          Vec3 sky_or_ground;  // the same for the row's four sub-samples
+          if (sin_lat >= 0) {
+            const double k = std::pow(sin_lat, 0.45);
+            sky_or_ground = (horizon * (1 - k) + zenith * k) * 1.0;
           } else {
-            const double k = std::min(1.0, -d.y * 6);
-            c = horizon * 0.55 * (1 - k) + ground * k;
+            const double k = std::min(1.0, -sin_lat * 6);
+            sky_or_ground = horizon * 0.55 * (1 - k) + ground * k;
           }
-          const double ang = std::acos(std::clamp(dot(d, sun), -1.0, 1.0));
-          if (ang < sun_r) c = Vec3{1.0, 0.97, 0.9} * p.sun_radiance;
-          else c += Vec3{1.0, 0.9, 0.7} * (0.6 * std::exp(-(ang - sun_r) / 0.12));  // glow
-          sum += c;
+          for (int sx = 0; sx < 4; ++sx) {
+            const std::size_t i = 4 * static_cast<std::size_t>(x) + static_cast<std::size_t>(sx);
+            const Vec3 d{cos_lat * sin_lon[i], sin_lat, cos_lat * cos_lon[i]};
+            Vec3 c = sky_or_ground;
+            const double ang = std::acos(std::clamp(dot(d, sun), -1.0, 1.0));
+            if (ang < sun_r) c = Vec3{1.0, 0.97, 0.9} * p.sun_radiance;
+            else c += Vec3{1.0, 0.9, 0.7} * (0.6 * std::exp(-(ang - sun_r) / 0.12));  // glow
+            sum += c;
+          }
         }
-      img.set_rgb(x, y, sum / 16.0);
-    }
+        img.set_rgb(x, y, sum / 16.0);
+      }
+  });
   return img;
 }
 

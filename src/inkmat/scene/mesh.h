@@ -6,8 +6,8 @@
 //  * every mesh the file's node graph places forms one object, each with its node's transform
 //    applied (a mesh placed twice is there twice); polygons are triangulated; points and lines
 //    are left out; the file's cameras are kept, placed by their nodes;
-//  * an OBJ file first passes a strict line-by-line check (numbers, indices, face corners), so
-//    that its errors name the line;
+//  * an OBJ file is read by our own strict reader (numbers, indices, face corners), so that its
+//    errors name the line; its .mtl goes through Assimp like every other format's materials;
 //  * vertex normals from the file when every mesh has them, else smooth area-weighted normals
 //    over all triangles that share a position;
 //  * UVs from the file when every mesh has them, else an automatic spherical mapping about
@@ -115,15 +115,32 @@ struct MeshSource {
 };
 TriangleMesh build_mesh(const std::string& path, MeshSource source);
 
-/// The strict OBJ text check load_mesh runs before Assimp parses an OBJ: throws
-/// InputError(path, "line N", what) at the first bad number, index or face corner, or where
-/// the file has no face. Returns what Assimp does not tell: whether every face corner names a
-/// texture coordinate and a normal (Assimp fills the missing ones with zeros).
-struct ObjTextFacts {
+/// Embree treats a vertex beyond ±FLT_LARGE (1.844e18) as invalid and silently drops its
+/// triangles, so positions are held to a round bound below it.
+inline constexpr double kMaxPositionMagnitude = 1e18;
+
+/// An OBJ file's text as our reader (obj_reader.cpp) reads it: strict, line by line, every
+/// error an InputError(path, "line N", what). Faces are fanned into triangles of corners that
+/// index the file's own arrays (zero-based, kNone where a corner names no texcoord or
+/// normal), so a million triangles are never unindexed; each triangle keeps its `usemtl`
+/// group (one per distinct name; group 0: the faces before any usemtl). The mtllib lines and
+/// each group's usemtl statement (its comment left out) are kept for Assimp to say which
+/// materials they mean.
+struct ObjText {
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  struct Corner {
+    std::uint32_t v = kNone, vt = kNone, vn = kNone;
+  };
+  std::vector<Vec3> positions, normals;
+  std::vector<double> us, vs;                 // the vt lines (v = 0 where a line gives only u)
+  std::vector<Corner> corners;                // 3 per triangle
+  std::vector<std::uint32_t> triangle_groups;  // per triangle: index into usemtl_lines
+  std::vector<std::string> usemtl_lines;      // each group's "usemtl NAME" ("" for group 0)
+  std::string material_libraries;             // the mtllib statements, one per line
   bool every_corner_has_uv = true;
   bool every_corner_has_normal = true;
 };
-ObjTextFacts check_obj_text(const std::string& path, const std::string& text);
+ObjText read_obj_text(const std::string& path, const std::string& text);
 
 /// Builds the Embree scene once; intersect() is thread-safe.
 class MeshIntersector {

@@ -1,5 +1,6 @@
-// load_mesh_in_process: a model file through Assimp into a MeshSource, then build_mesh
-// (mesh.cpp). load_mesh (mesh_isolation.cpp) runs it in a child process.
+// load_mesh_in_process: a model file through Assimp (an OBJ through our own reader,
+// obj_reader.cpp, and its .mtl through Assimp) into a MeshSource, then build_mesh (mesh.cpp).
+// load_mesh (mesh_isolation.cpp) runs it in a child process.
 //
 // Every file Assimp opens (the model, an OBJ's .mtl, a glTF's .bin) goes through the input
 // gate of core/input_file.h, so a FIFO, a folder or an oversized file is refused by name, and
@@ -7,6 +8,7 @@
 #include <inkmat/scene/mesh.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -61,8 +63,8 @@ class StringIOStream final : public Assimp::IOStream {
 };
 
 /// Assimp's file access, through our gate. The first file that fails is kept for the message.
-/// The model's own bytes, where load_mesh has read them already (an OBJ's check), are handed
-/// over rather than read again.
+/// The model file itself may be stood in for by bytes of ours (an OBJ's stand-in, whose only
+/// purpose is its material libraries).
 class GatedIOSystem final : public Assimp::IOSystem {
  public:
   bool Exists(const char* file) const override {
@@ -73,10 +75,7 @@ class GatedIOSystem final : public Assimp::IOSystem {
 
   Assimp::IOStream* Open(const char* file, const char* mode) override {
     if (file == nullptr || mode == nullptr || std::strpbrk(mode, "wa+") != nullptr) return nullptr;  // read only
-    if (preloaded && file == preloaded_path) {
-      preloaded = false;
-      return new StringIOStream(std::move(preloaded_bytes));
-    }
+    if (stand_in && file == stand_in_path) return new StringIOStream(*stand_in);
     try {
       return new StringIOStream(read_input_file(file, kMeshFileLimit));
     } catch (const InputError& e) {
@@ -87,8 +86,8 @@ class GatedIOSystem final : public Assimp::IOSystem {
   void Close(Assimp::IOStream* stream) override { delete stream; }
 
   std::optional<InputError> failure;  // the first file the model needed and could not have
-  bool preloaded = false;
-  std::string preloaded_path, preloaded_bytes;
+  std::optional<std::string> stand_in;
+  std::string stand_in_path;
 };
 
 std::string extension_of(const std::string& path) {
@@ -286,17 +285,107 @@ std::string plain_reason(const std::string& assimp_message) {
   return assimp_message;
 }
 
+/// Assimp's reading of `path` through our gate (`stand_in`: bytes read in place of the model
+/// file), with its failures said as InputErrors naming the file at fault.
+const aiScene& read_with_assimp(Assimp::Importer& importer, const std::string& path, unsigned flags,
+                                std::optional<std::string> stand_in = std::nullopt) {
+  auto* io = new GatedIOSystem;  // the importer owns and deletes it
+  importer.SetIOHandler(io);
+  io->stand_in = std::move(stand_in);
+  io->stand_in_path = path;
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (io->failure && io->failure->file() != path) {
+    throw InputError(io->failure->file(), io->failure->where(),
+                     io->failure->expected() + " (named by '" + path + "')");
+  }
+  if (io->failure) throw *io->failure;
+  if (scene == nullptr) throw InputError(path, "", plain_reason(importer.GetErrorString()));
+  return *scene;
+}
+
+/// An OBJ's materials, as Assimp reads its material libraries (so that MTL is read by the
+/// same reader and mapped by the same read_material as every other format's materials), and
+/// the material of each usemtl group. Assimp is given a stand-in model: the file's mtllib
+/// lines, then one triangle per group after that group's usemtl statement, at x = the group's
+/// number, by which its mesh tells the group back. The faces before any usemtl (group 0) have
+/// no material: the default one (Assimp would give them the library's last).
+struct ObjMaterials {
+  std::vector<MeshMaterial> materials;
+  std::vector<std::uint32_t> of_group;
+};
+ObjMaterials obj_materials(const std::string& path, const ObjText& obj) {
+  ObjMaterials out;
+  out.of_group.assign(obj.usemtl_lines.size(), ObjText::kNone);
+  if (!obj.material_libraries.empty() || obj.usemtl_lines.size() > 1) {
+    std::string stand_in = obj.material_libraries;
+    for (std::size_t k = 1; k < obj.usemtl_lines.size(); ++k) {
+      const std::string x = std::to_string(k);
+      stand_in += obj.usemtl_lines[k] + "\nv " + x + " 0 0\nv " + x + " 1 0\nv " + x + " 0 1\nf -3 -2 -1\n";
+    }
+    if (obj.usemtl_lines.size() == 1) stand_in += "v 0 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n";  // the libraries read all the same
+    Assimp::Importer importer;
+    const aiScene& scene = read_with_assimp(importer, path, aiProcess_ValidateDataStructure, std::move(stand_in));
+    const std::string folder = std::filesystem::path(path).parent_path().string();
+    for (unsigned i = 0; i < scene.mNumMaterials; ++i) out.materials.push_back(read_material(scene, *scene.mMaterials[i], folder));
+    for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
+      const aiMesh& m = *scene.mMeshes[i];
+      for (unsigned f = 0; f < m.mNumFaces; ++f) {
+        if (m.mFaces[f].mNumIndices == 0 || m.mMaterialIndex >= out.materials.size()) continue;
+        const auto k = static_cast<std::size_t>(std::lround(static_cast<double>(m.mVertices[m.mFaces[f].mIndices[0]].x)));
+        if (k >= 1 && k < out.of_group.size()) out.of_group[k] = m.mMaterialIndex;
+      }
+    }
+  }
+  for (std::uint32_t& m : out.of_group) {  // group 0, or a group Assimp did not place: the default
+    if (m != ObjText::kNone) continue;
+    m = static_cast<std::uint32_t>(out.materials.size());
+    out.materials.emplace_back().name = AI_DEFAULT_MATERIAL_NAME;
+  }
+  return out;
+}
+
+/// An OBJ: the geometry from our reader, the corners welded by their (v, vt, vn) triple.
+TriangleMesh load_obj(const std::string& path) {
+  const ObjText obj = read_obj_text(path, read_input_file(path, kMeshFileLimit));
+  ObjMaterials materials = obj_materials(path, obj);
+  MeshSource source;
+  source.materials = std::move(materials.materials);
+  const bool uvs = obj.every_corner_has_uv, normals = obj.every_corner_has_normal;
+  // One source vertex per distinct triple: a chain per position index of the triples seen
+  // with it (a handful at most: the UV seams and creases through that position).
+  struct Seen {
+    std::uint32_t vt, vn, next;
+  };
+  std::vector<Seen> seen;
+  std::vector<std::uint32_t> first_seen(obj.positions.size(), ObjText::kNone);
+  source.indices.reserve(obj.corners.size());
+  for (const ObjText::Corner& c : obj.corners) {
+    const std::uint32_t vt = uvs ? c.vt : ObjText::kNone, vn = normals ? c.vn : ObjText::kNone;
+    std::uint32_t k = first_seen[c.v];
+    while (k != ObjText::kNone && (seen[k].vt != vt || seen[k].vn != vn)) k = seen[k].next;
+    if (k == ObjText::kNone) {
+      if (seen.size() >= kMaxPlacedVertices)
+        throw InputError(path, "", "the model has more than " + std::to_string(kMaxPlacedVertices) + " vertices");
+      k = static_cast<std::uint32_t>(seen.size());
+      seen.push_back({vt, vn, first_seen[c.v]});
+      first_seen[c.v] = k;
+      source.positions.push_back(obj.positions[c.v]);
+      if (normals) source.normals.push_back(obj.normals[vn]);
+      if (uvs) source.us.push_back(obj.us[vt]), source.vs.push_back(obj.vs[vt]);
+    }
+    source.indices.push_back(k);
+  }
+  source.triangle_materials.reserve(obj.triangle_groups.size());
+  for (const std::uint32_t g : obj.triangle_groups) source.triangle_materials.push_back(materials.of_group[g]);
+  return build_mesh(path, std::move(source));
+}
+
 }  // namespace
 
 TriangleMesh load_mesh_in_process(const std::string& path) {
   const std::uintmax_t bytes = check_input_file(path, kMeshFileLimit);  // the model itself, before Assimp touches it
   const std::string ext = extension_of(path);
-  ObjTextFacts obj;
-  std::string obj_text;
-  if (ext == ".obj") {
-    obj_text = read_input_file(path, kMeshFileLimit);
-    obj = check_obj_text(path, obj_text);
-  }
+  if (ext == ".obj") return load_obj(path);
   if (ext == ".glb") check_glb_header(path, bytes);
   if (ext == ".ply") {  // the header alone: its first megabyte at most
     std::ifstream in(path, std::ios::binary);
@@ -307,26 +396,12 @@ TriangleMesh load_mesh_in_process(const std::string& path) {
   }
 
   Assimp::Importer importer;
-  auto* io = new GatedIOSystem;  // the importer owns and deletes it
-  importer.SetIOHandler(io);
-  if (!obj_text.empty()) {
-    io->preloaded = true;
-    io->preloaded_path = path;
-    io->preloaded_bytes = std::move(obj_text);
-  }
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Leave out points and lines, and check every index against its array before we read one. The node graph is walked here (placed_meshes), not flattened by
-  // Assimp, so that cameras keep their names.
-  // Polygons are triangulated here (below), not by Assimp's step, whose assertion aborts the
-  // process on a malformed PLY face (found by fuzz_mesh in CI).
-  const unsigned flags = aiProcess_SortByPType | aiProcess_ValidateDataStructure;
-  const aiScene* scene = importer.ReadFile(path, flags);
-  if (io->failure && io->failure->file() != path) {
-    throw InputError(io->failure->file(), io->failure->where(),
-                     io->failure->expected() + " (named by '" + path + "')");
-  }
-  if (io->failure) throw *io->failure;
-  if (scene == nullptr) throw InputError(path, "", plain_reason(importer.GetErrorString()));
+  // Leave out points and lines, and check every index against its array before we read one.
+  // The node graph is walked here (placed_meshes), not flattened by Assimp, so that cameras
+  // keep their names. Polygons are triangulated here (below), not by Assimp's step, whose
+  // assertion aborts the process on a malformed PLY face (found by fuzz_mesh in CI).
+  const aiScene* scene = &read_with_assimp(importer, path, aiProcess_SortByPType | aiProcess_ValidateDataStructure);
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mNumMeshes == 0) {
     throw InputError(path, "", "the file has no triangles (only points or lines, or nothing)");
   }
@@ -352,7 +427,7 @@ TriangleMesh load_mesh_in_process(const std::string& path) {
   // placed twice is kept twice. Normals and UVs are taken from the file only when every
   // placed mesh has them.
   const std::vector<Placement> placements = placed_meshes(path, *scene);
-  bool all_normals = obj.every_corner_has_normal, all_uvs = obj.every_corner_has_uv;
+  bool all_normals = true, all_uvs = true;
   std::size_t vertex_total = 0;
   for (const Placement& pl : placements) {
     const aiMesh& m = *scene->mMeshes[pl.mesh];
