@@ -9,10 +9,15 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+option(INKMAT_SHARED "Build the installed library, libinkmat, shared (with a SONAME) rather than static" OFF)
 option(INKMAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (test configuration)" OFF)
 option(INKMAT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(INKMAT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(INKMAT_FUZZ "Build the libFuzzer targets of tests/fuzz with clang, everything instrumented (make fuzz)" OFF)
+include(GNUInstallDirs)
+if(INKMAT_SHARED)  # the stages are linked into libinkmat.so
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 if(INKMAT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "INKMAT_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
@@ -61,21 +66,9 @@ find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)  # charts; needs plplot-driver-cairo at run time
-find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
-find_library(FFTW3_LIBRARY fftw3 REQUIRED)
-add_library(fftw3::fftw3 UNKNOWN IMPORTED)
-set_target_properties(fftw3::fftw3 PROPERTIES IMPORTED_LOCATION "${FFTW3_LIBRARY}"
-                                              INTERFACE_INCLUDE_DIRECTORIES "${FFTW3_INCLUDE_DIR}")
-
-# Debian splits OpenCV into per-module packages; only the full libopencv-dev ships the CMake
-# config, and it drags in every module. We need two, so we find them directly.
-find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(module core imgproc)
-  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
-  add_library(opencv::${module} UNKNOWN IMPORTED)
-  set_target_properties(opencv::${module} PROPERTIES IMPORTED_LOCATION "${OPENCV_${module}_LIBRARY}"
-                                                     INTERFACE_INCLUDE_DIRECTORIES "${OPENCV_INCLUDE_DIR}")
-endforeach()
+# FFTW and two OpenCV modules, found directly (why: in the file); the installed package's
+# config finds them the same way.
+include(cmake/InkmatFindLibraries.cmake)
 
 # The library: one target per pipeline stage, each linking only the stage before it, so that
 # the link graph is the pipeline (docs/ARCHITECTURE.md):
@@ -115,9 +108,14 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/raster.cpp
     src/inkmat/core/blur.cpp
     src/inkmat/core/budget.cpp
+    src/inkmat/core/install_paths.cpp
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb opencv::imgproc opencv::core fftw3::fftw3 ${CMAKE_DL_LIBS})
 target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
+# The installation's helper folder (core/install_paths.h), on the one file that reads it, so
+# that installing to another prefix recompiles that file alone.
+set_source_files_properties(src/inkmat/core/install_paths.cpp PROPERTIES
+                            COMPILE_DEFINITIONS INKMAT_INSTALL_HELPER_DIR="${CMAKE_INSTALL_PREFIX}/lib/inkmat")
 
 # The image codec (core/image_codec.h): OpenImageIO behind dlopen, loaded by core/image_io.cpp
 # on the first image read or written, so that only programs that touch an image file load its
@@ -203,11 +201,36 @@ inkmat_stage(inkmat_output FOLDERS output
   PUBLIC inkmat_ink
   PRIVATE PkgConfig::CAIRO)
 
-# The umbrella inkmat::inkmat: every stage, and pipeline.h, which runs them in order.
-inkmat_stage(inkmat FOLDERS pipeline
+# Every stage, and pipeline.h, which runs them in order: what the CLI, the tests and the
+# benchmarks link.
+inkmat_stage(inkmat_pipeline FOLDERS pipeline
   SOURCES src/inkmat/pipeline/pipeline.cpp
   PUBLIC inkmat_output)
+
+# The library others build on: include/inkmat/inkmat.h over the pipeline, installed with
+# find_package(inkmat) and pkg-config files (cmake/InkmatInstall.cmake). Static by default;
+# shared with INKMAT_SHARED, exporting the public API's symbols alone (the stages' are local).
+if(INKMAT_SHARED)
+  add_library(inkmat SHARED src/inkmat/api/inkmat_api.cpp)
+  set_target_properties(inkmat PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_link_options(inkmat PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+else()
+  add_library(inkmat STATIC src/inkmat/api/inkmat_api.cpp)
+endif()
 add_library(inkmat::inkmat ALIAS inkmat)
+# The SONAME: libinkmat.so.MAJOR.MINOR while the major version is 0 (a minor release may change
+# the API), libinkmat.so.MAJOR from 1.0.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(INKMAT_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(INKMAT_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+set_target_properties(inkmat PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${INKMAT_SOVERSION})
+target_include_directories(inkmat PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(inkmat PUBLIC cxx_std_17)
+target_link_libraries(inkmat PRIVATE inkmat_pipeline)
+inkmat_defaults(inkmat)
 
 # Reports, outside the pipeline: charts and figure sheets, the gallery, the quality measures of
 # `inkmat eval`. Linked by the CLI, the tests and the benchmarks; nothing in the pipeline links it.
@@ -223,7 +246,7 @@ inkmat_stage(inkmat_reports FOLDERS reports
     src/inkmat/reports/gallery.cpp
     src/inkmat/reports/gallery_pages.cpp
     src/inkmat/reports/highlight_series.cpp
-  PUBLIC inkmat::inkmat
+  PUBLIC inkmat_pipeline
   PRIVATE PkgConfig::CAIRO PkgConfig::PLPLOT opencv::imgproc opencv::core)
 
 # The model reader program, which load_mesh runs so that a fault of Assimp's ends there
@@ -238,6 +261,9 @@ set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
 target_link_libraries(inkmat_cli PRIVATE inkmat_reports CLI11::CLI11)
 inkmat_defaults(inkmat_cli)
 add_dependencies(inkmat_cli inkmat_mesh_reader)
+add_dependencies(inkmat inkmat_mesh_reader)
+
+include(cmake/InkmatInstall.cmake)
 
 if(INKMAT_BUILD_TESTS)
   enable_testing()
@@ -337,7 +363,7 @@ if(INKMAT_FUZZ)
   target_link_libraries(inkmat_fuzz_support PUBLIC inkmat_core)
   inkmat_defaults(inkmat_fuzz_support)
   set(fuzz_targets)
-  foreach(spec scene:fuzz_scene:inkmat abstraction:fuzz_abstraction:inkmat settings:fuzz_settings:inkmat_output
+  foreach(spec scene:fuzz_scene:inkmat_pipeline abstraction:fuzz_abstraction:inkmat_pipeline settings:fuzz_settings:inkmat_output
                mesh:fuzz_mesh:inkmat_scene png:fuzz_image:inkmat_core jpeg:fuzz_image:inkmat_core
                exr:fuzz_image:inkmat_core hdr:fuzz_image:inkmat_core)
     string(REPLACE ":" ";" spec ${spec})

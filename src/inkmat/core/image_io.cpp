@@ -32,6 +32,7 @@
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_codec.h>
 #include <inkmat/core/input_file.h>
+#include <inkmat/core/install_paths.h>
 #include <inkmat/core/interrupt.h>
 
 // Sanitizer builds (here, in the object every program that reads or writes an image links):
@@ -251,19 +252,15 @@ std::uint16_t quantise(float v, bool encode, double max) {
 #endif
 constexpr const char* kCodecFile = "libinkmat_image_codec.so";
 
-// The codec module, loaded once: from $INKMAT_IMAGE_CODEC if set, else beside the running
-// program, else from where the build put it. An installation problem, not the user's input:
+// The codec module, loaded once: from $INKMAT_IMAGE_CODEC if set, else from the installation's
+// helper folders (core/install_paths.h), else from where the build put it. An installation problem, not the user's input:
 // a failure is an internal error naming every place looked at.
 const ImageCodec& codec() {
   static const ImageCodec* loaded = [] {
     std::vector<std::string> candidates;
     if (const char* env = std::getenv("INKMAT_IMAGE_CODEC"); env && *env) candidates.emplace_back(env);
     std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-      candidates.push_back((exe.parent_path() / kCodecFile).string());
-      candidates.push_back((exe.parent_path() / ".." / "lib" / "inkmat" / kCodecFile).string());
-    }
+    for (const fs::path& folder : helper_folders()) candidates.push_back((folder / kCodecFile).string());
     if (*INKMAT_CODEC_DIR) candidates.push_back((fs::path(INKMAT_CODEC_DIR) / kCodecFile).string());
     std::string tried;
     for (const std::string& path : candidates) {

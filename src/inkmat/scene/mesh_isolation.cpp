@@ -25,6 +25,7 @@
 
 #include <inkmat/core/error.h>
 #include <inkmat/core/input_file.h>
+#include <inkmat/core/install_paths.h>
 
 namespace inkmat {
 
@@ -204,17 +205,16 @@ int serve_mesh_reply(int fd, const std::string& path) {
 }
 
 namespace {
-/// The reader program: beside this program's own executable when installed (bin/), else where
+/// The reader program: in the installation's helper folders (core/install_paths.h), else where
 /// the build put it.
 std::string reader_program() {
 #ifndef INKMAT_MESH_READER
 #define INKMAT_MESH_READER ""
 #endif
   std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const std::filesystem::path beside = self.parent_path() / "inkmat_mesh_reader";
-    if (std::filesystem::is_regular_file(beside, ec)) return beside.string();
+  for (const std::filesystem::path& folder : helper_folders()) {
+    const std::filesystem::path candidate = folder / "inkmat_mesh_reader";
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
   }
   return INKMAT_MESH_READER;
 }
