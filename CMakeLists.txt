@@ -391,3 +391,17 @@ if(INKMAT_BUILD_BENCH)
   add_dependencies(inkmat_bench inkmat_mesh_reader)
   target_compile_definitions(inkmat_bench PRIVATE INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
 endif()
+
+# The Python module (python/README.md; `make python`): `import inkmat`, over the public API.
+# Debian's interpreter, whatever else is first on the PATH (pyenv), since Debian's pybind11
+# and NumPy are installed for it.
+option(INKMAT_PYTHON "Build the Python module (pybind11)" ON)
+if(INKMAT_PYTHON AND NOT INKMAT_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  include(cmake/InkmatPython.cmake)
+endif()

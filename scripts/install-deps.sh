@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages inkmat needs to build, test, fuzz (clang and its libFuzzer
 # runtime, libclang-rt-14-dev) and benchmark (chromium: the
-# gallery's browser test opens its pages headless). Idempotent: only
+# gallery's browser test opens its pages headless); the Python module's (pybind11, NumPy;
+# pytest, Matplotlib and OpenImageIO's Python module for its tests and example) and the Debian
+# package's (dpkg-dev: dpkg-shlibdeps). Idempotent: only
 # missing packages are installed. Needs root (or sudo) on Debian 12.
 set -euo pipefail
 
@@ -14,6 +16,8 @@ packages=(
   libtbb-dev libfftw3-dev libcairo2-dev fonts-dejavu-core
   libplplot-dev plplot-driver-cairo
   libgtest-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-openimageio
+  dpkg-dev
   chromium time
 )
 

@@ -1,0 +1,1 @@
+from ._inkmat import *
