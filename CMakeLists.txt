@@ -350,6 +350,15 @@ if(INKMAT_BUILD_TESTS)
   # One build of the tree at a time; other tests run beside them.
   set_tests_properties(StageGraph.ink_includes_output StageGraph.abstraction_includes_ink StageGraph.ink_includes_abstraction
                        PROPERTIES RESOURCE_LOCK build_tree)
+  # The installation as a user gets it (tests/install/install_test.sh): a prefix with the
+  # examples built out of tree against it, a shared build, the Debian package. Not under the
+  # sanitizers: a program of anyone's does not link their runtime.
+  if(NOT INKMAT_SANITIZE)
+    add_test(NAME Install.PrefixAndExamples COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh static ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+    add_test(NAME Install.SharedLibrary COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh shared ${PROJECT_SOURCE_DIR})
+    add_test(NAME Install.DebianPackage COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh package ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+    set_tests_properties(Install.PrefixAndExamples Install.SharedLibrary Install.DebianPackage PROPERTIES TIMEOUT 1500)
+  endif()
   # The gallery's pages in headless Chromium: every image loads.
   add_test(NAME GalleryInChromium.EveryImageLoads
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/gallery_browser_test.sh $<TARGET_FILE:inkmat_cli>)
@@ -396,7 +405,7 @@ endif()
 # Debian's interpreter, whatever else is first on the PATH (pyenv), since Debian's pybind11
 # and NumPy are installed for it.
 option(INKMAT_PYTHON "Build the Python module (pybind11)" ON)
-if(INKMAT_PYTHON AND NOT INKMAT_FUZZ)
+if(INKMAT_PYTHON AND NOT INKMAT_SANITIZE)  # (a sanitized module does not load in Debian's Python)
   if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python_EXECUTABLE /usr/bin/python3)
   endif()
@@ -404,4 +413,8 @@ if(INKMAT_PYTHON AND NOT INKMAT_FUZZ)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 CONFIG REQUIRED)
   include(cmake/InkmatPython.cmake)
+  if(INKMAT_BUILD_TESTS)  # the module's tests and the notebook-style example (tests/python)
+    add_test(NAME Python.Bindings COMMAND bash ${PROJECT_SOURCE_DIR}/tests/python/run_tests.sh ${CMAKE_BINARY_DIR})
+    set_tests_properties(Python.Bindings PROPERTIES TIMEOUT 900)
+  endif()
 endif()

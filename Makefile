@@ -6,7 +6,9 @@ FUZZ_SECONDS ?= 30
 JOBS       ?= $(shell nproc)
 DEMO_OUT   ?= out/demo
 
-.PHONY: deps build demo test test-asan fuzz fuzz-run bench gallery clean
+PREFIX     ?= /usr/local
+
+.PHONY: deps build demo test test-asan fuzz fuzz-run bench gallery clean install package python
 
 deps:
 	@bash scripts/install-deps.sh
@@ -71,6 +73,26 @@ GALLERY_OUT ?= out/gallery
 ENVMAPS     ?= ../shared/data/envmaps
 gallery: build
 	@./$(BUILD)/inkmat gallery --out $(GALLERY_OUT) $(if $(wildcard $(ENVMAPS)),--envmaps $(ENVMAPS))
+
+# The installation (cmake/InkmatInstall.cmake): the header, libinkmat, inkmatConfig.cmake,
+# inkmat.pc, the CLI and its helpers under PREFIX. The prefix is the build's own install prefix,
+# so that a statically linked program finds the helpers there.
+install: build
+	@cmake -S . -B $(BUILD) -DCMAKE_INSTALL_PREFIX=$(PREFIX) >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS) -- --no-print-directory
+	@cmake --install $(BUILD) --prefix $(PREFIX)
+
+# A Debian package of the installation under /usr (build/inkmat_VERSION_ARCH.deb).
+package: build
+	@cmake -S . -B $(BUILD) -DCMAKE_INSTALL_PREFIX=/usr >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS) -- --no-print-directory
+	@cd $(BUILD) && cpack -G DEB
+	@echo "package: $$(ls $(BUILD)/inkmat_*.deb)"
+
+# The Python package in BUILD/python (python/README.md): PYTHONPATH=$(BUILD)/python.
+python: build
+	@cmake --build $(BUILD) -j $(JOBS) --target inkmat_python -- --no-print-directory
+	@echo "python: PYTHONPATH=$(BUILD)/python /usr/bin/python3 -c 'import inkmat'"
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_FUZZ) out

@@ -55,12 +55,15 @@ set(CPACK_PACKAGE_CONTACT "inkmat developers <inkmat@invalid>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "pen-and-ink drawings of physically described materials")
 set(CPACK_PACKAGE_DESCRIPTION "inkmat draws an object's material (Lafortune BRDF, normal map, diffuse map) under its lights in stipples or hatching, from the material's tone, gloss and texture: a library (C++ API in inkmat/inkmat.h, find_package(inkmat), pkg-config) and the inkmat command.")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
-set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)  # Debian's; `make package` configures the build for it too
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# Besides what dpkg-shlibdeps finds: the chart driver PLplot loads at run time and the font the
+# figures use; for a static libinkmat, the development packages its users link.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "plplot-driver-cairo, fonts-dejavu-core, nlohmann-json3-dev")
 if(NOT INKMAT_SHARED)
-  set(CPACK_DEBIAN_PACKAGE_DEPENDS "libembree-dev, libassimp-dev, libtbb-dev, libopencv-imgproc-dev, libfftw3-dev, libcairo2-dev, nlohmann-json3-dev")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libembree-dev, libassimp-dev, libtbb-dev, libopencv-imgproc-dev, libfftw3-dev, libcairo2-dev")
 endif()
 set(CPACK_PACKAGE_FILE_NAME_SUFFIX "")
 include(CPack)
