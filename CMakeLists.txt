@@ -63,6 +63,7 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES IMPORTED_LOCATION "${O
 find_package(embree 3 REQUIRED)
 find_package(assimp 5 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(OpenSSL REQUIRED)  # SHA-256 of a batch's outputs (apps/inkmat/batch_command.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)  # charts; needs plplot-driver-cairo at run time
@@ -256,9 +257,9 @@ target_link_libraries(inkmat_mesh_reader PRIVATE inkmat_scene)
 inkmat_defaults(inkmat_mesh_reader)
 target_compile_definitions(inkmat_scene PRIVATE INKMAT_MESH_READER="$<TARGET_FILE:inkmat_mesh_reader>")
 
-add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp apps/inkmat/schema_command.cpp)
+add_executable(inkmat_cli apps/inkmat/main.cpp apps/inkmat/draw_commands.cpp apps/inkmat/eval_command.cpp apps/inkmat/materials_command.cpp apps/inkmat/gallery_command.cpp apps/inkmat/tone_command.cpp apps/inkmat/schema_command.cpp apps/inkmat/batch_command.cpp)
 set_target_properties(inkmat_cli PROPERTIES OUTPUT_NAME inkmat)
-target_link_libraries(inkmat_cli PRIVATE inkmat_reports CLI11::CLI11)
+target_link_libraries(inkmat_cli PRIVATE inkmat_reports CLI11::CLI11 OpenSSL::Crypto)
 inkmat_defaults(inkmat_cli)
 add_dependencies(inkmat_cli inkmat_mesh_reader)
 add_dependencies(inkmat inkmat_mesh_reader)
@@ -283,6 +284,7 @@ if(INKMAT_BUILD_TESTS)
     tests/bad_scene_test.cpp
     tests/hostile_input_test.cpp
     tests/budget_test.cpp
+    tests/api_test.cpp
     tests/env_lighting_test.cpp
     tests/renderer_test.cpp
     tests/cli_test.cpp
@@ -311,7 +313,7 @@ if(INKMAT_BUILD_TESTS)
     tests/gallery_test.cpp
     tests/regression_test.cpp
   )
-  target_link_libraries(inkmat_tests PRIVATE inkmat_reports TBB::tbb GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
+  target_link_libraries(inkmat_tests PRIVATE inkmat inkmat_reports TBB::tbb GTest::gtest GTest::gtest_main opencv::imgproc opencv::core)
   target_compile_definitions(inkmat_tests PRIVATE
     INKMAT_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     INKMAT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
@@ -359,6 +361,9 @@ if(INKMAT_BUILD_TESTS)
     add_test(NAME Install.DebianPackage COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh package ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
     set_tests_properties(Install.PrefixAndExamples Install.SharedLibrary Install.DebianPackage PROPERTIES TIMEOUT 1500)
   endif()
+  # `inkmat batch`: whole against sharded through GNU parallel, resume after a kill, bad manifests.
+  add_test(NAME Batch.ShardsResumeAndBadManifests COMMAND bash ${PROJECT_SOURCE_DIR}/tests/batch/batch_test.sh $<TARGET_FILE:inkmat_cli>)
+  set_tests_properties(Batch.ShardsResumeAndBadManifests PROPERTIES TIMEOUT 900)
   # The gallery's pages in headless Chromium: every image loads.
   add_test(NAME GalleryInChromium.EveryImageLoads
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/gallery_browser_test.sh $<TARGET_FILE:inkmat_cli>)

@@ -17,7 +17,7 @@ packages=(
   libplplot-dev plplot-driver-cairo
   libgtest-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-openimageio
-  dpkg-dev
+  dpkg-dev libssl-dev parallel
   chromium time
 )
 

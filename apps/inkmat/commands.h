@@ -109,6 +109,14 @@ void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings);
 int run_render(const SceneArgs& scene, const DrawArgs& args);
 int run_draw(const std::string& abstraction_path, const DrawArgs& args);
 
+/// `inkmat batch MANIFEST`: many jobs in one process, resumable, sharded (batch_command.cpp).
+struct BatchArgs {
+  std::string manifest, out, shard;
+  bool list = false, quiet = false;
+};
+void add_batch_args(CLI::App& cmd, BatchArgs& a);
+int run_batch(const BatchArgs& a);
+
 /// `inkmat tone IMAGE`: the displayed lightness of any image drawn in stipples or lines
 /// (tone_command.cpp).
 struct ToneArgs {

@@ -133,6 +133,10 @@ int main(int argc, char** argv) {
   inkmat_cli::add_draw_args(*draw, draw_args, false);
 
   inkmat_cli::ToneArgs tone_args;
+  CLI::App* batch = app.add_subcommand(
+      "batch", "run a manifest of many drawings in one process: resumable, sharded with --shard I/N (docs/BATCH.md)");
+  inkmat_cli::BatchArgs batch_args;
+  inkmat_cli::add_batch_args(*batch, batch_args);
   CLI::App* tone = app.add_subcommand("tone", "draw the tone of any image (PNG, JPEG, EXR) in stipples or lines to SVG, PNG, PDF");
   inkmat_cli::add_tone_args(*tone, tone_args);
 
@@ -213,6 +217,7 @@ int main(int argc, char** argv) {
     if (*render) return inkmat_cli::run_render(render_scene, render_args);
     if (*draw) return inkmat_cli::run_draw(draw_input, draw_args);
     if (*tone) return inkmat_cli::run_tone(tone_args);
+    if (*batch) return inkmat_cli::run_batch(batch_args);
     if (*eval) return inkmat_cli::run_eval(eval_args);
     if (*materials) return inkmat_cli::run_materials(materials_args);
     if (*gallery) return inkmat_cli::run_gallery(gallery_args);

@@ -410,6 +410,13 @@ OutputTransaction::OutputTransaction() {
 }
 
 OutputTransaction::~OutputTransaction() {
+  discard_outputs();
+  PendingOutputs& p = pending_outputs();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  p.active = false;
+}
+
+void discard_outputs() {
   PendingOutputs& p = pending_outputs();
   std::lock_guard<std::mutex> lock(p.mutex);
   std::error_code ec;
@@ -420,7 +427,6 @@ OutputTransaction::~OutputTransaction() {
   p.folders.clear();
   p.created_folders.clear();
   p.created_folder_guards.clear();
-  p.active = false;
 }
 
 void create_output_folder(const std::string& folder) {
@@ -509,7 +515,9 @@ void merge_staged_folder(const fs::path& stage, const fs::path& target) {
 }
 }  // namespace
 
-void OutputTransaction::commit() {
+void OutputTransaction::commit() { commit_outputs(); }
+
+void commit_outputs() {
   PendingOutputs& p = pending_outputs();
   std::lock_guard<std::mutex> lock(p.mutex);
   for (PendingOutputs::Pending& f : p.files) {

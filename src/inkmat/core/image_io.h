@@ -62,6 +62,12 @@ class OutputTransaction {
   void commit();
 };
 
+/// The transaction in force, committed so far: every output written until now is put in place
+/// (as commit() does) and the transaction goes on, so that a command of many jobs keeps each
+/// finished job's files. discard_outputs() removes what was written since, as a failed job's.
+void commit_outputs();
+void discard_outputs();
+
 /// A whole folder of outputs as one output of the transaction in force: returns a new, empty
 /// folder beside `target` (".NAME.tmp-PID") to write everything into, where files are renamed
 /// into place at once so that the command can read back what it wrote. commit() then moves

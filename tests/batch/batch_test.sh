@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# `inkmat batch` (issue 16, docs/BATCH.md): a manifest of 12 small jobs run whole and sharded 3
+# ways through GNU parallel gives the same files byte for byte; a batch killed after 5 jobs
+# resumes and redoes only the other 7; a changed output is redone; a failed job is recorded and
+# the batch goes on to exit 2; bad manifests exit 2 naming the JSON path.
+set -euo pipefail
+inkmat=$1
+work=$(mktemp -d /tmp/inkmat-batch-test.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "batch_test: FAIL: $*" >&2; exit 1; }
+cd "$work"
+
+cat >m.json <<'JSON'
+{"scene": "default", "outputs": ["svg", "png"],
+ "jobs": [{"id": "stipple", "resolution": [64, 64]},
+          {"id": "hatch", "resolution": [64, 64], "style": {"marks": "hatch"}, "seed": 4}],
+ "generate": {"materials": ["smooth-plastic", "oak"], "views": {"turntable": 3}}}
+JSON
+[ "$("$inkmat" batch m.json --out a --list | wc -l)" -eq 12 ] || fail "the manifest does not expand to 12 jobs"
+"$inkmat" batch m.json --out a --list | grep -qx "hatch.oak.view-001" || fail "generated ids: $("$inkmat" batch m.json --out a --list)"
+
+# Whole, then sharded 3 ways through GNU parallel: the same files, byte for byte.
+"$inkmat" batch -q m.json --out a
+[ "$(grep -c '"status":"done"' a/status.jsonl)" -eq 12 ] || fail "the whole run did not record 12 done jobs"
+if command -v parallel >/dev/null; then
+  parallel --will-cite "$inkmat" batch -q m.json --out b --shard {}/3 ::: 0 1 2
+  [ "$(cat b/status-*-of-3.jsonl | grep -c '"status":"done"')" -eq 12 ] || fail "the shards did not record 12 done jobs"
+else
+  echo "batch_test: GNU parallel is absent (Debian package parallel): the shards run one after another"
+  for i in 0 1 2; do "$inkmat" batch -q m.json --out b --shard "$i/3"; done
+fi
+for f in a/*.svg a/*.png; do cmp -s "$f" "b/$(basename "$f")" || fail "$(basename "$f") differs between the whole and the sharded run"; done
+[ "$(ls b/*.svg | wc -l)" -eq 12 ] || fail "the shards wrote $(ls b/*.svg | wc -l) drawings, expected 12"
+echo "batch_test: 12 jobs whole and in 3 shards through parallel: the same 24 files"
+
+# Killed after 5 jobs (as by SIGKILL: no cleanup), then resumed: 5 skipped, 7 run.
+set +e
+INKMAT_BATCH_ABORT_AFTER=5 "$inkmat" batch -q m.json --out c
+code=$?
+set -e
+[ "$code" -eq 137 ] || fail "the aborted batch exited $code"
+[ "$(grep -c '"status":"done"' c/status.jsonl)" -eq 5 ] || fail "the aborted batch recorded $(grep -c done c/status.jsonl) jobs"
+"$inkmat" batch m.json --out c >c.log
+[ "$(grep -c '"status":"skipped"' c.log)" -eq 5 ] || fail "the resumed batch skipped $(grep -c skipped c.log) jobs, expected 5"
+[ "$(grep -c '"status":"done"' c.log)" -eq 7 ] || fail "the resumed batch ran $(grep -c '"done"' c.log) jobs, expected 7"
+for f in a/*.svg a/*.png; do cmp -s "$f" "c/$(basename "$f")" || fail "$(basename "$f") differs after the resume"; done
+# An output changed since: its job is redone, the others skipped.
+echo "<!-- edited -->" >>c/hatch.oak.view-001.svg
+"$inkmat" batch m.json --out c >c2.log
+[ "$(grep -c '"status":"done"' c2.log)" -eq 1 ] && [ "$(grep -c '"status":"skipped"' c2.log)" -eq 11 ] ||
+  fail "after one output changed: $(grep -c '"done"' c2.log) redone, $(grep -c skipped c2.log) skipped"
+for f in a/*.svg; do cmp -s "$f" "c/$(basename "$f")" || fail "$(basename "$f") was not restored"; done
+echo "batch_test: killed after 5 jobs, resumed: 5 skipped, 7 run; a changed output redone"
+
+# A failing job: recorded with its JSON path, the others done, exit 2.
+cat >bad-job.json <<'JSON'
+{"scene": "default", "jobs": [{"id": "good", "resolution": [48, 48]},
+                              {"id": "bad", "resolution": [48, 48], "material": {"preset": "brushed-metl"}},
+                              {"id": "also-good", "resolution": [48, 48], "seed": 2}]}
+JSON
+set +e
+"$inkmat" batch -q bad-job.json --out d 2>d.err
+code=$?
+set -e
+[ "$code" -eq 2 ] || fail "a batch with a failed job exited $code, expected 2"
+grep '"id":"bad"' d/status.jsonl | grep -q '"where":"material.preset"' || fail "the failed job's line lacks its JSON path: $(cat d/status.jsonl)"
+[ "$(grep -c '"status":"done"' d/status.jsonl)" -eq 2 ] || fail "the good jobs did not run past the failed one"
+[ ! -e d/bad.svg ] || fail "the failed job left a file"
+echo "batch_test: a failed job: recorded, the batch went on, exit 2"
+
+# Bad manifests: exit 2, the JSON path named, nothing run.
+expect_error() {
+  local text=$1 expected=$2
+  shift 2
+  printf '%s' "$text" >bad.json
+  set +e
+  "$inkmat" batch bad.json --out e "$@" >/dev/null 2>bad.err
+  local code=$?
+  set -e
+  [ "$code" -eq 2 ] || fail "manifest $text: exit $code, expected 2"
+  grep -q -- "$expected" bad.err || fail "manifest $text: the message does not name '$expected': $(cat bad.err)"
+}
+expect_error '{"scene": "default", "jobz": []}' 'jobz'
+expect_error '{"scene": "default", "jobs": [{"id": "a/b"}]}' 'jobs\[0\].id'
+expect_error '{"scene": "default", "jobs": [{"id": "x"}, {"id": "x"}]}' 'two jobs have the id "x"'
+expect_error '{"scene": "default", "generate": {"views": {"turntable": 0}}}' 'generate.views.turntable'
+expect_error '{"scene": "default", "generate": {"sweep": {"path": "material.brdf.lobes[x].n", "values": [1]}}}' 'generate.sweep.path'
+expect_error '{"scene": "default", "outputs": ["svg", "tiff"]}' 'outputs\[1\]'
+expect_error '{"jobs": [{"id": "x"}]}' 'scene'
+expect_error '{"scene": "default"}' '--shard' --shard 3/3
+expect_error '{"scene": "nowhere.json"}' 'nowhere.json'
+[ ! -e e ] || fail "a bad manifest made its output folder"
+echo "batch_test: bad manifests exit 2 naming the JSON path"
+echo "batch_test: ok"
