@@ -15,7 +15,10 @@ option(INKMAT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(INKMAT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(INKMAT_FUZZ "Build the libFuzzer targets of tests/fuzz with clang, everything instrumented (make fuzz)" OFF)
 include(GNUInstallDirs)
-if(INKMAT_SHARED)  # the stages are linked into libinkmat.so
+option(INKMAT_PYTHON "Build the Python module (pybind11; python/README.md)" ON)
+if(INKMAT_SHARED OR (INKMAT_PYTHON AND NOT INKMAT_SANITIZE AND NOT INKMAT_FUZZ))
+  # The stages are linked into a shared object (libinkmat.so, the Python module): position-
+  # independent code (their thread_local variables need it).
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 if(INKMAT_FUZZ)
@@ -409,7 +412,6 @@ endif()
 # The Python module (python/README.md; `make python`): `import inkmat`, over the public API.
 # Debian's interpreter, whatever else is first on the PATH (pyenv), since Debian's pybind11
 # and NumPy are installed for it.
-option(INKMAT_PYTHON "Build the Python module (pybind11)" ON)
 if(INKMAT_PYTHON AND NOT INKMAT_SANITIZE)  # (a sanitized module does not load in Debian's Python)
   if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python_EXECUTABLE /usr/bin/python3)

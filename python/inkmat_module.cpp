@@ -9,6 +9,8 @@
 // around the C++ call only, never while Python objects are touched.
 #include <inkmat/inkmat.h>
 
+#include <malloc.h>
+
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -148,7 +150,7 @@ py::dict maps_dict(const Maps& source) {
 py::array points_copy(const Points& points) {
   py::array_t<double> out(std::vector<py::ssize_t>{static_cast<py::ssize_t>(points.size()), 2});
   if (!points.empty()) std::memcpy(out.mutable_data(), points.data(), points.size() * sizeof(Point));
-  return std::move(out);
+  return out;
 }
 
 /// A read-only (k, 2) float64 view of `points`, which `owner` keeps alive.
@@ -222,6 +224,11 @@ std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_s
 }  // namespace
 
 PYBIND11_MODULE(_inkmat, m) {
+  // As the CLI (apps/inkmat/main.cpp): the pipeline allocates and frees many image-sized
+  // buffers, which glibc would hand back to the kernel and fault in again, zeroed, for the
+  // next (about 0.1 s of a 1024² drawing). Kept for reuse, they cost no peak memory.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   m.doc() = R"doc(inkmat's C++ extension: pen-and-ink drawings of physically described materials.
 
 Import the package `inkmat`, which re-exports everything here. The pipeline, one call a stage:
@@ -235,6 +242,10 @@ Import the package `inkmat`, which re-exports everything here. The pipeline, one
 Maps are read-only NumPy views of the C++ images (no copy). Errors of the input raise
 inkmat.InputError (or inkmat.BudgetError), which carry .file, .json_path and .message. The
 long calls release the GIL.)doc";
+
+  // The classes and functions say they are inkmat's (inkmat.Scene, as the package exports them),
+  // not inkmat._inkmat's: pybind11 takes their __module__ from the module's __name__.
+  m.attr("__name__") = "inkmat";
 
   py::register_exception_translator(&translate_errors);
   m.def("_register_errors", &register_errors, py::arg("error"), py::arg("input_error"), py::arg("budget_error"),
@@ -253,12 +264,38 @@ long calls release the GIL.)doc";
         "Sets the folder searched first for the helper files (the image codec module and the model reader "
         "program). Not needed normally: they are found beside this extension.");
 
-  // --- Scene -----------------------------------------------------------------------------------
-  py::class_<api::Scene> scene(m, "Scene", R"doc(A scene: the object, its material, the lights and the view (docs/SCENE.md).
+  // The classes first, so that every signature names them (inkmat.GBuffer, not a C++ type).
+  py::class_<api::Scene> scene_class(m, "Scene", R"doc(A scene: the object, its material, the lights and the view (docs/SCENE.md).
 
 Make one with Scene.from_file, Scene.from_json, Scene.from_dict or inkmat.default_scene(). A
 Scene is an immutable value: with_resolution returns a new one.)doc");
-  scene
+  py::class_<api::GBuffer> gbuffer_class(m, "GBuffer", R"doc(The G-buffer and the maps of paper §4.1: what scene.render() returns.
+
+Each map is a read-only float32 NumPy array sharing the C++ image's memory (no copy): shape
+(height, width) for a one-channel map ("mask", "depth", "tone", "specular_textured",
+"specular_untextured", "material_id"), (height, width, channels) for the others ("normal_*": X,
+Y, Z; "uv": U, V; "photoreal": R, G, B), rows from the top. The array keeps the pixels alive
+on its own. Tone maps are in linear units of the one shared exposure.)doc");
+  py::class_<api::Abstraction> abstraction_class(m, "Abstraction", py::dynamic_attr(),
+                               R"doc(The material abstraction of paper §4: tone, gloss and texture.
+
+The scalar parameters are attributes (those of the first material, part 0). So is every
+top-level key of to_json() (abstraction.json), e.g. a.gloss, a.texture, a.inputs,
+a.parameters, a.images: fresh Python values (dict, list, float, str) parsed from the JSON.
+The maps are read-only float32 arrays as for GBuffer: "tone", "specular_textured",
+"specular_untextured", "intensity", "mask" (height, width); "normal" (height, width, 3); "uv"
+(height, width, 2); and "material_id" for several materials. "intensity" (the texture's
+intensity, §4.3) is an empty (0, 0) array for a material without a texture.)doc");
+  py::class_<LayerRef> layer_class(m, "Layer", R"doc(One layer of a drawing (one pen): its id and its marks, in plotting order.
+
+Coordinates are drawing pixels: (0, 0) the top-left corner, x right, y down.)doc");
+  py::class_<api::Drawing> drawing_class(m, "Drawing", R"doc(A pen-and-ink drawing (paper §5): what inkmat.draw returns.
+
+Coordinates are pixels of the view: (0, 0) the top-left corner, x right, y down; the marks
+are in plotting order, layer by layer. The arrays are read-only.)doc");
+
+  // --- Scene -----------------------------------------------------------------------------------
+  scene_class
       .def_static("from_file", [](const fs::path& path) { return api::Scene::from_file(path.string()); }, py::arg("path"),
                   release_gil(),
                   "Loads a scene file (JSON, docs/SCENE.md); the files it names (models, images) are resolved against "
@@ -290,7 +327,7 @@ Scene is an immutable value: with_resolution returns a new one.)doc");
       .def("part_name", &api::Scene::part_name, py::arg("k"),
            "The name (str) of part k, 0 <= k < part_count (inkmat.InputError otherwise).")
       .def_property_readonly(
-          "style", [](const api::Scene& s) { return json_loads(s.style_json()); },
+          "style", [](const api::Scene& s) { return py::dict(json_loads(s.style_json())); },
           "The scene's `style` section as a dict (a fresh copy): draw() starts from it for this scene's "
           "abstraction. Empty where the scene has none (the defaults).")
       .def("render", &render_scene, py::arg("supersample") = 0,
@@ -299,18 +336,13 @@ Scene is an immutable value: with_resolution returns a new one.)doc");
       .def("__repr__", [](const api::Scene& s) {
         return "<inkmat.Scene " + size_text(s.width(), s.height()) + ", " + std::to_string(s.part_count()) +
                (s.part_count() == 1 ? " part>" : " parts>");
-      });
+      },
+      "The view's size and the number of parts.");
   m.def("default_scene", &api::Scene::default_scene, release_gil(),
         "The built-in default scene (inkmat.Scene; `inkmat default-scene` prints it), 512 x 512 pixels.");
 
   // --- GBuffer ---------------------------------------------------------------------------------
-  py::class_<api::GBuffer>(m, "GBuffer", R"doc(The G-buffer and the maps of paper §4.1: what scene.render() returns.
-
-Each map is a read-only float32 NumPy array sharing the C++ image's memory (no copy): shape
-(height, width) for a one-channel map ("mask", "depth", "tone", "specular_textured",
-"specular_untextured", "material_id"), (height, width, channels) for the others ("normal_*": X,
-Y, Z; "uv": U, V; "photoreal": R, G, B), rows from the top. The array keeps the pixels alive
-on its own. Tone maps are in linear units of the one shared exposure.)doc")
+  gbuffer_class
       .def_property_readonly("width", &api::GBuffer::width, "The width in pixels (int).")
       .def_property_readonly("height", &api::GBuffer::height, "The height in pixels (int).")
       .def_property_readonly("exposure", &api::GBuffer::exposure,
@@ -339,21 +371,14 @@ on its own. Tone maps are in linear units of the one shared exposure.)doc")
       .def_property_readonly("scene", &api::GBuffer::scene, "The inkmat.Scene it was rendered from.")
       .def("__repr__", [](const api::GBuffer& g) {
         return "<inkmat.GBuffer " + size_text(g.width(), g.height()) + ", " + std::to_string(g.names().size()) + " maps>";
-      });
+      },
+      "The size and the number of maps.");
   m.def("render", &render_scene, py::arg("scene"), py::arg("supersample") = 0,
         "Renders a scene's G-buffer (paper §4.1): scene.render(supersample). Returns an inkmat.GBuffer. "
         "Releases the GIL.");
 
   // --- Abstraction -----------------------------------------------------------------------------
-  py::class_<api::Abstraction>(m, "Abstraction", py::dynamic_attr(),
-                               R"doc(The material abstraction of paper §4: tone, gloss and texture.
-
-The scalar parameters are attributes (those of the first material, part 0). So is every
-top-level key of to_json() (abstraction.json), e.g. a.gloss, a.texture, a.inputs,
-a.parameters, a.images: fresh Python values (dict, list, float, str) parsed from the JSON.
-The maps are read-only float32 arrays as for GBuffer: "tone", "specular_textured",
-"specular_untextured", "intensity", "mask" (height, width); "normal" (height, width, 3); "uv"
-(height, width, 2); and "material_id" for several materials.)doc")
+  abstraction_class
       .def_property_readonly("exposure", &api::Abstraction::exposure, "The exposure the tone maps share (float).")
       .def_property_readonly("specular_contrast", &api::Abstraction::specular_contrast,
                              "The specular contrast of §4.2 (float, dimensionless).")
@@ -380,7 +405,7 @@ The maps are read-only float32 arrays as for GBuffer: "tone", "specular_textured
       .def("to_json", &api::Abstraction::to_json, release_gil(),
            "Every parameter as JSON text (str), as `inkmat analyze` writes abstraction.json (images by file name).")
       .def(
-          "to_dict", [](const api::Abstraction& a) { return json_loads(a.to_json()); },
+          "to_dict", [](const api::Abstraction& a) { return py::dict(json_loads(a.to_json())); },
           "to_json() parsed: a fresh dict.")
       .def_property_readonly("names", &api::Abstraction::names, "The maps' names (list of str).")
       .def_property_readonly("maps", &maps_dict<api::Abstraction>,
@@ -431,16 +456,15 @@ The maps are read-only float32 arrays as for GBuffer: "tone", "specular_textured
         const api::Image tone = a.map("tone");
         return "<inkmat.Abstraction " + size_text(tone.width(), tone.height()) +
                ", specular_sharpness=" + py::repr(py::float_(a.specular_sharpness())).cast<std::string>() + ">";
-      });
+      },
+      "The size of the maps and the specular sharpness.");
   m.def(
       "analyze", [](const api::GBuffer& g) { return api::analyze(g); }, py::arg("gbuffer"), release_gil(),
       "Extracts the material abstraction of paper §4 (tone, gloss, texture) from a G-buffer: an "
       "inkmat.Abstraction, as `inkmat analyze` does. Releases the GIL.");
 
   // --- Drawing ---------------------------------------------------------------------------------
-  py::class_<LayerRef>(m, "Layer", R"doc(One layer of a drawing (one pen): its id and its marks, in plotting order.
-
-Coordinates are drawing pixels: (0, 0) the top-left corner, x right, y down.)doc")
+  layer_class
       .def_property_readonly("id", [](const LayerRef& l) { return l.layer().id; },
                              "The layer's id (str): \"contour\", \"texture\", \"tone\" or \"highlight\".")
       .def_property_readonly(
@@ -452,12 +476,10 @@ Coordinates are drawing pixels: (0, 0) the top-left corner, x right, y down.)doc
       .def("__repr__", [](const LayerRef& l) {
         return "<inkmat.Layer '" + l.layer().id + "', " + std::to_string(l.layer().strokes.size()) + " strokes, " +
                std::to_string(l.layer().dots.size()) + " dots>";
-      });
+      },
+      "The id and the number of strokes and dots.");
 
-  py::class_<api::Drawing>(m, "Drawing", R"doc(A pen-and-ink drawing (paper §5): what inkmat.draw returns.
-
-Coordinates are pixels of the view: (0, 0) the top-left corner, x right, y down; the marks
-are in plotting order, layer by layer. The arrays are read-only.)doc")
+  drawing_class
       .def_property_readonly("width", &api::Drawing::width, "The drawing's width in pixels (int).")
       .def_property_readonly("height", &api::Drawing::height, "The drawing's height in pixels (int).")
       .def_property_readonly("pen_width_px", &api::Drawing::pen_width_px, "The pen's width in drawing pixels (float).")
@@ -506,12 +528,12 @@ are in plotting order, layer by layer. The arrays are read-only.)doc")
               py::gil_scoped_release unlocked;  // plans the plot: long for a large drawing
               text = d.stats_json();
             }
-            return json_loads(text);
+            return py::dict(json_loads(text));
           },
           "The engine's report as a dict (marks placed and drawn, plot time ...), as `inkmat render` writes it "
           "beside the SVG.")
       .def_property_readonly(
-          "style", [](const api::Drawing& d) { return json_loads(d.style_json()); },
+          "style", [](const api::Drawing& d) { return py::dict(json_loads(d.style_json())); },
           "The style it was drawn with, every key, as a dict.")
       .def_property_readonly("svg", py::cpp_function(&api::Drawing::svg, release_gil()),
                              "The drawing as SVG text (str), what to_svg writes.")
@@ -528,10 +550,12 @@ are in plotting order, layer by layer. The arrays are read-only.)doc")
         for (const api::Drawing::Layer& layer : d.layers()) strokes += layer.strokes.size(), dots += layer.dots.size();
         return "<inkmat.Drawing " + size_text(d.width(), d.height()) + ", " + std::to_string(strokes) + " strokes, " +
                std::to_string(dots) + " dots>";
-      });
+      },
+      "The size and the number of strokes and dots.");
   m.def("draw", &draw_abstraction, py::arg("abstraction"), py::arg("style") = py::none(), py::arg("seed") = py::none(),
         "Draws an abstraction in pen and ink (paper §5): an inkmat.Drawing. style: a dict (or JSON text) of the "
         "scene file's `style` section, e.g. {\"marks\": \"hatch\"}, merged over the style of the abstraction's "
         "scene (the defaults for one loaded from disk); None = that style. seed: an int >= 0 that replaces the "
         "style's seed, None = keep it. Releases the GIL.");
+  m.attr("__name__") = "inkmat._inkmat";  // its own name again, for the import system
 }
