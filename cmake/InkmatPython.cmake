@@ -15,3 +15,11 @@ add_custom_command(TARGET inkmat_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:inkmat_mesh_reader> ${INKMAT_PYTHON_DIR}/
   COMMENT "the Python package in ${INKMAT_PYTHON_DIR}")
 add_dependencies(inkmat_python inkmat_image_codec inkmat_mesh_reader)
+
+# Installed as Debian installs Python packages (PREFIX/lib/python3/dist-packages/inkmat), with
+# the helpers beside the extension, where it looks first (core/install_paths.h).
+set(INKMAT_PYTHON_INSTALL_DIR lib/python3/dist-packages/inkmat CACHE STRING "where cmake --install puts the Python package, under the prefix")
+install(TARGETS inkmat_python LIBRARY DESTINATION ${INKMAT_PYTHON_INSTALL_DIR} COMPONENT python)
+install(FILES python/inkmat/__init__.py DESTINATION ${INKMAT_PYTHON_INSTALL_DIR} COMPONENT python)
+install(TARGETS inkmat_mesh_reader RUNTIME DESTINATION ${INKMAT_PYTHON_INSTALL_DIR} COMPONENT python)
+install(TARGETS inkmat_image_codec LIBRARY DESTINATION ${INKMAT_PYTHON_INSTALL_DIR} COMPONENT python)

@@ -69,6 +69,17 @@ case $mode in
       fail "the example does not build with pkg-config --static"
     (cd "$work" && ./pc_draw pc.svg) >/dev/null || fail "the pkg-config build does not run"
     echo "pkg-config --static build: ok"
+    # The installed Python package: imported from the prefix, it finds its helpers (a PNG).
+    if [ -d "$work/prefix/lib/python3/dist-packages/inkmat" ]; then
+      PYTHONPATH="$work/prefix/lib/python3/dist-packages" /usr/bin/python3 -c "
+import inkmat, sys
+d = inkmat.draw(inkmat.analyze(inkmat.default_scene().with_resolution(64, 64).render(supersample=1)))
+d.to_png(sys.argv[1])
+assert inkmat.__file__.startswith(sys.argv[2]), inkmat.__file__
+" "$work/py.png" "$work/prefix" || fail "the installed Python package does not draw"
+      head -c 8 "$work/py.png" | od -An -tx1 | grep -q "89 50 4e 47" || fail "the installed Python package wrote no PNG"
+      echo "installed Python package: ok"
+    fi
     ;;
   shared)
     cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DINKMAT_SHARED=ON -DINKMAT_BUILD_TESTS=OFF \
