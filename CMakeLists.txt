@@ -113,8 +113,9 @@ inkmat_stage(inkmat_core FOLDERS core
     src/inkmat/core/blur.cpp
     src/inkmat/core/budget.cpp
     src/inkmat/core/install_paths.cpp
+    src/inkmat/core/cache.cpp
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE TBB::tbb opencv::imgproc opencv::core fftw3::fftw3 ${CMAKE_DL_LIBS})
+  PRIVATE TBB::tbb opencv::imgproc opencv::core fftw3::fftw3 xxhash::xxhash ${CMAKE_DL_LIBS})
 target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}")
 # The installation's helper folder (core/install_paths.h), on the one file that reads it, so
 # that installing to another prefix recompiles that file alone.
@@ -288,6 +289,7 @@ if(INKMAT_BUILD_TESTS)
     tests/hostile_input_test.cpp
     tests/budget_test.cpp
     tests/api_test.cpp
+    tests/cache_test.cpp
     tests/env_lighting_test.cpp
     tests/renderer_test.cpp
     tests/cli_test.cpp

@@ -13,7 +13,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev
   libopenimageio-dev
   libembree-dev libassimp-dev assimp-testmodels
-  libtbb-dev libfftw3-dev libcairo2-dev fonts-dejavu-core
+  libtbb-dev libfftw3-dev libxxhash-dev libcairo2-dev fonts-dejavu-core
   libplplot-dev plplot-driver-cairo
   libgtest-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-openimageio

@@ -28,6 +28,7 @@
 #include <sstream>
 
 #include <inkmat/core/budget.h>
+#include <inkmat/core/cache.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/input_file.h>
@@ -433,6 +434,9 @@ int run_batch(const BatchArgs& a) {
   std::cerr << "inkmat batch: " << ran - failed << " done, " << skipped << " skipped, " << failed << " failed"
             << (shards > 1 ? " (shard " + std::to_string(shard) + "/" + std::to_string(shards) + ")" : "") << "; status in "
             << status_file << "\n";
+  const inkmat::CacheStats c = inkmat::cache_stats();
+  std::cerr << "inkmat batch: cache: " << c.memory_hits << " from memory, " << c.folder_hits << " from the folder, "
+            << c.misses << " computed, " << c.corrupt << " corrupt\n";
   if (failed > 0) {
     std::cerr << "inkmat: error: " << failed << " job(s) failed (their lines in " << status_file << " say why)\n";
     return kInputErrorExit;

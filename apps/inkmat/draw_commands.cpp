@@ -2,6 +2,8 @@
 // to a drawing; and the output side they share with `inkmat tone` (commands.h).
 #include "commands.h"
 
+#include <inkmat/core/cache.h>
+
 #include <sys/resource.h>
 
 #include <cstdio>
@@ -136,6 +138,10 @@ void print_timings(const DrawArgs& a, const inkmat::StageTimings& timings) {
   }
   std::fprintf(stderr, "%-52s %8.1f ms\n", "total", total * 1e3);
   std::fprintf(stderr, "%-52s %8.1f MB\n", "peak memory (resident)", peak_memory_mb());
+  const inkmat::CacheStats c = inkmat::cache_stats();
+  std::fprintf(stderr, "cache: %llu from memory, %llu from the folder, %llu computed, %llu corrupt\n",
+               static_cast<unsigned long long>(c.memory_hits), static_cast<unsigned long long>(c.folder_hits),
+               static_cast<unsigned long long>(c.misses), static_cast<unsigned long long>(c.corrupt));
 }
 
 inkmat::InkStyle effective_style(const nlohmann::json& scene_style, const std::string& scene_file,

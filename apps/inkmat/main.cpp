@@ -15,6 +15,7 @@
 
 #include <inkmat/abstraction/abstraction.h>
 #include <inkmat/core/budget.h>
+#include <inkmat/core/cache.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/interrupt.h>
@@ -96,6 +97,14 @@ int main(int argc, char** argv) {
   app.add_option("--max-memory", max_memory,
                  "the most memory a job may take (default 4G; K, M, G or T; a plain number is megabytes): a job "
                  "estimated to need more stops at once with exit 2, saying what to lower")
+      ->type_name("SIZE");
+  // The cache of derived images (core/cache.h): a folder shared by processes, and its size.
+  std::string cache_dir, cache_size = "4G";
+  app.add_option("--cache-dir", cache_dir,
+                 "keep pre-convolved environments and procedural maps in this folder for later runs, which "
+                 "may run at the same time (default: $INKMAT_CACHE_DIR, else none)")
+      ->type_name("DIR");
+  app.add_option("--cache-size", cache_size, "the cache folder's size limit (default 4G): past it, the entries used least recently go")
       ->type_name("SIZE");
   app.fallthrough();
 
@@ -200,6 +209,15 @@ int main(int argc, char** argv) {
   inkmat::install_interrupt_cleanup();
   const auto run_command = [&]() -> int {
     inkmat::set_resource_budget({inkmat::parse_memory_size(max_memory, "--max-memory"), 0});
+    if (cache_dir.empty())
+      if (const char* env = std::getenv("INKMAT_CACHE_DIR")) cache_dir = env;
+    if (!cache_dir.empty())
+      inkmat::set_cache_folder(cache_dir, static_cast<std::uint64_t>(inkmat::parse_memory_size(cache_size, "--cache-size")));
+    // Commands of many renders keep what the next may reuse in memory too (a quarter of the
+    // budget at most); one render would only hold its maps twice.
+    if (*batch || *gallery)
+      inkmat::set_memory_cache_limit(std::min<std::uint64_t>(std::uint64_t{1} << 30,
+                                                             static_cast<std::uint64_t>(inkmat::resource_budget().memory_bytes) / 4));
     if (*scene_cmd) {
       std::cout << inkmat::default_scene_json();
       return 0;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `inkmat batch` (issue 16, docs/BATCH.md): a manifest of 12 small jobs run whole and sharded 3
-# ways through GNU parallel gives the same files byte for byte; a batch killed after 5 jobs
+# ways through GNU parallel, sharing a cache folder, gives the same files byte for byte; a batch killed after 5 jobs
 # resumes and redoes only the other 7; a changed output is redone; a failed job is recorded and
 # the batch goes on to exit 2; bad manifests exit 2 naming the JSON path.
 set -euo pipefail
@@ -23,15 +23,17 @@ JSON
 "$inkmat" batch -q m.json --out a
 [ "$(grep -c '"status":"done"' a/status.jsonl)" -eq 12 ] || fail "the whole run did not record 12 done jobs"
 if command -v parallel >/dev/null; then
-  parallel --will-cite "$inkmat" batch -q m.json --out b --shard {}/3 ::: 0 1 2
+  # The shards share one cache folder, written by three processes at once (core/cache.h).
+  parallel --will-cite "$inkmat" batch -q m.json --out b --cache-dir cache --shard {}/3 ::: 0 1 2
   [ "$(cat b/status-*-of-3.jsonl | grep -c '"status":"done"')" -eq 12 ] || fail "the shards did not record 12 done jobs"
 else
   echo "batch_test: GNU parallel is absent (Debian package parallel): the shards run one after another"
-  for i in 0 1 2; do "$inkmat" batch -q m.json --out b --shard "$i/3"; done
+  for i in 0 1 2; do "$inkmat" batch -q m.json --out b --cache-dir cache --shard "$i/3"; done
 fi
 for f in a/*.svg a/*.png; do cmp -s "$f" "b/$(basename "$f")" || fail "$(basename "$f") differs between the whole and the sharded run"; done
 [ "$(ls b/*.svg | wc -l)" -eq 12 ] || fail "the shards wrote $(ls b/*.svg | wc -l) drawings, expected 12"
-echo "batch_test: 12 jobs whole and in 3 shards through parallel: the same 24 files"
+[ -n "$(find cache -name '*.inkmatcache')" ] || fail "the shards left no cache entry"
+echo "batch_test: 12 jobs whole and in 3 shards through parallel (one cache folder between them): the same 24 files"
 
 # Killed after 5 jobs (as by SIGKILL: no cleanup), then resumed: 5 skipped, 7 run.
 set +e

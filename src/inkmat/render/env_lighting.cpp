@@ -1,5 +1,7 @@
 #include <inkmat/render/env_lighting.h>
 
+#include <inkmat/core/cache.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -188,15 +190,30 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
     if (sigma < 0.5 * texel) {
       s.direct = true;
     } else {
-      s.convolved = convolved_moments(l, 1 / kSharpTexelsPerSigma);
-      const int w = s.convolved.width();
-      if (!spikes_.empty()) {
-        // The spikes' part is as sharp as the lobe itself: twice the resolution, so that
-        // bilinear interpolation stays within ~1% of the peak.
-        const int ws = std::clamp(2 * w, 16, 1024);  // 1024 x 512 x 12 floats = 25 MB at most
-        s.spike_map = moment_image(ws, ws / 2);
-        splat_spikes(l, s.spike_map);
-      }
+      // The same at every view and for every material with this exponent under this
+      // environment: shared by the renders of a batch, a turntable, the gallery (core/cache.h).
+      // Version 1: bump it when convolved_moments, extract_spikes or splat_spikes change.
+      if (!env_key_) env_key_ = CacheKeyBuilder("environment", 1).add(base).add(env_->rotation_deg()).key();
+      const CacheKey key = CacheKeyBuilder("env-sharp-lobe", 1)
+                               .add(&env_key_->hash, sizeof env_key_->hash)
+                               .add(l.n)
+                               .add(static_cast<std::int64_t>(kSharpSamples))
+                               .add(kFilterBias)
+                               .add(kSharpTexelsPerSigma)
+                               .key();
+      std::vector<Image> maps = cached_images(key, [&] {
+        std::vector<Image> made{convolved_moments(l, 1 / kSharpTexelsPerSigma)};
+        if (!spikes_.empty()) {
+          // The spikes' part is as sharp as the lobe itself: twice the resolution, so that
+          // bilinear interpolation stays within ~1% of the peak.
+          const int ws = std::clamp(2 * made[0].width(), 16, 1024);  // 1024 x 512 x 12 floats = 25 MB at most
+          made.push_back(moment_image(ws, ws / 2));
+          splat_spikes(l, made[1]);
+        }
+        return made;
+      });
+      s.convolved = std::move(maps.at(0));
+      if (maps.size() > 1) s.spike_map = std::move(maps[1]);
     }
     sharp_.push_back(std::move(s));
   }

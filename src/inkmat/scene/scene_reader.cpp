@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <inkmat/core/budget.h>
+#include <inkmat/core/cache.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image_io.h>
 #include <inkmat/core/json_reader.h>
@@ -345,10 +346,15 @@ struct Reader {
     nlohmann::json generator = n.raw();
     for (const char* key : {"amplitude", "low", "high"}) generator.erase(key);
     const std::string generator_key = generator.dump();
+    // Made once per load (a material's normal and diffuse maps share their height), and kept
+    // in the cache that renders share (core/cache.h). Version 1: bump it when a generator of
+    // material/procedural.h changes its output.
     const auto made = [&](auto&& make) -> Image {
       const auto found = heights.find(generator_key);
       if (found != heights.end()) return found->second;
-      return heights.emplace(generator_key, make()).first->second;
+      const CacheKey key = CacheKeyBuilder("procedural-height", 1).add(generator_key).key();
+      Image height = std::move(cached_images(key, [&] { return std::vector<Image>{make()}; }).at(0));
+      return heights.emplace(generator_key, std::move(height)).first->second;
     };
     Image height;
     if (kind == "fbm") {
