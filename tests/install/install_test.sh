@@ -39,9 +39,13 @@ check_tree() {
   [ -x "$prefix/bin/inkmat" ] || fail "no bin/inkmat"
   [ -f "$prefix/include/inkmat/inkmat.h" ] || fail "no include/inkmat/inkmat.h"
   [ "$(find "$prefix/include" -type f | wc -l)" -eq 1 ] || fail "internal headers installed: $(find "$prefix/include" -type f)"
-  [ -f "$prefix/lib/cmake/inkmat/inkmatConfig.cmake" ] || fail "no inkmatConfig.cmake"
-  [ -f "$prefix/lib/cmake/inkmat/inkmatConfigVersion.cmake" ] || fail "no inkmatConfigVersion.cmake"
-  [ -f "$prefix/lib/pkgconfig/inkmat.pc" ] || fail "no inkmat.pc"
+  # The library folder: lib/, or Debian's lib/<multiarch>/ for the prefix /usr.
+  local pc
+  pc=$(find "$prefix/lib" -name inkmat.pc | head -1)
+  [ -n "$pc" ] || fail "no inkmat.pc"
+  libdir=$(dirname "$(dirname "$pc")")
+  [ -f "$libdir/cmake/inkmat/inkmatConfig.cmake" ] || fail "no inkmatConfig.cmake"
+  [ -f "$libdir/cmake/inkmat/inkmatConfigVersion.cmake" ] || fail "no inkmatConfigVersion.cmake"
   [ -x "$prefix/lib/inkmat/inkmat_mesh_reader" ] || fail "no lib/inkmat/inkmat_mesh_reader"
   [ -f "$prefix/lib/inkmat/libinkmat_image_codec.so" ] || fail "no lib/inkmat/libinkmat_image_codec.so"
   [ "$("$prefix/bin/inkmat" --version)" = "inkmat $(sed -n 's/^project(inkmat VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")" ] ||
@@ -61,7 +65,7 @@ case $mode in
     check_tree "$work/prefix"
     mkdir -p "$work/cmake" && run_examples "$work/prefix" "$work/cmake"
     # pkg-config, static: one compiler line.
-    export PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig"
+    export PKG_CONFIG_PATH="$libdir/pkgconfig"
     [ "$(pkg-config --modversion inkmat)" = "$("$work/prefix/bin/inkmat" --version | cut -d' ' -f2)" ] || fail "pkg-config --modversion"
     # shellcheck disable=SC2046
     g++ -std=c++17 -O1 -o "$work/pc_draw" -DINKMAT_HELPER_DIR="\"$(pkg-config --variable=helperdir inkmat)\"" \
@@ -87,11 +91,11 @@ assert inkmat.__file__.startswith(sys.argv[2]), inkmat.__file__
     cmake --build "$work/build" -j 2 --target inkmat inkmat_cli >"$work/build.log" 2>&1 || { tail -50 "$work/build.log"; fail "build"; }
     cmake --install "$work/build" --prefix "$work/prefix" >/dev/null
     check_tree "$work/prefix"
-    lib=$(ls "$work"/prefix/lib/libinkmat.so.*.*.*)
+    lib=$(ls "$libdir"/libinkmat.so.*.*.*)
     soname=$(readelf -d "$lib" | sed -n 's/.*SONAME.*\[\(.*\)\]/\1/p')
     [ "$soname" = "libinkmat.so.0.1" ] || fail "SONAME is '$soname', expected libinkmat.so.0.1"
-    [ -L "$work/prefix/lib/libinkmat.so" ] && [ -L "$work/prefix/lib/libinkmat.so.0.1" ] || fail "the library's links are missing"
-    [ -z "$(ls "$work"/prefix/lib/libinkmat_*.a 2>/dev/null)" ] || fail "stage archives installed beside a shared libinkmat"
+    [ -L "$libdir/libinkmat.so" ] && [ -L "$libdir/libinkmat.so.0.1" ] || fail "the library's links are missing"
+    [ -z "$(ls "$libdir"/libinkmat_*.a 2>/dev/null)" ] || fail "stage archives installed beside a shared libinkmat"
     # Exported: the API (inkmat::api) alone, no internal symbol of the stages.
     exported=$(nm -D --defined-only -C "$lib" | awk '{ $1 = ""; $2 = ""; print }' | sed 's/^ *//')
     internal=$(grep -v -E '^(inkmat::api::|typeinfo|vtable|VTT|std::|guard variable|_init|_fini|_edata|_end|__bss_start)' <<<"$exported" | head -5 || true)
