@@ -120,7 +120,7 @@ target_compile_definitions(inkmat_core PUBLIC INKMAT_VERSION="${PROJECT_VERSION}
 # The installation's helper folder (core/install_paths.h), on the one file that reads it, so
 # that installing to another prefix recompiles that file alone.
 set_source_files_properties(src/inkmat/core/install_paths.cpp PROPERTIES
-                            COMPILE_DEFINITIONS INKMAT_INSTALL_HELPER_DIR="${CMAKE_INSTALL_PREFIX}/lib/inkmat")
+                            COMPILE_DEFINITIONS INKMAT_INSTALL_HELPER_DIR="${CMAKE_INSTALL_FULL_LIBEXECDIR}/inkmat")
 
 # The image codec (core/image_codec.h): OpenImageIO behind dlopen, loaded by core/image_io.cpp
 # on the first image read or written, so that only programs that touch an image file load its

@@ -4,7 +4,7 @@
 #   lib/cmake/inkmat/                      inkmatConfig.cmake, inkmatConfigVersion.cmake: inkmat::inkmat
 #   lib/pkgconfig/inkmat.pc                for pkg-config (`--static` for a static libinkmat)
 #   bin/inkmat                             the CLI
-#   lib/inkmat/                            the helpers: the image codec module and the model reader
+#   libexec/inkmat/                        the helpers: the image codec module and the model reader
 #   share/doc/inkmat/                      README, LICENSE, the scene format
 include(CMakePackageConfigHelpers)
 set(INKMAT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/inkmat)
@@ -19,8 +19,8 @@ install(TARGETS ${inkmat_installed} EXPORT inkmatTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT lib NAMELINK_COMPONENT dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS inkmat_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT bin)
-install(TARGETS inkmat_mesh_reader RUNTIME DESTINATION lib/inkmat COMPONENT lib)
-install(TARGETS inkmat_image_codec LIBRARY DESTINATION lib/inkmat COMPONENT lib)
+install(TARGETS inkmat_mesh_reader RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/inkmat COMPONENT lib)
+install(TARGETS inkmat_image_codec LIBRARY DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/inkmat COMPONENT lib)
 install(FILES README.md LICENSE docs/SCENE.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT bin)
 
 install(EXPORT inkmatTargets NAMESPACE inkmat:: DESTINATION ${INKMAT_CMAKE_DIR} COMPONENT dev)

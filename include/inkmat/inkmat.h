@@ -289,7 +289,7 @@ INKMAT_API Drawing draw(const Abstraction& abstraction, const std::string& style
 /// The built-in materials' names, in `inkmat materials` order.
 INKMAT_API std::vector<std::string> material_names();
 
-/// Where this installation's helper files are (PREFIX/lib/inkmat: the image codec module and
+/// Where this installation's helper files are (PREFIX/libexec/inkmat: the image codec module and
 /// the model reader program). Programs built with find_package(inkmat) or pkg-config have it
 /// set before main() (below); one that copies the helpers elsewhere says where.
 INKMAT_API void set_helper_folder(const std::string& folder);

@@ -46,11 +46,11 @@ check_tree() {
   libdir=$(dirname "$(dirname "$pc")")
   [ -f "$libdir/cmake/inkmat/inkmatConfig.cmake" ] || fail "no inkmatConfig.cmake"
   [ -f "$libdir/cmake/inkmat/inkmatConfigVersion.cmake" ] || fail "no inkmatConfigVersion.cmake"
-  [ -x "$prefix/lib/inkmat/inkmat_mesh_reader" ] || fail "no lib/inkmat/inkmat_mesh_reader"
-  [ -f "$prefix/lib/inkmat/libinkmat_image_codec.so" ] || fail "no lib/inkmat/libinkmat_image_codec.so"
+  [ -x "$prefix/libexec/inkmat/inkmat_mesh_reader" ] || fail "no libexec/inkmat/inkmat_mesh_reader"
+  [ -f "$prefix/libexec/inkmat/libinkmat_image_codec.so" ] || fail "no libexec/inkmat/libinkmat_image_codec.so"
   [ "$("$prefix/bin/inkmat" --version)" = "inkmat $(sed -n 's/^project(inkmat VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")" ] ||
     fail "inkmat --version: $("$prefix/bin/inkmat" --version)"
-  # The installed CLI finds its helpers in ../lib/inkmat: a PNG (the codec) of a model (the reader).
+  # The installed CLI finds its helpers in ../libexec/inkmat: a PNG (the codec) of a model (the reader).
   echo '{"camera": {"frame": "auto", "resolution": [64, 64]}, "object": {"mesh": "/usr/share/assimp/models/OBJ/box.obj"},
          "material": {"preset": "smooth-plastic"}, "lights": [{"type": "environment", "builtin": "sky"}]}' >"$work/box.json"
   INKMAT_IMAGE_CODEC= "$prefix/bin/inkmat" render -q "$work/box.json" -o "$work/box.svg" --png "$work/box.png" >/dev/null ||
@@ -115,6 +115,15 @@ assert inkmat.__file__.startswith(sys.argv[2]), inkmat.__file__
     grep -q "^Inst inkmat" "$work/apt.log" || { cat "$work/apt.log"; fail "apt-get would not install inkmat"; }
     dpkg-deb -x "$deb" "$work/root"
     [ -x "$work/root/usr/bin/inkmat" ] || fail "the package does not install /usr/bin/inkmat"
+    # Installed by dpkg itself into an empty root (its dependencies are this machine's, checked
+    # above): no maintainer script to fail, every file in place, the program runs from there.
+    mkdir -p "$work/dpkg/var/lib/dpkg/info" "$work/dpkg/var/lib/dpkg/updates"
+    touch "$work/dpkg/var/lib/dpkg/status"
+    dpkg --root="$work/dpkg" --force-depends --force-not-root --log=/dev/null -i "$deb" >"$work/dpkg.log" 2>&1 ||
+      { cat "$work/dpkg.log"; fail "dpkg cannot install $deb"; }
+    [ "$(dpkg --root="$work/dpkg" -s inkmat 2>/dev/null | sed -n 's/^Status: //p')" = "install ok installed" ] ||
+      fail "dpkg did not record inkmat as installed"
+    [ "$("$work/dpkg/usr/bin/inkmat" --version)" = "$("$work/root/usr/bin/inkmat" --version)" ] || fail "the dpkg-installed inkmat does not run"
     check_tree "$work/root/usr"
     echo "package $(basename "$deb"): $(du -h "$deb" | cut -f1); Depends: $depends"
     ;;

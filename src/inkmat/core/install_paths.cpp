@@ -46,8 +46,7 @@ std::vector<std::filesystem::path> helper_folders() {
   if (!self.empty()) {
     const fs::path folder = self.parent_path();
     add(folder);
-    add((folder / ".." / "lib" / "inkmat").lexically_normal());
-    add(folder / "inkmat");
+    add((folder / ".." / "libexec" / "inkmat").lexically_normal());
   }
   add(INKMAT_INSTALL_HELPER_DIR);
   return folders;
