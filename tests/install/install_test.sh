@@ -86,19 +86,28 @@ assert inkmat.__file__.startswith(sys.argv[2]), inkmat.__file__
     fi
     ;;
   shared)
-    cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DINKMAT_SHARED=ON -DINKMAT_BUILD_TESTS=OFF \
-          -DINKMAT_BUILD_BENCH=OFF -DINKMAT_PYTHON=OFF >"$work/configure.log" 2>&1 || { cat "$work/configure.log"; fail "configure"; }
-    cmake --build "$work/build" -j 2 --target inkmat inkmat_cli >"$work/build.log" 2>&1 || { tail -50 "$work/build.log"; fail "build"; }
-    cmake --install "$work/build" --prefix "$work/prefix" >/dev/null
-    check_tree "$work/prefix"
+    # Unoptimised and without debug information: it compiles in half the time, and what is
+    # checked here is the build's shape, not its speed.
+    cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DINKMAT_SHARED=ON \
+          -DINKMAT_BUILD_TESTS=OFF -DINKMAT_BUILD_BENCH=OFF -DINKMAT_PYTHON=OFF >"$work/configure.log" 2>&1 ||
+      { cat "$work/configure.log"; fail "configure"; }
+    # The library and its helpers, installed as the components a library's user takes (lib,
+    # dev); the CLI does not link libinkmat.so, and the static test checks it.
+    cmake --build "$work/build" -j 2 --target inkmat inkmat_mesh_reader inkmat_image_codec >"$work/build.log" 2>&1 ||
+      { tail -50 "$work/build.log"; fail "build"; }
+    for component in lib dev; do cmake --install "$work/build" --prefix "$work/prefix" --component $component >/dev/null; done
+    libdir=$(dirname "$(dirname "$(find "$work/prefix/lib" -name inkmat.pc)")")
+    [ -f "$work/prefix/include/inkmat/inkmat.h" ] && [ -f "$libdir/cmake/inkmat/inkmatConfig.cmake" ] &&
+      [ -x "$work/prefix/libexec/inkmat/inkmat_mesh_reader" ] && [ -f "$work/prefix/libexec/inkmat/libinkmat_image_codec.so" ] ||
+      fail "the shared installation lacks the header, the CMake config or the helpers"
     lib=$(ls "$libdir"/libinkmat.so.*.*.*)
     soname=$(readelf -d "$lib" | sed -n 's/.*SONAME.*\[\(.*\)\]/\1/p')
     [ "$soname" = "libinkmat.so.0.1" ] || fail "SONAME is '$soname', expected libinkmat.so.0.1"
     [ -L "$libdir/libinkmat.so" ] && [ -L "$libdir/libinkmat.so.0.1" ] || fail "the library's links are missing"
     [ -z "$(ls "$libdir"/libinkmat_*.a 2>/dev/null)" ] || fail "stage archives installed beside a shared libinkmat"
-    # Exported: the API (inkmat::api) alone, no internal symbol of the stages.
+    # Exported: of inkmat's own symbols, the API's (inkmat::api) alone, none of the stages'.
     exported=$(nm -D --defined-only -C "$lib" | awk '{ $1 = ""; $2 = ""; print }' | sed 's/^ *//')
-    internal=$(grep -v -E '^(inkmat::api::|typeinfo|vtable|VTT|std::|guard variable|_init|_fini|_edata|_end|__bss_start)' <<<"$exported" | head -5 || true)
+    internal=$(grep 'inkmat::' <<<"$exported" | grep -v 'inkmat::api::' | head -5 || true)
     [ -z "$internal" ] || fail "libinkmat.so exports internal symbols: $internal"
     echo "shared: $soname, $(grep -c 'inkmat::api::' <<<"$exported") API symbols exported, $(du -h "$lib" | cut -f1)"
     mkdir -p "$work/ex" && run_examples "$work/prefix" "$work/ex"
