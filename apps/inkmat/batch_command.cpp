@@ -119,10 +119,19 @@ std::pair<json, std::string> scene_value(const JsonNode& n, const std::string& d
 }
 
 /// The camera's eye turned about the target, around the up axis, by `degrees`.
+/// A camera that is not an object, or an eye, target or up that is not three numbers, is left
+/// as it is: the scene reader then names it.
 void turn_view(json& scene, double degrees) {
   json& camera = scene["camera"];
+  if (!camera.is_object()) return;
+  const auto is_vec = [&](const char* key) {
+    const json& v = camera[key];
+    return v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() && v[2].is_number();
+  };
+  for (const char* key : {"eye", "target", "up"})
+    if (camera.contains(key) && !is_vec(key)) return;
   const auto vec = [&](const char* key, inkmat::Vec3 fallback) {
-    if (!camera.contains(key) || !camera[key].is_array() || camera[key].size() != 3) return fallback;
+    if (!camera.contains(key)) return fallback;
     return inkmat::Vec3{camera[key][0].get<double>(), camera[key][1].get<double>(), camera[key][2].get<double>()};
   };
   const inkmat::Vec3 eye = vec("eye", {0, 0, 5}), target = vec("target", {0, 0, 0});

@@ -68,6 +68,14 @@ set -e
 grep '"id":"bad"' d/status.jsonl | grep -q '"where":"material.preset"' || fail "the failed job's line lacks its JSON path: $(cat d/status.jsonl)"
 [ "$(grep -c '"status":"done"' d/status.jsonl)" -eq 2 ] || fail "the good jobs did not run past the failed one"
 [ ! -e d/bad.svg ] || fail "the failed job left a file"
+# A turntable of a camera whose eye is not three numbers: its jobs fail naming it, no crash.
+echo '{"scene": "default", "jobs": [{"id": "e", "camera": {"eye": ["a", 0, 5]}}], "generate": {"views": {"turntable": 2}}}' >bad-eye.json
+set +e
+"$inkmat" batch -q bad-eye.json --out f 2>/dev/null
+code=$?
+set -e
+[ "$code" -eq 2 ] || fail "a turntable of a bad eye exited $code, expected 2"
+[ "$(grep -c '"where":"camera.eye' f/status.jsonl)" -eq 2 ] || fail "the bad eye is not named: $(cat f/status.jsonl)"
 echo "batch_test: a failed job: recorded, the batch went on, exit 2"
 
 # Bad manifests: exit 2, the JSON path named, nothing run.
@@ -88,6 +96,7 @@ expect_error '{"scene": "default", "jobs": [{"id": "x"}, {"id": "x"}]}' 'two job
 expect_error '{"scene": "default", "generate": {"views": {"turntable": 0}}}' 'generate.views.turntable'
 expect_error '{"scene": "default", "generate": {"sweep": {"path": "material.brdf.lobes[x].n", "values": [1]}}}' 'generate.sweep.path'
 expect_error '{"scene": "default", "outputs": ["svg", "tiff"]}' 'outputs\[1\]'
+
 expect_error '{"jobs": [{"id": "x"}]}' 'scene'
 expect_error '{"scene": "default"}' '--shard' --shard 3/3
 expect_error '{"scene": "nowhere.json"}' 'nowhere.json'
