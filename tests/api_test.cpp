@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <inkmat/abstraction/analyze.h>
 #include <inkmat/pipeline/pipeline.h>
 
 #include "test_support.h"
@@ -27,18 +28,27 @@ const char* kSmallScene = R"({"camera": {"resolution": [96, 96]}, "object": {"sp
 TEST(PublicApi, MapsAreThePipelinesOwnBitForBit) {
   const im::Scene scene = im::Scene::from_json(kSmallScene);
   const im::GBuffer g = im::render(scene);
-  PipelineOptions until_abstraction;
-  until_abstraction.until = PipelineStop::abstraction;
-  until_abstraction.supersample = 0;  // the scene's, as api::render's default
-  const PipelineResult run = run_pipeline(load_scene_json(kSmallScene, "<string>", ""), until_abstraction);
-  ASSERT_EQ(g.names().size(), run.gbuffer.named().size());
-  for (const auto& [name, image] : run.gbuffer.named()) {
+  PipelineOptions until_gbuffer;
+  until_gbuffer.until = PipelineStop::gbuffer;
+  until_gbuffer.supersample = 0;  // the scene's, as api::render's default
+  const Scene internal = load_scene_json(kSmallScene, "<string>", "");
+  const PipelineResult full = run_pipeline(internal, until_gbuffer);
+  ASSERT_EQ(g.names().size(), full.gbuffer.named().size());
+  for (const auto& [name, image] : full.gbuffer.named()) {
     const im::Image m = g.map(name);
     ASSERT_EQ(m.width(), image->width()) << name;
     ASSERT_EQ(m.channels(), image->channels()) << name;
     EXPECT_EQ(std::memcmp(m.data(), image->data().data(), image->data().size() * sizeof(float)), 0) << name;
   }
-  EXPECT_EQ(g.exposure(), run.gbuffer.exposure);
+  EXPECT_EQ(g.exposure(), full.gbuffer.exposure);
+  // Past the G-buffer the pipeline renders only the maps the analysis reads and moves them into
+  // the abstraction: the same maps, bit for bit, as analysing the full G-buffer.
+  PipelineOptions until_abstraction = until_gbuffer;
+  until_abstraction.until = PipelineStop::abstraction;
+  const PipelineResult run = run_pipeline(internal, until_abstraction);
+  EXPECT_TRUE(run.gbuffer.photoreal.empty() && run.gbuffer.mask.empty() && run.gbuffer.depth.empty());
+  EXPECT_EQ(run.gbuffer.exposure, full.gbuffer.exposure);
+  EXPECT_EQ(run.abstraction, compute_abstraction(internal, full.gbuffer));
   const im::Abstraction a = im::analyze(g);
   EXPECT_EQ(a.specular_sharpness(), run.abstraction.sharpness.sharpness);
   EXPECT_EQ(a.specular_contrast(), run.abstraction.contrast.contrast);

@@ -159,6 +159,30 @@ TEST(Renderer, AutomaticExposureAndDeterminism) {
   EXPECT_LE(hi, 1.0f);
 }
 
+TEST(Renderer, TheDrawingsMapsAreThoseOfTheFullRenderBitForBit) {
+  // A normal map (two normals to shade), supersampled photoreal and automatic exposure: the
+  // maps the drawing reads, and the exposure, do not depend on which maps a render keeps.
+  const std::string text = scene_text(R"({"preset": "leather"})", R"([{"type": "environment", "builtin": "sky"}])", 128,
+                                      R"({"sphere": {"center": [0,0,0], "radius": 1}})", R"({"exposure": "auto", "supersample": 2})");
+  const Scene scene = load_scene_json(text, "leather.json", "");
+  const GBuffer full = render_gbuffer(scene);
+  for (const GBufferMaps maps : {GBufferMaps::drawing, GBufferMaps::drawing_and_photoreal}) {
+    RenderOptions options;
+    options.maps = maps;
+    const GBuffer lean = render_gbuffer(scene, options);
+    EXPECT_EQ(lean.exposure, full.exposure);
+    EXPECT_EQ(lean.mask, full.mask);
+    EXPECT_EQ(lean.uv, full.uv);
+    EXPECT_EQ(lean.normal_geometric, full.normal_geometric);
+    EXPECT_EQ(lean.tone, full.tone);
+    EXPECT_EQ(lean.specular_textured, full.specular_textured);
+    EXPECT_EQ(lean.specular_untextured, full.specular_untextured);
+    EXPECT_TRUE(lean.depth.empty() && lean.normal_shading.empty() && lean.material_id.empty()) << "one part: no ids";
+    if (maps == GBufferMaps::drawing) EXPECT_TRUE(lean.photoreal.empty());
+    else EXPECT_EQ(lean.photoreal, full.photoreal);
+  }
+}
+
 TEST(Renderer, GBufferFilesHaveTheIssueNames) {
   testing::TempDir dir;
   const std::string lights = R"([{"type": "directional", "to_light": [0, 0, 1]}])";

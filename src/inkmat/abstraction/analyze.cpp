@@ -32,7 +32,7 @@ double mean_luminance(const Image& rgb) {
 }
 
 /// The measures of one material (§4.2, §4.3): they depend on the material alone, not the view.
-void measure_material(const Scene& scene, const Material& m, const GBuffer& g, const AnalysisParameters& p,
+void measure_material(const Scene& scene, const Material& m, int view_width, int view_height, const AnalysisParameters& p,
                       MaterialAbstraction& a, ProgressCounter& measures) {
   const Image* normal_map = m.normal_map ? &*m.normal_map : nullptr;
   a.name = m.name;
@@ -55,8 +55,8 @@ void measure_material(const Scene& scene, const Material& m, const GBuffer& g, c
   }
   in.uv_scale_u = m.uv_scale_u;
   in.uv_scale_v = m.uv_scale_v;
-  in.view_width = g.width();
-  in.view_height = g.height();
+  in.view_width = view_width;
+  in.view_height = view_height;
 
   // The two longest measures (sharpness and the texture chain) are independent; each is
   // parallel inside, but only partly, so running them side by side keeps both cores busy.
@@ -92,6 +92,19 @@ void measure_material(const Scene& scene, const Material& m, const GBuffer& g, c
 }  // namespace
 
 Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimings* timings, Progress* progress) {
+  GBuffer maps;  // the maps the abstraction keeps
+  maps.exposure = g.exposure;
+  maps.tone = g.tone;
+  maps.specular_textured = g.specular_textured;
+  maps.specular_untextured = g.specular_untextured;
+  maps.mask = g.mask;
+  maps.normal_geometric = g.normal_geometric;
+  maps.uv = g.uv;
+  if (scene.part_count() > 1) maps.material_id = g.material_id;
+  return compute_abstraction(scene, std::move(maps), timings, progress);
+}
+
+Abstraction compute_abstraction(const Scene& scene, GBuffer&& g, StageTimings* timings, Progress* progress) {
   INKMAT_CHECK(g.width() == scene.camera.width && g.height() == scene.camera.height,
                "G-buffer " << g.width() << "x" << g.height() << " is not of the scene's view");
   StageTimer watch(timings);
@@ -105,19 +118,19 @@ Abstraction compute_abstraction(const Scene& scene, const GBuffer& g, StageTimin
 
   // Tone (§4.1): the G-buffer's maps as they are; one exposure for all three.
   a.exposure = g.exposure;
-  a.tone = g.tone;
-  a.specular_textured = g.specular_textured;
-  a.specular_untextured = g.specular_untextured;
-  a.mask = g.mask;
-  a.normal = g.normal_geometric;
-  a.uv = g.uv;
-  if (parts > 1) a.material_id = g.material_id;
+  a.tone = std::move(g.tone);
+  a.specular_textured = std::move(g.specular_textured);
+  a.specular_untextured = std::move(g.specular_untextured);
+  a.mask = std::move(g.mask);
+  a.normal = std::move(g.normal_geometric);
+  a.uv = std::move(g.uv);
+  if (parts > 1) a.material_id = std::move(g.material_id);
   watch.lap("tone maps");
   measures.add(1);
 
-  measure_material(scene, scene.material, g, a.parameters, a, measures);
+  measure_material(scene, scene.material, a.mask.width(), a.mask.height(), a.parameters, a, measures);
   a.further_materials.resize(parts - 1);
-  for (std::size_t k = 1; k < parts; ++k) measure_material(scene, scene.part(k), g, a.parameters, a.further_materials[k - 1], measures);
+  for (std::size_t k = 1; k < parts; ++k) measure_material(scene, scene.part(k), a.mask.width(), a.mask.height(), a.parameters, a.further_materials[k - 1], measures);
   watch.lap("gloss and texture");
   measures.done();
   return a;

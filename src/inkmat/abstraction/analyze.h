@@ -21,5 +21,10 @@ namespace inkmat {
 /// (optional) hears "analysing" rise as each of its six measures finishes.
 Abstraction compute_abstraction(const Scene& scene, const GBuffer& gbuffer, StageTimings* timings = nullptr,
                                 Progress* progress = nullptr);
+/// The same, moving the view's maps out of the G-buffer instead of copying them (the
+/// pipeline's way: the G-buffer's memory becomes the abstraction's). `gbuffer` keeps its
+/// exposure, depth, shading normals and photoreal image.
+Abstraction compute_abstraction(const Scene& scene, GBuffer&& gbuffer, StageTimings* timings = nullptr,
+                                Progress* progress = nullptr);
 
 }  // namespace inkmat

@@ -8,6 +8,7 @@
 //  * colour images name their channels "R","G","B"; single-channel images "Y".
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <inkmat/core/vec.h>
@@ -18,6 +19,26 @@ class Image {
  public:
   Image() = default;
   Image(int width, int height, std::vector<std::string> channel_names, float fill = 0.0f);
+  Image(const Image&) = default;
+  Image& operator=(const Image&) = default;
+  // A moved-from image is empty (0 x 0, no channels): stages hand their maps on by moving.
+  Image(Image&& o) noexcept
+      : width_(std::exchange(o.width_, 0)), height_(std::exchange(o.height_, 0)), names_(std::move(o.names_)),
+        data_(std::move(o.data_)) {
+    o.names_.clear();
+    o.data_.clear();
+  }
+  Image& operator=(Image&& o) noexcept {
+    if (this != &o) {
+      width_ = std::exchange(o.width_, 0);
+      height_ = std::exchange(o.height_, 0);
+      names_ = std::move(o.names_);
+      data_ = std::move(o.data_);
+      o.names_.clear();
+      o.data_.clear();
+    }
+    return *this;
+  }
   static Image gray(int width, int height, float fill = 0.0f) { return Image(width, height, {"Y"}, fill); }
   static Image rgb(int width, int height, float fill = 0.0f) { return Image(width, height, {"R", "G", "B"}, fill); }
 

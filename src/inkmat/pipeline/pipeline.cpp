@@ -87,13 +87,16 @@ PipelineResult run_pipeline(const Scene& scene, const PipelineOptions& options) 
   PipelineResult r;
   RenderOptions render;
   render.supersample = options.supersample;
+  render.maps = options.until == PipelineStop::gbuffer ? GBufferMaps::all
+                : options.keep_photoreal              ? GBufferMaps::drawing_and_photoreal
+                                                      : GBufferMaps::drawing;
   render.progress = options.progress;
   render.timings = &r.timings;
   r.gbuffer = render_gbuffer(scene, render);
   if (options.until == PipelineStop::gbuffer) return r;
 
   StageTimings analysis;
-  r.abstraction = compute_abstraction(scene, r.gbuffer, &analysis, options.progress);
+  r.abstraction = compute_abstraction(scene, std::move(r.gbuffer), &analysis, options.progress);
   append_timings(r.timings, "analysis: ", analysis);
   if (options.until == PipelineStop::abstraction) return r;
 

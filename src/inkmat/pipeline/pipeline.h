@@ -29,6 +29,10 @@ struct PipelineOptions {
   /// k x k photoreal samples per pixel; 0 = the scene's setting. The ink engine reads only the
   /// G-buffer's maps, so 1 is enough unless the photoreal image is shown.
   int supersample = 1;
+  /// Past the G-buffer stage, the result's G-buffer keeps only its exposure, and its photoreal
+  /// image when this is set: the view's maps move into the abstraction, and the maps for
+  /// looking at (depth, shading normals) are not made. Until the G-buffer, it has every map.
+  bool keep_photoreal = false;
   /// The drawings to make, in order; empty = one, in the scene's own style.
   std::vector<InkStyle> styles;
   /// Keep each drawing's intermediate stages (InkStages: `--debug-dir`, the highlight measure).
@@ -47,7 +51,7 @@ struct PipelineDrawing {
 };
 
 struct PipelineResult {
-  GBuffer gbuffer;
+  GBuffer gbuffer;  // all of it until the G-buffer stage; past it, see keep_photoreal
   Abstraction abstraction;                // computed when until >= abstraction
   std::vector<PipelineDrawing> drawings;  // when until == drawing: one per style
   /// "render: …", "analysis: …", "ink: …" stages, in order.

@@ -32,14 +32,22 @@ struct GBuffer {
   Image tone, specular_textured, specular_untextured, photoreal;
   Image material_id;
   double exposure = 1;
-  int width() const { return mask.width(); }
-  int height() const { return mask.height(); }
+  int width() const { return mask.empty() ? photoreal.width() : mask.width(); }
+  int height() const { return mask.empty() ? photoreal.height() : mask.height(); }
 
   /// The buffers by their file names, in a fixed order.
   std::vector<std::pair<std::string, const Image*>> named() const;
 };
 
+/// The maps a render fills; the others stay empty. The analysis and the ink engine read only
+/// the `drawing` ones: mask, uv, normal_geometric, tone, the two speculars, and material_id
+/// where the scene has several parts. Depth, the shading normals and the photoreal image are
+/// for looking at (`inkmat gbuffer`, `inkmat photoreal`); leaving them out saves 28 of the 68
+/// bytes a pixel (docs/BENCHMARKS.md, "Memory").
+enum class GBufferMaps { all, drawing, drawing_and_photoreal };
+
 struct RenderOptions {
+  GBufferMaps maps = GBufferMaps::all;
   int supersample = 0;            // k x k samples per pixel for photoreal; 0 = the scene's setting
   Progress* progress = nullptr;   // optional
   StageTimings* timings = nullptr;  // optional: filled with the stages' times

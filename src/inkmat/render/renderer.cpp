@@ -123,9 +123,24 @@ SurfaceSample surface(const Material& m, const SurfaceHit& hit) {
   return s;
 }
 
+// The luminance of a pixel as the float image stores it, whether or not it is stored: the
+// automatic exposure must not depend on which maps a render keeps. Not inlined: inlined into
+// the render loop, GCC 12 at -O3 gave values one float step off in some pixels (cause not
+// found), and the exposure then differed from the one computed from the stored image.
+[[gnu::noinline]] float stored_luminance(float r, float g, float b) { return static_cast<float>(luminance(Vec3{r, g, b})); }
+
 constexpr double kDiffuseWhite = 0.8;  // tone of the brightest diffuse light under automatic exposure
 
-double percentile(std::vector<float> values, double p) {
+/// The p-quantile of the values of all the vectors (each freed as it is merged).
+double percentile(std::vector<std::vector<float>> parts, double p) {
+  std::vector<float> values;
+  std::size_t n = 0;
+  for (const auto& part : parts) n += part.size();
+  values.reserve(n);
+  for (auto& part : parts) {
+    values.insert(values.end(), part.begin(), part.end());
+    std::vector<float>().swap(part);
+  }
   if (values.empty()) return 0;
   const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(p * static_cast<double>(values.size() - 1) + 0.5));
   std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
@@ -153,24 +168,31 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   progress.report("preparing lighting", 1.0);
   timer.lap("render: lighting precomputation");
 
+  const bool all = options.maps == GBufferMaps::all;
+  const bool photoreal = options.maps != GBufferMaps::drawing;
   GBuffer g;
   g.mask = Image::gray(W, H);
-  g.depth = Image::gray(W, H);
   g.uv = Image(W, H, {"U", "V"});
   g.normal_geometric = Image(W, H, {"X", "Y", "Z"});
-  g.normal_shading = Image(W, H, {"X", "Y", "Z"});
-  g.tone = Image::gray(W, H, 1.0f);
+  g.tone = Image::gray(W, H, 1.0f);  // the raw tone until the exposure is known
   g.specular_textured = Image::gray(W, H);
   g.specular_untextured = Image::gray(W, H);
-  g.photoreal = Image::rgb(W, H);
-  g.material_id = Image::gray(W, H);
-  Image tone_raw = Image::gray(W, H);
-  Image diffuse_lum = Image::gray(W, H);  // photoreal without the lobes, for the exposure
+  if (all || scene.part_count() > 1) g.material_id = Image::gray(W, H);
+  if (all) {
+    g.depth = Image::gray(W, H);
+    g.normal_shading = Image(W, H, {"X", "Y", "Z"});
+  }
+  if (photoreal) g.photoreal = Image::rgb(W, H);
+  // The object's photoreal and diffusely reflected luminances, for the exposure, collected per
+  // thread: a percentile does not depend on the order of its values.
+  const bool automatic_exposure = !scene.render.exposure;
+  std::vector<std::vector<float>> photo_lums(automatic_exposure ? thread_slot_count() : 0);
+  std::vector<std::vector<float>> diffuse_lums(photo_lums.size());
 
   const Camera::Rays rays = cam.rays();
   const Vec3 view_axis = -rays.back;
   ProgressCounter counter(progress, "rendering", static_cast<std::size_t>(H));
-  parallel_for_rows(H, 4, [&](int y0, int y1, int) {
+  parallel_for_rows(H, 4, [&](int y0, int y1, int thread) {
     for (int y = y0; y < y1; ++y) {
       for (int x = 0; x < W; ++x) {
         const Ray ray = rays.ray(x + 0.5, y + 0.5);
@@ -182,26 +204,30 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
           const SurfaceSample s = surface(scene.part(part), *hit);
           const Vec3 wo = -ray.direction;
           const Reflected rg = shader.shade(s.geometric, wo, hit->position);
-          const Reflected rs = shader.shade(s.shading, wo, hit->position);
+          // Without a normal map the two normals are one: shade once.
+          const Reflected rs = s.shading == s.geometric ? rg : shader.shade(s.shading, wo, hit->position);
           g.mask.at(x, y) = 1;
-          g.material_id.at(x, y) = static_cast<float>(part);
-          g.depth.at(x, y) = static_cast<float>(dot(hit->position - cam.eye, view_axis));
+          if (!g.material_id.empty()) g.material_id.at(x, y) = static_cast<float>(part);
+          if (all) g.depth.at(x, y) = static_cast<float>(dot(hit->position - cam.eye, view_axis));
           g.uv.at(x, y, 0) = static_cast<float>(hit->u);
           g.uv.at(x, y, 1) = static_cast<float>(hit->v);
-          const Vec3 ng = rays.to_camera(s.geometric), ns = rays.to_camera(s.shading);
-          for (int c = 0; c < 3; ++c) {
-            g.normal_geometric.at(x, y, c) = static_cast<float>(ng[c]);
-            g.normal_shading.at(x, y, c) = static_cast<float>(ns[c]);
+          const Vec3 ng = rays.to_camera(s.geometric);
+          for (int c = 0; c < 3; ++c) g.normal_geometric.at(x, y, c) = static_cast<float>(ng[c]);
+          if (all) {
+            const Vec3 ns = rays.to_camera(s.shading);
+            for (int c = 0; c < 3; ++c) g.normal_shading.at(x, y, c) = static_cast<float>(ns[c]);
           }
-          tone_raw.at(x, y) = static_cast<float>(luminance(mul(s.albedo, rg.irradiance) / kPi + rg.lobes));
+          g.tone.at(x, y) = static_cast<float>(luminance(mul(s.albedo, rg.irradiance) / kPi + rg.lobes));
           g.specular_untextured.at(x, y) = static_cast<float>(luminance(rg.lobes));
           g.specular_textured.at(x, y) = static_cast<float>(luminance(rs.lobes));
           photo = mul(s.albedo, rs.irradiance) / kPi + rs.lobes;
-          diffuse_lum.at(x, y) = static_cast<float>(luminance(mul(s.albedo, rs.irradiance) / kPi));
-        } else {
+          if (automatic_exposure)
+            diffuse_lums[static_cast<std::size_t>(thread)].push_back(static_cast<float>(luminance(mul(s.albedo, rs.irradiance) / kPi)));
+        } else if (photoreal) {
           photo = background.background(ray.direction);
         }
-        if (k > 1) {
+        // (The exposure reads the supersampled photoreal luminance, kept or not.)
+        if (k > 1 && (photoreal || (hit && automatic_exposure))) {
           // Stratified k x k jittered rays; the centre ray above feeds the G-buffer only.
           photo = {};
           const std::uint64_t pixel = (static_cast<std::uint64_t>(y) << 32) | static_cast<std::uint32_t>(x);
@@ -220,7 +246,10 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
           }
           photo = photo / static_cast<double>(k * k);
         }
-        g.photoreal.set_rgb(x, y, photo);
+        if (photoreal) g.photoreal.set_rgb(x, y, photo);
+        if (hit && automatic_exposure)
+          photo_lums[static_cast<std::size_t>(thread)].push_back(
+              stored_luminance(static_cast<float>(photo.x), static_cast<float>(photo.y), static_cast<float>(photo.z)));
       }
       counter.add(1);
     }
@@ -234,30 +263,22 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   // shading in range and leaves headroom so that highlights stay the only paper-white; the
   // second keeps a mirror-like object (little diffuse light) from going black, while a small
   // sun highlight, which a drawing leaves white anyway, does not darken everything else.
-  if (scene.render.exposure) {
+  if (!automatic_exposure) {
     g.exposure = *scene.render.exposure;
   } else {
-    std::vector<float> photo_lum, diffuse;
-    photo_lum.reserve(g.mask.pixel_count());
-    diffuse.reserve(g.mask.pixel_count());
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x)
-        if (g.mask.at(x, y) > 0) {
-          photo_lum.push_back(static_cast<float>(luminance(g.photoreal.rgb_at(x, y))));
-          diffuse.push_back(diffuse_lum.at(x, y));
-        }
-    const double p = std::max(percentile(std::move(diffuse), 0.995) / kDiffuseWhite, percentile(std::move(photo_lum), 0.95));
+    const double p = std::max(percentile(std::move(diffuse_lums), 0.995) / kDiffuseWhite, percentile(std::move(photo_lums), 0.95));
     g.exposure = p > 0 ? 1.0 / p : 1.0;
   }
   const auto e = static_cast<float>(g.exposure);
   const std::size_t count = g.tone.pixel_count();
   parallel_for(count, 1 << 16, [&](std::size_t b, std::size_t end, int) {
-    for (int c = 0; c < 3; ++c)
-      for (std::size_t i = b; i < end; ++i) g.photoreal.plane(c)[i] *= e;
+    if (photoreal)
+      for (int c = 0; c < 3; ++c)
+        for (std::size_t i = b; i < end; ++i) g.photoreal.plane(c)[i] *= e;
     for (std::size_t i = b; i < end; ++i) {
       g.specular_textured.data()[i] *= e;
       g.specular_untextured.data()[i] *= e;
-      if (g.mask.data()[i] > 0) g.tone.data()[i] = std::clamp(tone_raw.data()[i] * e, 0.0f, 1.0f);
+      if (g.mask.data()[i] > 0) g.tone.data()[i] = std::clamp(g.tone.data()[i] * e, 0.0f, 1.0f);
     }
   });
   timer.lap("render: exposure");

@@ -59,6 +59,7 @@ GalleryRender run_gallery_render(const GalleryJob& job, const std::string& out_d
 
   PipelineOptions options;
   options.supersample = 0;  // the scene's supersampling: the photoreal image is shown
+  options.keep_photoreal = true;
   for (const bool hatch : {false, true}) {
     if (hatch ? !job.hatch : !job.stipple) continue;
     InkStyle style = scene_style(scene);

@@ -55,25 +55,27 @@ HighlightCaseResult run_highlight_scene(const std::string& scene_json, const Ink
   const Scene scene = load_scene_json(scene_json, "highlight series", "");
   PipelineOptions options;
   options.supersample = 0;  // the scene's: the photoreal image is measured
+  options.keep_photoreal = true;
   options.styles = {style};
   options.record_stages = true;
   const PipelineResult run = run_pipeline(scene, options);
-  const GBuffer& g = run.gbuffer;
+  const GBuffer& g = run.gbuffer;  // the photoreal image; the view's maps are the abstraction's
+  const Abstraction& a = run.abstraction;
   const InkStats& stats = run.drawings[0].stats;
   const InkStages& stages = run.drawings[0].stages;
   const Drawing& d = run.drawings[0].drawing;
-  Image lum = Image::gray(g.width(), g.height());
-  for (int y = 0; y < g.height(); ++y)
-    for (int x = 0; x < g.width(); ++x) lum.at(x, y) = static_cast<float>(luminance(g.photoreal.rgb_at(x, y)));
+  Image lum = Image::gray(a.mask.width(), a.mask.height());
+  for (int y = 0; y < a.mask.height(); ++y)
+    for (int x = 0; x < a.mask.width(); ++x) lum.at(x, y) = static_cast<float>(luminance(g.photoreal.rgb_at(x, y)));
   const double pen = stats.pen_width_px;
   // The measure at 512²: a 61 px median and regions of 20 px; scaled with the view.
-  const double scale = std::max(g.width(), g.height()) / 512.0;
+  const double scale = std::max(a.mask.width(), a.mask.height()) / 512.0;
   const int window = std::max(3, static_cast<int>(std::lround(61 * scale)) | 1);
   const int min_area = std::max(4, static_cast<int>(std::lround(20 * scale * scale)));
-  const HighlightRegions photo = photoreal_highlights(lum, g.mask, window, 0.1, min_area, g.specular_textured);
-  const DrawnHighlight drawn = drawn_highlight(stages, d, g.mask, pen, 8 * pen, 0.5 * pen);
+  const HighlightRegions photo = photoreal_highlights(lum, a.mask, window, 0.1, min_area, a.specular_textured);
+  const DrawnHighlight drawn = drawn_highlight(stages, d, a.mask, pen, 8 * pen, 0.5 * pen);
   if (!figure_png.empty()) {
-    const int w = g.width(), h = g.height();
+    const int w = a.mask.width(), h = a.mask.height();
     const Image ink = render_drawing(d, pen);
     Image fig = Image::rgb(3 * w, h, 1.0f);
     for (int y = 0; y < h; ++y)
@@ -85,7 +87,7 @@ HighlightCaseResult run_highlight_scene(const std::string& scene_json, const Ink
         for (int ch = 0; ch < 3; ++ch) {
           fig.at(x, y, ch) = static_cast<float>(std::pow(std::clamp(srgb[ch], 0.0, 1.0), 1 / 2.2));
           fig.at(w + x, y, ch) = gray;
-          float m = g.mask.at(x, y) >= 0.5f ? 0.85f : 1.0f;
+          float m = a.mask.at(x, y) >= 0.5f ? 0.85f : 1.0f;
           if (photo_hl && ch == 0) m = 1, fig.at(2 * w + x, y, 1) = std::min(fig.at(2 * w + x, y, 1), 0.3f);
           fig.at(2 * w + x, y, ch) = std::min(fig.at(2 * w + x, y, ch) , m);
         }
@@ -95,7 +97,7 @@ HighlightCaseResult run_highlight_scene(const std::string& scene_json, const Ink
     write_png(fig, figure_png);
   }
   HighlightCaseResult r;
-  r.match = match_highlights(photo, drawn, g.mask);
+  r.match = match_highlights(photo, drawn, a.mask);
   r.photoreal_brightest_excess = photo.brightest_excess;
   r.highlight_marks = stats.highlight_marks;
   r.demarcation = stats.demarcation;
