@@ -196,6 +196,7 @@ inkmat_stage(inkmat_ink FOLDERS ink
     src/inkmat/ink/flow_hatch.cpp
     src/inkmat/ink/style.cpp
     src/inkmat/ink/drawing.cpp
+    src/inkmat/ink/texture_distance.cpp
     src/inkmat/ink/engine.cpp
   PUBLIC inkmat_abstraction
   PRIVATE opencv::imgproc opencv::core)
@@ -299,6 +300,7 @@ if(INKMAT_BUILD_TESTS)
     tests/plot_test.cpp
     tests/abstraction_test.cpp
     tests/stipple_test.cpp
+    tests/texture_distance_test.cpp
     tests/drawing_writer_test.cpp
     tests/plot_paths_test.cpp
     tests/plot_output_test.cpp

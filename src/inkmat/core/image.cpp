@@ -1,14 +1,35 @@
 #include <inkmat/core/image.h>
 
+#include <sys/mman.h>
+
+#include <cstdint>
+
 #include <inkmat/core/error.h>
 #include <inkmat/core/sampling.h>
 
 namespace inkmat {
 
+namespace {
+// Large images are backed by transparent huge pages where the system offers them on request
+// (transparent_hugepage "madvise", Debian's default): a 4096² render faults its maps in 2 MB
+// pages instead of 4 KB ones, about 0.8 s less (docs/BENCHMARKS.md, "Memory"). Advised before
+// the first touch; harmless where huge pages are off.
+void advise_huge_pages(void* data, std::size_t bytes) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (bytes < 4 * kHuge) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+}  // namespace
+
 Image::Image(int width, int height, std::vector<std::string> channel_names, float fill)
     : width_(width), height_(height), names_(std::move(channel_names)) {
   INKMAT_CHECK(width >= 0 && height >= 0, width << "x" << height);
-  data_.assign(pixel_count() * names_.size(), fill);
+  const std::size_t n = pixel_count() * names_.size();
+  data_.reserve(n);
+  advise_huge_pages(data_.data(), n * sizeof(float));
+  data_.assign(n, fill);
 }
 
 Vec3 Image::rgb_at(int x, int y) const {

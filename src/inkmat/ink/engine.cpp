@@ -24,6 +24,7 @@
 #include <inkmat/core/raster.h>
 #include <inkmat/ink/sketchy.h>
 #include <inkmat/ink/stipple.h>
+#include <inkmat/ink/texture_distance.h>
 #include <inkmat/ink/warp.h>
 
 namespace inkmat {
@@ -75,34 +76,11 @@ std::vector<Vec2> simplify(const std::vector<Vec2>& pts, double epsilon) {
   return out;
 }
 
-/// Distance (drawing px) from each point of a 2x grid to the nearest texture line, for §5.4.
+/// §5.4's distances to the texture lines are measured on a 2x grid (ink/texture_distance.h).
 /// Both errors of the grid (the point to its cell's centre, the line to the centres of the
-/// cells it crosses) are at most half a cell diagonal, 0.354 px each; the caller adds
-/// kGridMargin so that the clearance holds for the exact geometry.
-constexpr int kGridScale = 2;
+/// cells it crosses) are at most half a cell diagonal, 0.354 px each; the clearance adds
+/// kGridMargin so that it holds for the exact geometry.
 constexpr double kGridMargin = 0.75;
-
-cv::Mat texture_distance(const std::vector<Polyline>& lines, int width, int height) {
-  cv::Mat ink(height * kGridScale, width * kGridScale, CV_8U, cv::Scalar(255));
-  for (const Polyline& l : lines) {
-    std::vector<cv::Point> pts;
-    for (const Vec2& p : subdivide_polyline(l.points, 0.25)) {
-      pts.emplace_back(static_cast<int>(std::floor(p.x * kGridScale)), static_cast<int>(std::floor(p.y * kGridScale)));
-    }
-    for (const cv::Point& q : pts)
-      if (q.x >= 0 && q.y >= 0 && q.x < ink.cols && q.y < ink.rows) ink.at<std::uint8_t>(q.y, q.x) = 0;
-  }
-  cv::Mat dist;
-  cv::distanceTransform(ink, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  dist *= 1.0 / kGridScale;
-  return dist;
-}
-
-double distance_at(const cv::Mat& dist, const Vec2& p) {
-  const int x = std::clamp(static_cast<int>(std::floor(p.x * kGridScale)), 0, dist.cols - 1);
-  const int y = std::clamp(static_cast<int>(std::floor(p.y * kGridScale)), 0, dist.rows - 1);
-  return dist.at<float>(y, x);
-}
 
 /// §5.2: the prototypes tiled over the object's bounding box with the texture's period,
 /// anchored so that the texture's uv at the most camera-facing pixel matches the view, then
@@ -362,7 +340,9 @@ HatchOptions hatch_options(const InkStyle& style, double pen_px, double resoluti
 /// geometric normals).
 Image diffuse_tone(const Abstraction& a) {
   const int W = a.mask.width(), H = a.mask.height();
-  Image t = Image::gray(W, H, 1.0f), known = Image::gray(W, H), value = Image::gray(W, H);
+  // t holds the known values (0 elsewhere) while the unknown ones are filled in, then 1 off
+  // the object: the normalised convolution reads it in place of a copy.
+  Image t = Image::gray(W, H), known = Image::gray(W, H);
   std::vector<std::size_t> unknown;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
@@ -372,45 +352,49 @@ Image diffuse_tone(const Abstraction& a) {
         unknown.push_back(static_cast<std::size_t>(y) * W + x);
         continue;
       }
-      const float d = std::clamp(tone - a.specular_untextured.at(x, y), 0.0f, 1.0f);
-      t.at(x, y) = d;
+      t.at(x, y) = std::clamp(tone - a.specular_untextured.at(x, y), 0.0f, 1.0f);
       known.at(x, y) = 1;
-      value.at(x, y) = d;
     }
-  if (unknown.empty()) return t;
-  // Coarse scales are blurred on a grid shrunk by sigma / 4 (area averaging keeps the sums'
-  // ratio), then read back bilinearly: every scale costs about the same.
-  const cv::Mat value_m(H, W, CV_32F, value.data().data()), known_m(H, W, CV_32F, known.data().data());
-  std::vector<bool> filled(unknown.size(), false);
-  for (double sigma = 2; sigma <= 2.0 * std::max(W, H); sigma *= 2) {
-    const double shrink = std::max(1.0, sigma / 4);
-    const cv::Size small(std::max(1, static_cast<int>(std::lround(W / shrink))), std::max(1, static_cast<int>(std::lround(H / shrink))));
-    cv::Mat num, den;
-    cv::resize(value_m, num, small, 0, 0, cv::INTER_AREA);
-    cv::resize(known_m, den, small, 0, 0, cv::INTER_AREA);
-    const double s = sigma / shrink;
-    gaussian_blur_plane(num.ptr<float>(), num.cols, num.rows, s);
-    gaussian_blur_plane(den.ptr<float>(), den.cols, den.rows, s);
-    bool all = true;
-    for (std::size_t k = 0; k < unknown.size(); ++k) {
-      if (filled[k]) continue;
-      const int x = static_cast<int>(unknown[k] % W), y = static_cast<int>(unknown[k] / W);
-      // Bilinear read of the small grids at this pixel's centre.
-      const BilinearTaps taps = bilinear_taps((x + 0.5) * small.width / W, (y + 0.5) * small.height / H, small.width,
-                                              small.height, Edge::clamp, Edge::clamp);
-      auto bilinear = [&](const cv::Mat& m) {
-        return taps.mix([&](int gx, int gy) { return static_cast<double>(m.at<float>(gy, gx)); });
-      };
-      const double w = bilinear(den);
-      if (w > 0.05) {
-        t.data()[unknown[k]] = static_cast<float>(std::clamp(bilinear(num) / w, 0.0, 1.0));
-        filled[k] = true;
-      } else {
-        all = false;
+  std::vector<float> fill(unknown.size(), 1.0f);  // 1 where no scale reaches
+  if (!unknown.empty()) {
+    // Coarse scales are blurred on a grid shrunk by sigma / 4 (area averaging keeps the sums'
+    // ratio), then read back bilinearly: every scale costs about the same.
+    const cv::Mat value_m(H, W, CV_32F, t.data().data()), known_m(H, W, CV_32F, known.data().data());
+    std::vector<bool> filled(unknown.size(), false);
+    for (double sigma = 2; sigma <= 2.0 * std::max(W, H); sigma *= 2) {
+      const double shrink = std::max(1.0, sigma / 4);
+      const cv::Size small(std::max(1, static_cast<int>(std::lround(W / shrink))), std::max(1, static_cast<int>(std::lround(H / shrink))));
+      cv::Mat num, den;
+      cv::resize(value_m, num, small, 0, 0, cv::INTER_AREA);
+      cv::resize(known_m, den, small, 0, 0, cv::INTER_AREA);
+      const double s = sigma / shrink;
+      gaussian_blur_plane(num.ptr<float>(), num.cols, num.rows, s);
+      gaussian_blur_plane(den.ptr<float>(), den.cols, den.rows, s);
+      bool all = true;
+      for (std::size_t k = 0; k < unknown.size(); ++k) {
+        if (filled[k]) continue;
+        const int x = static_cast<int>(unknown[k] % W), y = static_cast<int>(unknown[k] / W);
+        // Bilinear read of the small grids at this pixel's centre.
+        const BilinearTaps taps = bilinear_taps((x + 0.5) * small.width / W, (y + 0.5) * small.height / H, small.width,
+                                                small.height, Edge::clamp, Edge::clamp);
+        auto bilinear = [&](const cv::Mat& m) {
+          return taps.mix([&](int gx, int gy) { return static_cast<double>(m.at<float>(gy, gx)); });
+        };
+        const double w = bilinear(den);
+        if (w > 0.05) {
+          fill[k] = static_cast<float>(std::clamp(bilinear(num) / w, 0.0, 1.0));
+          filled[k] = true;
+        } else {
+          all = false;
+        }
       }
+      if (all) break;
     }
-    if (all) break;
   }
+  known = {};
+  for (std::size_t i = 0; i < t.pixel_count(); ++i)
+    if (a.mask.data()[i] < 0.5f) t.data()[i] = 1;
+  for (std::size_t k = 0; k < unknown.size(); ++k) t.data()[unknown[k]] = fill[k];
   return t;
 }
 
@@ -852,9 +836,10 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   // §5.4: tone marks keep a tone-dependent distance from the texture marks.
   std::vector<bool> clipped(marks.size(), false);
   if (!texture_lines.empty()) {
-    const cv::Mat dist = texture_distance(texture_lines, W, H);
+    // The clearance is at most pen + texture_gap x 8 pens (texture_clearance_px).
+    const TextureDistance dist(texture_lines, W, H, pen * (1 + 8 * std::max(0.0, style.texture_gap)) + kGridMargin + 1);
     auto too_close = [&](const Vec2& p) {
-      return distance_at(dist, p) < texture_clearance_px(sample_nearest(tone_draw, p), style, pen, R) + kGridMargin;
+      return dist.at(p) < texture_clearance_px(sample_nearest(tone_draw, p), style, pen, R) + kGridMargin;
     };
     parallel_for(marks.size(), 512, [&](std::size_t b, std::size_t e, int) {
       for (std::size_t i = b; i < e; ++i) {

@@ -40,7 +40,8 @@ float decode(double code) {
 // (breadth-first over 4-neighbours, so that neither the world off the object nor a left-out
 // island drags the median), encoded to 8 bits (encode), and brought back by bilinear
 // interpolation, decoded.
-cv::Mat masked_median(const Image& values, const Image& mask, double window_px) {
+template <class Included>
+cv::Mat masked_median(const Image& values, const Included& included, double window_px) {
   const int w = values.width(), h = values.height();
   const int f = std::max(1, static_cast<int>(std::floor(window_px / 31)));
   const int sw = std::max(1, w / f), sh = std::max(1, h / f);
@@ -48,7 +49,7 @@ cv::Mat masked_median(const Image& values, const Image& mask, double window_px) 
   for (int y = 0; y < h; ++y) {
     const int by = std::min(sh - 1, y / f);
     for (int x = 0; x < w; ++x) {
-      if (!on(mask, x, y)) continue;
+      if (!included(x, y)) continue;
       const float v = values.at(x, y);
       const std::size_t j = static_cast<std::size_t>(by) * sw + std::min(sw - 1, x / f);
       sum[j] += std::isfinite(v) ? std::max(0.0, static_cast<double>(v)) : 0.0;
@@ -112,7 +113,7 @@ Image object_median(const Image& values, const Image& mask, double window_px) {
   const int w = values.width(), h = values.height();
   Image out = Image::gray(w, h);
   if (w == 0 || h == 0) return out;
-  const cv::Mat m = masked_median(values, mask, window_px);
+  const cv::Mat m = masked_median(values, [&](int x, int y) { return on(mask, x, y); }, window_px);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) out.at(x, y) = m.at<float>(y, x);
   return out;
@@ -126,17 +127,16 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
                    (mask.empty() || (mask.width() == w && mask.height() == h)),
                "highlight maps differ in size");
   HighlightContrast c;
-  c.background = Image::gray(w, h);
-  c.untextured = Image::gray(w, h);
-  c.textured = Image::gray(w, h);
-  if (w == 0 || h == 0) return c;
+  if (w == 0 || h == 0) {
+    c.untextured = c.textured = Image::gray(w, h);
+    return c;
+  }
+  // The buffers are made as late and freed as early as they can be: this runs beside the
+  // whole abstraction of a view (docs/BENCHMARKS.md, "Memory").
   auto shown = [&](const Image& s, int x, int y) {
     const double v = static_cast<double>(diffuse_tone.at(x, y)) + std::max(0.0, static_cast<double>(s.at(x, y)));
     return std::isfinite(v) ? std::max(0.0, v) : 0.0;
   };
-  Image L = Image::gray(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) L.at(x, y) = static_cast<float>(shown(specular_untextured, x, y));
   const double R = std::max(1.0, resolution_px);
   // Two backgrounds: the plain median of L, and the median of the surface round a highlight,
   // where the specular adds little (pixels whose specular reaches kSurfaceBelow are left out and
@@ -145,40 +145,56 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
   // island of specular the surface surrounds (not touching the object's edge) the surface's
   // median is the background. A specular that reaches the edge is not an island: a sheen along
   // a rim, or a mirror whose reflection is all of it, keeps the plain median.
-  const double window = kBackgroundWindow * R;
-  Image surface = Image::gray(w, h);
-  cv::Mat specular(h, w, CV_8U, cv::Scalar(0));
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!on(mask, x, y)) continue;
-      const bool s = static_cast<double>(specular_untextured.at(x, y)) < kSurfaceBelow;
-      surface.at(x, y) = s ? 1.0f : 0.0f;
-      if (!s) specular.at<unsigned char>(y, x) = 255;
-    }
+  const auto surface = [&](int x, int y) {
+    return on(mask, x, y) && static_cast<double>(specular_untextured.at(x, y)) < kSurfaceBelow;
+  };
   cv::Mat islands;
-  const int n = cv::connectedComponents(specular, islands, 8, CV_32S);
-  // Reaching the edge: coming within kEdgeNear x R of it (a grazing lobe may fade in the last
-  // pixels before the silhouette).
-  const Image to_edge = distance_to_edge(mask, w, h);
-  std::vector<char> open(static_cast<std::size_t>(n), 0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const int l = islands.at<int>(y, x);
-      if (l > 0 && static_cast<double>(to_edge.at(x, y)) <= kEdgeNear * R) open[static_cast<std::size_t>(l)] = 1;
-    }
-  cv::Mat median = masked_median(L, mask, window);
-  if (std::any_of(open.begin() + 1, open.end(), [](char o) { return !o; }) ) {
-    const cv::Mat on_surface = masked_median(L, surface, window);
+  int n = 0;
+  {
+    cv::Mat specular(h, w, CV_8U, cv::Scalar(0));
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        if (const int l = islands.at<int>(y, x); l > 0 && !open[static_cast<std::size_t>(l)])
-          median.at<float>(y, x) = on_surface.at<float>(y, x);
+        if (on(mask, x, y) && !surface(x, y)) specular.at<unsigned char>(y, x) = 255;
+    n = cv::connectedComponents(specular, islands, 8, CV_32S);
   }
+  // Reaching the edge: coming within kEdgeNear x R of it (a grazing lobe may fade in the last
+  // pixels before the silhouette); distance_to_edge's distances, read in place.
+  std::vector<char> open(static_cast<std::size_t>(n), 0);
+  {
+    cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
+    cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    object.release();
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const int l = islands.at<int>(y, x);
+        if (l > 0 && static_cast<double>(to_edge.at<float>(y + 1, x + 1)) <= kEdgeNear * R) open[static_cast<std::size_t>(l)] = 1;
+      }
+  }
+  const double window = kBackgroundWindow * R;
+  cv::Mat median;
+  {
+    Image L = Image::gray(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) L.at(x, y) = static_cast<float>(shown(specular_untextured, x, y));
+    median = masked_median(L, [&](int x, int y) { return on(mask, x, y); }, window);
+    if (std::any_of(open.begin() + 1, open.end(), [](char o) { return !o; })) {
+      const cv::Mat on_surface = masked_median(L, surface, window);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if (const int l = islands.at<int>(y, x); l > 0 && !open[static_cast<std::size_t>(l)])
+            median.at<float>(y, x) = on_surface.at<float>(y, x);
+    }
+  }
+  islands.release();
+  c.untextured = Image::gray(w, h);
+  c.textured = Image::gray(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       if (!on(mask, x, y)) continue;
       const double B = median.at<float>(y, x);
-      c.background.at(x, y) = static_cast<float>(B);
       const double Su = std::max(0.0, static_cast<double>(specular_untextured.at(x, y)));
       const double St = std::max(0.0, static_cast<double>(specular_textured.at(x, y)));
       const double Lu = shown(specular_untextured, x, y), Lt = shown(specular_textured, x, y);

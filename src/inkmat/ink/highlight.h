@@ -8,7 +8,8 @@
 //   input:  the diffuse tone D (tone − untextured specular), the untextured and textured
 //           specular maps S (exposed luminance), the object's mask, all view size; the view's
 //           resolution R
-//   output: the local background B and the contrast maps K (view size, 0 off the object);
+//   output: the contrast maps K (view size, 0 off the object; the local background B is
+//           internal);
 //           the small highlights (regions of K >= threshold smaller than a few mark spacings):
 //           their peak, area, the clear radius kept around the peak and whether to outline them
 //
@@ -34,8 +35,7 @@
 namespace inkmat {
 
 struct HighlightContrast {
-  Image background;            // B (linear luminance)
-  Image untextured, textured;  // K from the untextured and the textured specular
+  Image untextured, textured;  // K from the untextured and the textured specular (0 off the object)
 };
 
 HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& specular_untextured,

@@ -260,38 +260,52 @@ void lloyd(const Level& L, std::vector<Vec2>& sites, int iterations, double omeg
   }
 }
 
-Level make_level(const std::vector<double>& weight, int w, int h, int factor) {
+// The Lloyd weight of a pixel: its ink squared (computed where it is read, not stored: an
+// image of doubles less at every view size).
+double lloyd_weight(const std::vector<double>& ink, std::size_t i) { return ink[i] * ink[i]; }
+
+double max_lloyd_weight(const std::vector<double>& ink) {
+  double wmax = 0;
+  for (std::size_t i = 0; i < ink.size(); ++i) wmax = std::max(wmax, lloyd_weight(ink, i));
+  return wmax;
+}
+
+Level make_level(const std::vector<double>& ink, int w, int h, int factor) {
   Level L;
   L.w = (w + factor - 1) / factor;
   L.h = (h + factor - 1) / factor;
   L.scale = factor;
   L.wq.assign(static_cast<std::size_t>(L.w) * L.h, 0);
-  double wmax = 0;
-  for (double v : weight) wmax = std::max(wmax, v);
+  const double wmax = max_lloyd_weight(ink);
   if (wmax <= 0) return L;
+  const double norm = kWeightScale / (wmax * factor * factor);
+  const auto quantise = [&](double sum) { return static_cast<std::uint32_t>(std::max(1.0, std::round(sum * norm))); };
+  if (factor == 1) {  // a level pixel's sum is its one pixel's weight
+    for (std::size_t i = 0; i < L.wq.size(); ++i)
+      if (const double v = lloyd_weight(ink, i); v > 0) L.wq[i] = quantise(v);
+    return L;
+  }
   std::vector<double> sum(L.wq.size(), 0.0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      sum[static_cast<std::size_t>(y / factor) * L.w + x / factor] += weight[static_cast<std::size_t>(y) * w + x];
-  const double norm = kWeightScale / (wmax * factor * factor);
+      sum[static_cast<std::size_t>(y / factor) * L.w + x / factor] += lloyd_weight(ink, static_cast<std::size_t>(y) * w + x);
   for (std::size_t i = 0; i < sum.size(); ++i)
-    if (sum[i] > 0) L.wq[i] = static_cast<std::uint32_t>(std::max(1.0, std::round(sum[i] * norm)));
+    if (sum[i] > 0) L.wq[i] = quantise(sum[i]);
   return L;
 }
 
 // A level `up` times finer than the image (each pixel split into up x up cells of its weight).
-Level make_fine_level(const std::vector<double>& weight, int w, int h, int up) {
+Level make_fine_level(const std::vector<double>& ink, int w, int h, int up) {
   Level L;
   L.w = w * up;
   L.h = h * up;
   L.scale = 1.0 / up;
   L.wq.assign(static_cast<std::size_t>(L.w) * L.h, 0);
-  double wmax = 0;
-  for (double v : weight) wmax = std::max(wmax, v);
+  const double wmax = max_lloyd_weight(ink);
   if (wmax <= 0) return L;
   for (int y = 0; y < L.h; ++y)
     for (int x = 0; x < L.w; ++x) {
-      const double v = weight[static_cast<std::size_t>(y / up) * w + x / up];
+      const double v = lloyd_weight(ink, static_cast<std::size_t>(y / up) * w + x / up);
       if (v > 0) L.wq[static_cast<std::size_t>(y) * L.w + x] = static_cast<std::uint32_t>(std::max(1.0, std::round(v / wmax * kWeightScale)));
     }
   return L;
@@ -360,18 +374,16 @@ std::vector<Vec2> place_stipples(const Image& coverage, const StippleOptions& op
   if (count == 0) return {};
 
   std::vector<Vec2> sites = hilbert_init(ink, w, h, count, options.seed);
-  std::vector<double> weight(np);
-  for (std::size_t i = 0; i < np; ++i) weight[i] = ink[i] * ink[i];
   const double spacing = std::sqrt(static_cast<double>(np) / count);
   if (spacing >= 6 && w >= 64 && h >= 64) {
-    const Level coarse = make_level(weight, w, h, 2);
+    const Level coarse = make_level(ink, w, h, 2);
     lloyd(coarse, sites, 12, 1.8);
   }
-  const Level fine = make_level(weight, w, h, 1);
+  const Level fine = make_level(ink, w, h, 1);
   const int fine_iters = 16, up_iters = 4;
   if (spacing < 8) {  // small cells: a few last iterations on a 2x finer grid (NN-CV 0.079 -> 0.065 at spacing 4)
     lloyd(fine, sites, fine_iters - up_iters, 1.8);
-    const Level finer = make_fine_level(weight, w, h, 2);
+    const Level finer = make_fine_level(ink, w, h, 2);
     lloyd(finer, sites, up_iters, 1.8);
   } else {
     lloyd(fine, sites, fine_iters, 1.8);
