@@ -363,6 +363,7 @@ std::vector<std::string> run_job(const Job& job, const std::string& manifest, co
   inkmat::PipelineOptions options;
   options.supersample = 1;
   options.styles = {style};
+  options.release_maps = true;
   enforce_job(inkmat::estimate_pipeline(scene, options), scene.camera.width, scene.camera.height, style, a, scene.file);
   const inkmat::PipelineResult run = inkmat::run_pipeline(scene, options);
   inkmat::StageTimings timings;

@@ -296,6 +296,7 @@ int run_render(const SceneArgs& scene_args, const DrawArgs& a) {
   options.supersample = 1;  // the ink engine reads the G-buffer's maps, not the photoreal image
   options.styles = {style};
   options.record_stages = !a.debug_dir.empty();
+  options.release_maps = true;  // nothing below reads the view maps but the debug pictures
   options.progress = &progress;
   enforce_job(inkmat::estimate_pipeline(scene, options), scene.camera.width, scene.camera.height, style, a, scene.file);
   inkmat::PipelineResult run = inkmat::run_pipeline(scene, options);

@@ -2,11 +2,13 @@
 #include <inkmat/ink/engine.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -333,16 +335,42 @@ HatchOptions hatch_options(const InkStyle& style, double pen_px, double resoluti
   return h;
 }
 
+/// The element at n / 2 of the object's n values sorted (what nth_element gives), selected
+/// through a histogram of their float bits rather than a list of them: two passes, a few
+/// thousand values kept. Empty without an object.
+std::optional<float> object_median(const Image& values, const Image& mask) {
+  // Floats in the order of their values, as unsigned keys (-0 before +0, which compare equal).
+  const auto key = [](float v) {
+    const auto bits = std::bit_cast<std::uint32_t>(v);
+    return (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
+  };
+  std::vector<std::size_t> histogram(1 << 16, 0);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < values.pixel_count(); ++i)
+    if (mask.data()[i] >= 0.5f) ++histogram[key(values.data()[i]) >> 16], ++n;
+  if (n == 0) return std::nullopt;
+  std::size_t rank = n / 2, bin = 0;
+  while (rank >= histogram[bin]) rank -= histogram[bin++];
+  std::vector<float> in_bin;
+  in_bin.reserve(histogram[bin]);
+  for (std::size_t i = 0; i < values.pixel_count(); ++i)
+    if (mask.data()[i] >= 0.5f && (key(values.data()[i]) >> 16) == bin) in_bin.push_back(values.data()[i]);
+  std::nth_element(in_bin.begin(), in_bin.begin() + static_cast<long>(rank), in_bin.end());
+  return in_bin[rank];
+}
+
 /// tone − untextured specular on the object, 1 off it. The tone map is clipped at white, so
 /// where a highlight saturates it the difference says nothing about the diffuse tone under the
 /// highlight (it would come out black); there the diffuse tone is filled in from around the
 /// saturated region by normalised convolution at growing scales (the diffuse tone is smooth:
-/// geometric normals).
-Image diffuse_tone(const Abstraction& a) {
+/// geometric normals). With `release` (a itself), a's tone map is freed once read.
+Image diffuse_tone(const Abstraction& a, Abstraction* release) {
   const int W = a.mask.width(), H = a.mask.height();
   // t holds the known values (0 elsewhere) while the unknown ones are filled in, then 1 off
-  // the object: the normalised convolution reads it in place of a copy.
-  Image t = Image::gray(W, H), known = Image::gray(W, H);
+  // the object: the normalised convolution reads it in place of a copy. Its other input, the
+  // known pixels' indicator, is made for each scale when needed and freed again, as are the
+  // blurred grids (full size at the first scales): two view planes at a time.
+  Image t = Image::gray(W, H);
   std::vector<std::size_t> unknown;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
@@ -353,36 +381,55 @@ Image diffuse_tone(const Abstraction& a) {
         continue;
       }
       t.at(x, y) = std::clamp(tone - a.specular_untextured.at(x, y), 0.0f, 1.0f);
-      known.at(x, y) = 1;
     }
+  if (release) release->tone = {};  // read above alone
   std::vector<float> fill(unknown.size(), 1.0f);  // 1 where no scale reaches
   if (!unknown.empty()) {
+    std::vector<char> is_unknown;  // by pixel, for the indicator
+    const auto known_plane = [&] {
+      if (is_unknown.empty()) {
+        is_unknown.assign(t.pixel_count(), 0);
+        for (std::size_t k : unknown) is_unknown[k] = 1;
+      }
+      cv::Mat known(H, W, CV_32F, cv::Scalar(0));
+      auto* p = known.ptr<float>();
+      for (std::size_t i = 0; i < t.pixel_count(); ++i) p[i] = a.mask.data()[i] >= 0.5f && !is_unknown[i] ? 1.0f : 0.0f;
+      return known;
+    };
     // Coarse scales are blurred on a grid shrunk by sigma / 4 (area averaging keeps the sums'
     // ratio), then read back bilinearly: every scale costs about the same.
-    const cv::Mat value_m(H, W, CV_32F, t.data().data()), known_m(H, W, CV_32F, known.data().data());
+    const cv::Mat value_m(H, W, CV_32F, t.data().data());
     std::vector<bool> filled(unknown.size(), false);
+    std::vector<double> weight(unknown.size());
     for (double sigma = 2; sigma <= 2.0 * std::max(W, H); sigma *= 2) {
       const double shrink = std::max(1.0, sigma / 4);
       const cv::Size small(std::max(1, static_cast<int>(std::lround(W / shrink))), std::max(1, static_cast<int>(std::lround(H / shrink))));
-      cv::Mat num, den;
-      cv::resize(value_m, num, small, 0, 0, cv::INTER_AREA);
-      cv::resize(known_m, den, small, 0, 0, cv::INTER_AREA);
       const double s = sigma / shrink;
+      // Bilinear read of a small grid at an unknown pixel's centre.
+      const auto bilinear = [&](const cv::Mat& m, std::size_t k) {
+        const int x = static_cast<int>(unknown[k] % W), y = static_cast<int>(unknown[k] / W);
+        const BilinearTaps taps = bilinear_taps((x + 0.5) * small.width / W, (y + 0.5) * small.height / H, small.width,
+                                                small.height, Edge::clamp, Edge::clamp);
+        return taps.mix([&](int gx, int gy) { return static_cast<double>(m.at<float>(gy, gx)); });
+      };
+      {
+        cv::Mat den;
+        {
+          const cv::Mat known = known_plane();
+          cv::resize(known, den, small, 0, 0, cv::INTER_AREA);
+        }
+        gaussian_blur_plane(den.ptr<float>(), den.cols, den.rows, s);
+        for (std::size_t k = 0; k < unknown.size(); ++k)
+          if (!filled[k]) weight[k] = bilinear(den, k);
+      }
+      cv::Mat num;
+      cv::resize(value_m, num, small, 0, 0, cv::INTER_AREA);
       gaussian_blur_plane(num.ptr<float>(), num.cols, num.rows, s);
-      gaussian_blur_plane(den.ptr<float>(), den.cols, den.rows, s);
       bool all = true;
       for (std::size_t k = 0; k < unknown.size(); ++k) {
         if (filled[k]) continue;
-        const int x = static_cast<int>(unknown[k] % W), y = static_cast<int>(unknown[k] / W);
-        // Bilinear read of the small grids at this pixel's centre.
-        const BilinearTaps taps = bilinear_taps((x + 0.5) * small.width / W, (y + 0.5) * small.height / H, small.width,
-                                                small.height, Edge::clamp, Edge::clamp);
-        auto bilinear = [&](const cv::Mat& m) {
-          return taps.mix([&](int gx, int gy) { return static_cast<double>(m.at<float>(gy, gx)); });
-        };
-        const double w = bilinear(den);
-        if (w > 0.05) {
-          fill[k] = static_cast<float>(std::clamp(bilinear(num) / w, 0.0, 1.0));
+        if (weight[k] > 0.05) {
+          fill[k] = static_cast<float>(std::clamp(bilinear(num, k) / weight[k], 0.0, 1.0));
           filled[k] = true;
         } else {
           all = false;
@@ -391,7 +438,6 @@ Image diffuse_tone(const Abstraction& a) {
       if (all) break;
     }
   }
-  known = {};
   for (std::size_t i = 0; i < t.pixel_count(); ++i)
     if (a.mask.data()[i] < 0.5f) t.data()[i] = 1;
   for (std::size_t k = 0; k < unknown.size(); ++k) t.data()[unknown[k]] = fill[k];
@@ -444,23 +490,28 @@ double measure_texture_scale(const Abstraction& a) {
   const int W = m.width(), H = m.height();
   const double tw = a.intensity.width() * a.inputs.uv_scale_u, th = a.intensity.height() * a.inputs.uv_scale_v;
   if (a.intensity.empty() || a.feature_lines.empty() || a.uv.empty() || !(tw > 0) || !(th > 0)) return 0;
-  std::vector<double> facing, all;
   // Wrapped difference of a periodic coordinate (u wraps at 1 on the sphere's seam).
   auto wrapped = [](double d, double period) { return d - period * std::round(d / period); };
-  for (int y = 0; y + 1 < H; ++y)
-    for (int x = 0; x + 1 < W; ++x) {
-      if (m.at(x, y) < 0.5f || m.at(x + 1, y) < 0.5f || m.at(x, y + 1) < 0.5f) continue;
-      const double dux = wrapped(a.uv.at(x + 1, y, 0) - a.uv.at(x, y, 0), 1) * tw;
-      const double dvx = wrapped(a.uv.at(x + 1, y, 1) - a.uv.at(x, y, 1), 1) * th;
-      const double duy = wrapped(a.uv.at(x, y + 1, 0) - a.uv.at(x, y, 0), 1) * tw;
-      const double dvy = wrapped(a.uv.at(x, y + 1, 1) - a.uv.at(x, y, 1), 1) * th;
-      const double area = std::abs(dux * dvy - dvx * duy);  // texture px² per drawing px²
-      if (!(area > 0) || !std::isfinite(area)) continue;
-      const double s = 1 / std::sqrt(area);
-      all.push_back(s);
-      if (a.normal.at(x, y, 2) > 0.7f) facing.push_back(s);
-    }
-  std::vector<double>& v = facing.size() >= 16 ? facing : all;
+  // The scales of the pixels facing the camera (n_z > 0.7), or of all where too few face it:
+  // two passes rather than one list of both, which would be 8 bytes an object pixel more.
+  const auto scales = [&](bool facing_only) {
+    std::vector<double> out;
+    for (int y = 0; y + 1 < H; ++y)
+      for (int x = 0; x + 1 < W; ++x) {
+        if (m.at(x, y) < 0.5f || m.at(x + 1, y) < 0.5f || m.at(x, y + 1) < 0.5f) continue;
+        if (facing_only && !(a.normal.at(x, y, 2) > 0.7f)) continue;
+        const double dux = wrapped(a.uv.at(x + 1, y, 0) - a.uv.at(x, y, 0), 1) * tw;
+        const double dvx = wrapped(a.uv.at(x + 1, y, 1) - a.uv.at(x, y, 1), 1) * th;
+        const double duy = wrapped(a.uv.at(x, y + 1, 0) - a.uv.at(x, y, 0), 1) * tw;
+        const double dvy = wrapped(a.uv.at(x, y + 1, 1) - a.uv.at(x, y, 1), 1) * th;
+        const double area = std::abs(dux * dvy - dvx * duy);  // texture px² per drawing px²
+        if (!(area > 0) || !std::isfinite(area)) continue;
+        out.push_back(1 / std::sqrt(area));
+      }
+    return out;
+  };
+  std::vector<double> v = scales(true);
+  if (v.size() < 16) v = scales(false);
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
   return v[v.size() / 2];
@@ -531,8 +582,10 @@ void enforce_tone_mark_budget(const Image& coverage, const InkStyle& style, doub
 }  // namespace
 
 namespace {
+/// One material's drawing. `release` is null, or `a` itself when its view maps may be freed
+/// as the drawing goes (draw_ink_releasing_maps).
 Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages,
-                          Progress* progress, const std::string& progress_stage);
+                          Progress* progress, const std::string& progress_stage, Abstraction* release);
 
 /// The boundaries between parts, each once: part k's outline where a part above k lies within
 /// 1.5 px across it (the object's own outline, against the paper, is the contour's).
@@ -584,7 +637,7 @@ void add_stats(InkStats& total, const InkStats& part) {
 
 Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages,
                  Progress* progress, const std::string& progress_stage) {
-  if (a.further_materials.empty()) return draw_one_material(a, style, stats_out, stages, progress, progress_stage);
+  if (a.further_materials.empty()) return draw_one_material(a, style, stats_out, stages, progress, progress_stage, nullptr);
   // Several materials: each part is drawn alone, with its own tone, gloss and texture
   // parameters, over its own pixels (part_view); the contour round the whole object and the
   // boundaries between the parts are drawn once, after them. Parts after the first take seeds
@@ -598,12 +651,15 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   part_style.contour = false;
   const std::size_t parts = a.part_count();
   for (std::size_t k = 0; k < parts; ++k) {
-    const Abstraction view = part_view(a, k);
+    Abstraction view = part_view(a, k);
     if (std::none_of(view.mask.data().begin(), view.mask.data().end(), [](float m) { return m >= 0.5f; })) continue;
     part_style.seed = k == 0 ? style.seed : mix64(style.seed ^ (0x9e3779b97f4a7c15ull * k));
     InkStats part_stats;
-    const Drawing part = draw_one_material(view, part_style, &part_stats, k == 0 ? stages : nullptr, progress,
-                                           progress_stage + " part " + std::to_string(k + 1) + " of " + std::to_string(parts));
+    // The part's view is a copy of the maps: freed as it is drawn, unless its stages are kept.
+    InkStages* part_stages = k == 0 ? stages : nullptr;
+    const Drawing part = draw_one_material(view, part_style, &part_stats, part_stages, progress,
+                                           progress_stage + " part " + std::to_string(k + 1) + " of " + std::to_string(parts),
+                                           part_stages ? nullptr : &view);
     for (std::size_t l = 0; l < d.layers.size(); ++l) {
       d.layers[l].strokes.insert(d.layers[l].strokes.end(), part.layers[l].strokes.begin(), part.layers[l].strokes.end());
       d.layers[l].dots.insert(d.layers[l].dots.end(), part.layers[l].dots.begin(), part.layers[l].dots.end());
@@ -636,9 +692,15 @@ Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats_ou
   return d;
 }
 
+Drawing draw_ink_releasing_maps(Abstraction& a, const InkStyle& style, InkStats* stats, Progress* progress,
+                                const std::string& progress_stage) {
+  if (!a.further_materials.empty()) return draw_ink(a, style, stats, nullptr, progress, progress_stage);
+  return draw_one_material(a, style, stats, nullptr, progress, progress_stage, &a);
+}
+
 namespace {
 Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats* stats_out, InkStages* stages,
-                          Progress* progress, const std::string& progress_stage) {
+                          Progress* progress, const std::string& progress_stage, Abstraction* release) {
   const int W = a.mask.width(), H = a.mask.height();
   Drawing d;
   d.width = W;
@@ -674,7 +736,7 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   // brightness, a mirror's reflection of the sky say, and is drawn as tone. (The paper
   // subtracts all of the specular; where the specular is all highlight, a sharp spot on a
   // matte surface, the two are the same.)
-  Image tone_draw = diffuse_tone(a);
+  Image tone_draw = diffuse_tone(a, release);
   const bool highlights = style.gloss == InkStyle::GlossMethod::swap || style.gloss == InkStyle::GlossMethod::threshold;
   HighlightContrast contrast;
   if (highlights) {
@@ -691,6 +753,10 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
       for (int x = 0; x < W; ++x)
         if (a.mask.at(x, y) >= 0.5f)
           tone_draw.at(x, y) = std::min(1.0f, tone_draw.at(x, y) + std::max(0.0f, a.specular_textured.at(x, y)));
+  if (release) {  // the target tone is all the marks read of the speculars from here on
+    release->specular_textured = {};
+    release->specular_untextured = {};
+  }
   Image coverage = Image::gray(W, H);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
@@ -710,15 +776,7 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
     tile_h = a.intensity.height() * scale;
     std::vector<int> prototype_of;
     texture_lines = lay_out_texture(a, prototypes, tile_w, tile_h, scale, stats.omega_warp_px, 2 * pen, prototype_of);
-    std::vector<float> tones;
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x)
-        if (a.mask.at(x, y) >= 0.5f) tones.push_back(tone_draw.at(x, y));
-    double median_tone = 1;
-    if (!tones.empty()) {
-      std::nth_element(tones.begin(), tones.begin() + static_cast<long>(tones.size() / 2), tones.end());
-      median_tone = tones[tones.size() / 2];
-    }
+    const double median_tone = object_median(tone_draw, a.mask).value_or(1.0f);
     const TextureThinning thin = thin_texture(a.mask, prototypes, texture_lines, prototype_of,
                                               texture_clearance_px(median_tone, style, pen, R), pen,
                                               a.orientations.dominant_orientations_rad.empty() ? kMaxTextureClaimTangled
@@ -727,6 +785,7 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
     stats.texture_coverage = thin.coverage;
     stats.texture_dropped_prototypes = thin.dropped_prototypes;
   }
+  if (release && style.marks == InkStyle::Marks::stipple) release->uv = {};
   lap("prototype lines + texture layout (§5.1, §5.2)");
   stats.texture_scale = scale;
   stats.prototype_lines = static_cast<int>(prototypes.size());
@@ -951,7 +1010,7 @@ Drawing draw_tone_image(const Image& tone, const InkStyle& style, InkStats* stat
   s.gloss = InkStyle::GlossMethod::none;
   s.demarcation = InkStyle::Demarcation::never;
   s.contour = false;
-  return draw_ink(a, s, stats, stages);
+  return stages ? draw_ink(a, s, stats, stages) : draw_ink_releasing_maps(a, s, stats);
 }
 
 nlohmann::json ink_stats_json(const InkStats& s) {

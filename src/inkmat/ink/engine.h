@@ -130,6 +130,14 @@ void add_drawing_estimate(JobEstimate& job, int width, int height, const InkStyl
 Drawing draw_ink(const Abstraction& a, const InkStyle& style, InkStats* stats = nullptr, InkStages* stages = nullptr,
                  Progress* progress = nullptr, const std::string& progress_stage = "drawing");
 
+/// The same drawing from an abstraction the caller is done with: each view map is freed as soon
+/// as the engine has read it for the last time — tone and speculars once the target tone is
+/// made, uv once the texture is laid out (stipples; hatching's flow field reads it later) — so
+/// that a large view draws in less memory (docs/BENCHMARKS.md, "Memory"). `a` keeps its
+/// measures, mask and normals. Without `stages` only: the stages show the maps.
+Drawing draw_ink_releasing_maps(Abstraction& a, const InkStyle& style, InkStats* stats = nullptr, Progress* progress = nullptr,
+                                const std::string& progress_stage = "drawing");
+
 /// The tone of any image drawn alone (`inkmat tone`): `tone` (one channel, 0 black .. 1 white,
 /// values clamped) is the target over the whole image — no mask, no gloss, no texture, no
 /// contour; flat normals, so the flow layout's field runs across the image's smoothed tone

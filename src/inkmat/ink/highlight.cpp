@@ -40,9 +40,10 @@ float decode(double code) {
 // (breadth-first over 4-neighbours, so that neither the world off the object nor a left-out
 // island drags the median), encoded to 8 bits (encode), and brought back by bilinear
 // interpolation, decoded.
-template <class Included>
-cv::Mat masked_median(const Image& values, const Included& included, double window_px) {
-  const int w = values.width(), h = values.height();
+// `value(x, y)` and `included(x, y)` are read per pixel (no image of the values is needed);
+// the result is written into `out` (w x h, one channel).
+template <class Value, class Included>
+void masked_median(int w, int h, const Value& value, const Included& included, double window_px, Image& out) {
   const int f = std::max(1, static_cast<int>(std::floor(window_px / 31)));
   const int sw = std::max(1, w / f), sh = std::max(1, h / f);
   std::vector<double> sum(static_cast<std::size_t>(sw) * sh, 0.0), weight(sum.size(), 0.0);
@@ -50,7 +51,7 @@ cv::Mat masked_median(const Image& values, const Included& included, double wind
     const int by = std::min(sh - 1, y / f);
     for (int x = 0; x < w; ++x) {
       if (!included(x, y)) continue;
-      const float v = values.at(x, y);
+      const float v = value(x, y);
       const std::size_t j = static_cast<std::size_t>(by) * sw + std::min(sw - 1, x / f);
       sum[j] += std::isfinite(v) ? std::max(0.0, static_cast<double>(v)) : 0.0;
       weight[j] += 1;
@@ -88,10 +89,11 @@ cv::Mat masked_median(const Image& values, const Included& included, double wind
   cv::Mat decoded(sh, sw, CV_32F);
   for (int y = 0; y < sh; ++y)
     for (int x = 0; x < sw; ++x) decoded.at<float>(y, x) = decode(med.at<unsigned char>(y, x));
-  cv::Mat out;
-  if (f > 1) cv::resize(decoded, out, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
-  else out = decoded;
-  return out;
+  if (out.width() != w || out.height() != h || out.channels() != 1) out = Image::gray(w, h);
+  cv::Mat into(h, w, CV_32F, out.data().data());
+  if (f > 1) cv::resize(decoded, into, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
+  else decoded.copyTo(into);
+  INKMAT_CHECK(into.data == reinterpret_cast<unsigned char*>(out.data().data()), "median written in place");
 }
 
 }  // namespace
@@ -113,9 +115,8 @@ Image object_median(const Image& values, const Image& mask, double window_px) {
   const int w = values.width(), h = values.height();
   Image out = Image::gray(w, h);
   if (w == 0 || h == 0) return out;
-  const cv::Mat m = masked_median(values, [&](int x, int y) { return on(mask, x, y); }, window_px);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) out.at(x, y) = m.at<float>(y, x);
+  masked_median(w, h, [&](int x, int y) { return values.at(x, y); }, [&](int x, int y) { return on(mask, x, y); },
+                window_px, out);
   return out;
 }
 
@@ -173,28 +174,37 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
         if (l > 0 && static_cast<double>(to_edge.at<float>(y + 1, x + 1)) <= kEdgeNear * R) open[static_cast<std::size_t>(l)] = 1;
       }
   }
-  const double window = kBackgroundWindow * R;
-  cv::Mat median;
-  {
-    Image L = Image::gray(w, h);
+  // The islands the surface surrounds, as one byte a pixel (the labels are four).
+  const bool any_closed = std::any_of(open.begin() + 1, open.end(), [](char o) { return !o; });
+  cv::Mat closed;
+  if (any_closed) {
+    closed = cv::Mat(h, w, CV_8U, cv::Scalar(0));
     for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) L.at(x, y) = static_cast<float>(shown(specular_untextured, x, y));
-    median = masked_median(L, [&](int x, int y) { return on(mask, x, y); }, window);
-    if (std::any_of(open.begin() + 1, open.end(), [](char o) { return !o; })) {
-      const cv::Mat on_surface = masked_median(L, surface, window);
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-          if (const int l = islands.at<int>(y, x); l > 0 && !open[static_cast<std::size_t>(l)])
-            median.at<float>(y, x) = on_surface.at<float>(y, x);
-    }
+      for (int x = 0; x < w; ++x)
+        if (const int l = islands.at<int>(y, x); l > 0 && !open[static_cast<std::size_t>(l)]) closed.at<unsigned char>(y, x) = 1;
   }
   islands.release();
-  c.untextured = Image::gray(w, h);
+  const double window = kBackgroundWindow * R;
+  const auto L = [&](int x, int y) { return static_cast<float>(shown(specular_untextured, x, y)); };
+  // The background B, then K in place of it: c.untextured holds B until the last loop.
+  Image& median = c.untextured;
+  masked_median(w, h, L, [&](int x, int y) { return on(mask, x, y); }, window, median);
+  if (any_closed) {
+    Image on_surface;
+    masked_median(w, h, L, surface, window, on_surface);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (closed.at<unsigned char>(y, x)) median.at(x, y) = on_surface.at(x, y);
+  }
+  closed.release();
   c.textured = Image::gray(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      if (!on(mask, x, y)) continue;
-      const double B = median.at<float>(y, x);
+      if (!on(mask, x, y)) {
+        median.at(x, y) = 0;
+        continue;
+      }
+      const double B = median.at(x, y);
       const double Su = std::max(0.0, static_cast<double>(specular_untextured.at(x, y)));
       const double St = std::max(0.0, static_cast<double>(specular_textured.at(x, y)));
       const double Lu = shown(specular_untextured, x, y), Lt = shown(specular_textured, x, y);

@@ -12,8 +12,12 @@ namespace inkmat {
 
 InkStyle scene_style(const Scene& scene) { return parse_style(scene.style, scene.file, "style", scene.seed); }
 
-std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const std::vector<InkStyle>& styles,
-                                         StageTimings* timings, bool record_stages, Progress* progress) {
+namespace {
+/// draw_styles; with `release` (the abstraction itself), the last drawing frees the view maps
+/// as it goes (draw_ink_releasing_maps).
+std::vector<PipelineDrawing> draw_styles_releasing(const Abstraction& abstraction, const std::vector<InkStyle>& styles,
+                                                   StageTimings* timings, bool record_stages, Progress* progress,
+                                                   Abstraction* release) {
   std::vector<PipelineDrawing> drawings;
   drawings.reserve(styles.size());
   for (const InkStyle& style : styles) {
@@ -21,7 +25,10 @@ std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const s
     const std::string stage = styles.size() == 1 ? std::string("drawing")
                                                  : "drawing " + std::to_string(drawings.size() + 1) + " of " +
                                                        std::to_string(styles.size());
-    d.drawing = draw_ink(abstraction, style, &d.stats, record_stages ? &d.stages : nullptr, progress, stage);
+    const bool last = drawings.size() + 1 == styles.size();
+    d.drawing = release && last && !record_stages
+                    ? draw_ink_releasing_maps(*release, style, &d.stats, progress, stage)
+                    : draw_ink(abstraction, style, &d.stats, record_stages ? &d.stages : nullptr, progress, stage);
     if (timings) append_timings(*timings, "ink: ", d.stats.timings);
     const auto t0 = std::chrono::steady_clock::now();
     d.engine_order = reorder_for_plotting(d.drawing, style.page, style.plotter);
@@ -29,6 +36,12 @@ std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const s
     drawings.push_back(std::move(d));
   }
   return drawings;
+}
+}  // namespace
+
+std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const std::vector<InkStyle>& styles,
+                                         StageTimings* timings, bool record_stages, Progress* progress) {
+  return draw_styles_releasing(abstraction, styles, timings, record_stages, progress, nullptr);
 }
 
 namespace {
@@ -100,8 +113,10 @@ PipelineResult run_pipeline(const Scene& scene, const PipelineOptions& options) 
   append_timings(r.timings, "analysis: ", analysis);
   if (options.until == PipelineStop::abstraction) return r;
 
-  r.drawings = draw_styles(r.abstraction, options.styles.empty() ? std::vector<InkStyle>{scene_style(scene)} : options.styles,
-                           &r.timings, options.record_stages, options.progress);
+  r.drawings = draw_styles_releasing(r.abstraction,
+                                     options.styles.empty() ? std::vector<InkStyle>{scene_style(scene)} : options.styles,
+                                     &r.timings, options.record_stages, options.progress,
+                                     options.release_maps ? &r.abstraction : nullptr);
   return r;
 }
 

@@ -33,6 +33,11 @@ struct PipelineOptions {
   /// image when this is set: the view's maps move into the abstraction, and the maps for
   /// looking at (depth, shading normals) are not made. Until the G-buffer, it has every map.
   bool keep_photoreal = false;
+  /// The last drawing frees the abstraction's view maps (tone, speculars, uv) once it has read
+  /// them (ink/engine.h draw_ink_releasing_maps): the result's abstraction then has its
+  /// measures, mask and normals only. What `inkmat render` and `inkmat batch` do, which need
+  /// nothing more; ignored with record_stages.
+  bool release_maps = false;
   /// The drawings to make, in order; empty = one, in the scene's own style.
   std::vector<InkStyle> styles;
   /// Keep each drawing's intermediate stages (InkStages: `--debug-dir`, the highlight measure).
