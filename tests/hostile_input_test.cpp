@@ -413,8 +413,10 @@ std::vector<HostileCase> cases() {
   flag_case("MaxMemoryNegative", "--max-memory -4G", "--max-memory");
 
   // ---- jobs beyond the resource budget (core/budget.h): refused before they allocate
-  scene_text("ViewBeyondTheDefaultBudget", scene_with(R"({"camera": {"resolution": [8192, 8192]}})"),
-             "more than the budget of 4.0 GiB (--max-memory): the 8192x8192 view");
+  // (8192², the largest view, fits the default 4 GiB: docs/BENCHMARKS.md, "Memory".)
+  c.push_back({"ViewBeyondTheBudget",
+               [](const Fixture& f) { f.text("scene.json", scene_with(R"({"camera": {"resolution": [8192, 8192]}})")); },
+               kRender + "{dir}/scene.json --max-memory 2G" + kOut, 2, "more than the budget of 2.0 GiB (--max-memory)"});
   c.push_back({"ViewBeyondASmallerBudget", [](const Fixture&) {}, kRender + "--default --resolution 2048 --max-memory 128M" + kOut, 2,
                "more than the budget of 128 MiB (--max-memory)"});
   scene_text("TinyPenOnAHugePage", scene_with(R"({"style": {"page": {"width_mm": 10000, "pen_width_mm": 0.01}}})"),

@@ -8,7 +8,20 @@
 #include <cstdio>
 #include <numeric>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace inkmat {
+
+void release_free_memory(double view_pixels) {
+#if defined(__GLIBC__)
+  if (view_pixels >= 2048.0 * 2048.0) malloc_trim(0);
+#else
+  (void)view_pixels;
+#endif
+}
+
 
 namespace {
 std::atomic<std::int64_t> g_memory_bytes{ResourceBudget{}.memory_bytes};

@@ -23,6 +23,13 @@ struct ResourceBudget {
   double seconds = 0;                                  // estimated time; 0 = no limit
 };
 
+/// Hands the memory the process has freed back to the system (glibc's malloc_trim), so that
+/// one stage's freed buffers, fragments between live ones, do not stay resident beside the
+/// next stage's: called between the pipeline's stages with the view's pixel count
+/// (docs/BENCHMARKS.md, "Memory"). Below 2048² it does nothing: there the fragments are small
+/// beside the program, and trimming cost the gallery's concurrent renders 7% of their time.
+void release_free_memory(double view_pixels);
+
 /// The process's budget (set_resource_budget is not meant to race with running jobs).
 void set_resource_budget(const ResourceBudget& budget);
 ResourceBudget resource_budget();

@@ -204,15 +204,15 @@ TextureThinning thin_texture(const Image& mask, const std::vector<Polyline>& pro
       ++r.dropped_prototypes;
       continue;
     }
+    // The claim on the object only: the claimed pixels are held to it in place.
     cv::Mat next = claimed.clone();
     for (std::size_t i : copies[p]) {
       std::vector<cv::Point> pts;
       for (const Vec2& q : lines[i].points) pts.emplace_back(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y)));
       cv::polylines(next, pts, false, cv::Scalar(255), thickness, cv::LINE_8);
     }
-    cv::Mat inside;
-    cv::bitwise_and(next, object, inside);
-    const double fraction = cv::countNonZero(inside) / area;
+    cv::bitwise_and(next, object, next);
+    const double fraction = cv::countNonZero(next) / area;
     if (fraction > cap) {
       full = true;
       ++r.dropped_prototypes;
@@ -368,8 +368,8 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
   const int W = a.mask.width(), H = a.mask.height();
   // t holds the known values (0 elsewhere) while the unknown ones are filled in, then 1 off
   // the object: the normalised convolution reads it in place of a copy. Its other input, the
-  // known pixels' indicator, is made for each scale when needed and freed again, as are the
-  // blurred grids (full size at the first scales): two view planes at a time.
+  // known pixels' indicator, is made for each scale and freed again, as are the blurred grids
+  // (full size at the first scales): two view planes at a time.
   Image t = Image::gray(W, H);
   std::vector<std::size_t> unknown;
   for (int y = 0; y < H; ++y)
@@ -385,13 +385,10 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
   if (release) release->tone = {};  // read above alone
   std::vector<float> fill(unknown.size(), 1.0f);  // 1 where no scale reaches
   if (!unknown.empty()) {
-    std::vector<char> is_unknown;  // by pixel, for the indicator
+    std::vector<char> is_unknown(t.pixel_count(), 0);  // by pixel, for the indicator
+    for (std::size_t k : unknown) is_unknown[k] = 1;
     const auto known_plane = [&] {
-      if (is_unknown.empty()) {
-        is_unknown.assign(t.pixel_count(), 0);
-        for (std::size_t k : unknown) is_unknown[k] = 1;
-      }
-      cv::Mat known(H, W, CV_32F, cv::Scalar(0));
+      cv::Mat known(H, W, CV_32F);
       auto* p = known.ptr<float>();
       for (std::size_t i = 0; i < t.pixel_count(); ++i) p[i] = a.mask.data()[i] >= 0.5f && !is_unknown[i] ? 1.0f : 0.0f;
       return known;
@@ -413,10 +410,11 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
         return taps.mix([&](int gx, int gy) { return static_cast<double>(m.at<float>(gy, gx)); });
       };
       {
-        cv::Mat den;
-        {
-          const cv::Mat known = known_plane();
-          cv::resize(known, den, small, 0, 0, cv::INTER_AREA);
+        cv::Mat den = known_plane();
+        if (small != den.size()) {  // (to its own size a resize is a copy)
+          cv::Mat shrunk;
+          cv::resize(den, shrunk, small, 0, 0, cv::INTER_AREA);
+          den = shrunk;
         }
         gaussian_blur_plane(den.ptr<float>(), den.cols, den.rows, s);
         for (std::size_t k = 0; k < unknown.size(); ++k)
@@ -522,9 +520,13 @@ double measure_texture_scale(const Abstraction& a) {
 // points and occupancy. Measured as peak memory and time over mark counts from 1e4 to 5e6.
 constexpr double kBytesPerStipple = 140, kSecondsPerStipple = 5e-6;
 constexpr double kBytesPerHatchPoint = 85, kSecondsPerHatchPoint = 4e-6;
-// The engine's rasters and maps per view pixel, beside those of the abstraction it reads; the
-// flow layout's direction field and streamline grids take the hatching's extra time.
-constexpr double kDrawingBytesPerPixel = 45, kStippleSecondsPerPixel = 1e-6, kHatchSecondsPerPixel = 2e-6;
+// The engine's rasters per view pixel, beside the abstraction's maps it reads: the target tone,
+// the two highlight contrasts and the coverage, with the stipples' ink and weights (their peak,
+// 28 bytes); the maps freed as the drawing goes, 12 bytes more than the maps it keeps (measured
+// peaks: docs/BENCHMARKS.md, "Memory"). The flow layout's direction field and streamline grids
+// take the hatching's extra time.
+constexpr double kDrawingBytesPerPixel = 28, kReleasingDrawingBytesPerPixel = 12;
+constexpr double kStippleSecondsPerPixel = 1e-6, kHatchSecondsPerPixel = 2e-6;
 
 ToneMarkEstimate estimate_tone_marks(const Image& coverage, const InkStyle& style, double pen_width_px) {
   ToneMarkEstimate e;
@@ -558,18 +560,20 @@ ToneMarkEstimate estimate_tone_marks(const Image& coverage, const InkStyle& styl
   return e;
 }
 
-void add_drawing_estimate(JobEstimate& job, int width, int height, const InkStyle& style) {
+void add_drawing_estimate(JobEstimate& job, int width, int height, const InkStyle& style, bool releasing_maps,
+                          std::size_t parts) {
   const double px = static_cast<double>(width) * height;
-  job.add("the drawing's rasters", px * kDrawingBytesPerPixel,
+  const double maps = kViewMapBytesPerPixel + (parts > 1 ? 4 + kViewMapBytesPerPixel : 0);
+  job.add("the drawing's maps and rasters", px * (maps + (releasing_maps ? kReleasingDrawingBytesPerPixel : kDrawingBytesPerPixel)),
           px * (style.marks == InkStyle::Marks::hatch ? kHatchSecondsPerPixel : kStippleSecondsPerPixel), "lower the resolution");
 }
 
 namespace {
 // Refuses a drawing whose tone marks would not fit the budget, before any is placed.
-void enforce_tone_mark_budget(const Image& coverage, const InkStyle& style, double pen, const Drawing& d) {
+void enforce_tone_mark_budget(const Image& coverage, const InkStyle& style, double pen, const Drawing& d, bool releasing_maps) {
   const ToneMarkEstimate e = estimate_tone_marks(coverage, style, pen);
   JobEstimate job;
-  add_drawing_estimate(job, d.width, d.height, style);
+  add_drawing_estimate(job, d.width, d.height, style, releasing_maps);
   char what[160], lower[200];
   std::snprintf(what, sizeof what, "about %.3g %s of a %.3g px pen", e.marks,
                 style.marks == InkStyle::Marks::stipple ? "stipples" : "px of hatching line", pen);
@@ -730,6 +734,24 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   stats.omega_length_px = style.prototype.length_fraction * R;
   stats.omega_warp_px = style.warp_fraction * R;
 
+  // §5.1 and §5.2: prototype lines and the texture marks, laid out first: before the engine's
+  // own rasters exist, and so that uv, which the layout reads last (stipples), is freed before.
+  const double scale = style.texture ? (style.texture_scale > 0 ? style.texture_scale : measure_texture_scale(a)) : 0;
+  std::vector<Polyline> prototypes, texture_lines;
+  std::vector<int> prototype_of;
+  double tile_w = 0, tile_h = 0;
+  const bool textured = scale > 0 && !a.feature_lines.empty();
+  if (textured) {
+    const double roughness = a.roughness.roughness_px.value_or(0);
+    prototypes = prototype_lines(a.feature_lines, a.orientations.dominant_orientations_rad, roughness, R, scale,
+                                 style.prototype);
+    tile_w = a.intensity.width() * scale;
+    tile_h = a.intensity.height() * scale;
+    texture_lines = lay_out_texture(a, prototypes, tile_w, tile_h, scale, stats.omega_warp_px, 2 * pen, prototype_of);
+  }
+  if (release && style.marks == InkStyle::Marks::stipple) release->uv = {};
+  lap("prototype lines + texture layout (§5.1, §5.2)");
+
   // The tone the marks reproduce (§5.3; the highlight comes later): tone − the untextured
   // highlight's local contrast K (ink/highlight.h), the part of the specular that stands out
   // from the surface round it and is drawn as paper. The rest of the specular is surface
@@ -737,10 +759,12 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   // subtracts all of the specular; where the specular is all highlight, a sharp spot on a
   // matte surface, the two are the same.)
   Image tone_draw = diffuse_tone(a, release);
+  release_free_memory(static_cast<double>(W) * H);  // (each sub-stage's freed buffers, here and below: core/budget.h)
   const bool highlights = style.gloss == InkStyle::GlossMethod::swap || style.gloss == InkStyle::GlossMethod::threshold;
   HighlightContrast contrast;
   if (highlights) {
     contrast = highlight_contrast(tone_draw, a.specular_untextured, a.specular_textured, a.mask, R);
+    release_free_memory(static_cast<double>(W) * H);
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x)
         if (a.mask.at(x, y) >= 0.5f) {
@@ -756,26 +780,16 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   if (release) {  // the target tone is all the marks read of the speculars from here on
     release->specular_textured = {};
     release->specular_untextured = {};
+    release_free_memory(static_cast<double>(W) * H);
   }
   Image coverage = Image::gray(W, H);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
       if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
-  enforce_tone_mark_budget(coverage, style, pen, d);
-  lap("target tone");
+  enforce_tone_mark_budget(coverage, style, pen, d, release != nullptr);
 
-  // §5.1 and §5.2: prototype lines and the texture marks.
-  std::vector<Polyline> prototypes, texture_lines;
-  const double scale = style.texture ? (style.texture_scale > 0 ? style.texture_scale : measure_texture_scale(a)) : 0;
-  double tile_w = 0, tile_h = 0;
-  if (scale > 0 && !a.feature_lines.empty()) {
-    const double roughness = a.roughness.roughness_px.value_or(0);
-    prototypes = prototype_lines(a.feature_lines, a.orientations.dominant_orientations_rad, roughness, R, scale,
-                                 style.prototype);
-    tile_w = a.intensity.width() * scale;
-    tile_h = a.intensity.height() * scale;
-    std::vector<int> prototype_of;
-    texture_lines = lay_out_texture(a, prototypes, tile_w, tile_h, scale, stats.omega_warp_px, 2 * pen, prototype_of);
+  // §5.4's visible texture: its claim on the object capped, at the object's median tone.
+  if (textured) {
     const double median_tone = object_median(tone_draw, a.mask).value_or(1.0f);
     const TextureThinning thin = thin_texture(a.mask, prototypes, texture_lines, prototype_of,
                                               texture_clearance_px(median_tone, style, pen, R), pen,
@@ -785,8 +799,8 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
     stats.texture_coverage = thin.coverage;
     stats.texture_dropped_prototypes = thin.dropped_prototypes;
   }
-  if (release && style.marks == InkStyle::Marks::stipple) release->uv = {};
-  lap("prototype lines + texture layout (§5.1, §5.2)");
+  release_free_memory(static_cast<double>(W) * H);
+  lap("target tone + texture thinning (§5.4)");
   stats.texture_scale = scale;
   stats.prototype_lines = static_cast<int>(prototypes.size());
   const bool texture_as_dots = style.texture_marks == InkStyle::TextureMarks::dots;
@@ -803,7 +817,8 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
     StippleOptions so;
     so.dot_diameter_px = pen;
     so.seed = sub_seed(style.seed, SeedStream::stipple);
-    marks = place_stipples(coverage, so);
+    // Nothing reads the coverage after the stipples but the stages.
+    marks = stages ? place_stipples(coverage, so) : place_stipples(std::move(coverage), so);
   } else {
     // Tone lines are taken from the nearly straight prototypes (chord >= 0.85 of the length):
     // a curl or a blob's outline turned upright repeats as a wiggle band across the object.
@@ -928,6 +943,12 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   const SketchyOptions sketchy = sketchy_options(style, mm_px);
   const bool demarcate = style.demarcation == InkStyle::Demarcation::always ||
                          (style.demarcation == InkStyle::Demarcation::automatic && a.sharpness.sharpness > style.p_sharp);
+  if (!stages) {  // the rasters no one reads from here on, freed before the contour's own
+    tone_draw = {};
+    contrast.untextured = {};
+    if (!demarcate) contrast.textured = {};
+    release_free_memory(static_cast<double>(W) * H);
+  }
   std::vector<Polyline> curves;
   if (demarcate && highlights) {
     // The textured highlight's contrast, slightly blurred so that its edge is one curve, not

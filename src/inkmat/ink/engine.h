@@ -118,9 +118,16 @@ struct ToneMarkEstimate {
 };
 ToneMarkEstimate estimate_tone_marks(const Image& coverage, const InkStyle& style, double pen_width_px);
 
-/// What draw_ink needs for a width x height view apart from its tone marks (its rasters), for a
-/// job's estimate before anything is rendered.
-void add_drawing_estimate(JobEstimate& job, int width, int height, const InkStyle& style);
+/// What a drawing of a width x height view takes apart from its tone marks, for a job's
+/// estimate before anything is rendered: the abstraction's view maps (kViewMapBytesPerPixel)
+/// and the engine's rasters beside them, fewer when the maps are freed as the drawing goes
+/// (draw_ink_releasing_maps); a view of several parts draws each from a copy of the maps.
+void add_drawing_estimate(JobEstimate& job, int width, int height, const InkStyle& style, bool releasing_maps = false,
+                          std::size_t parts = 1);
+
+/// The view maps of an abstraction: tone, the two speculars, mask, normals (3) and uv (2),
+/// nine floats a pixel; material ids add one where the view has several parts.
+inline constexpr double kViewMapBytesPerPixel = 36;
 
 /// Draws the abstraction. Deterministic for a style (seed included). Uses both cores. Once the
 /// tone is known, and before any mark is placed, its marks are checked against the budget

@@ -149,6 +149,21 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
   const auto surface = [&](int x, int y) {
     return on(mask, x, y) && static_cast<double>(specular_untextured.at(x, y)) < kSurfaceBelow;
   };
+  // Near the edge: within kEdgeNear x R of it (a grazing lobe may fade in the last pixels
+  // before the silhouette), by distance_to_edge's distances, read in place. One byte a pixel
+  // is kept of them before the islands are labelled (four bytes a pixel).
+  cv::Mat near_edge(h, w, CV_8U, cv::Scalar(0));
+  {
+    cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
+    cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    object.release();
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (static_cast<double>(to_edge.at<float>(y + 1, x + 1)) <= kEdgeNear * R) near_edge.at<unsigned char>(y, x) = 1;
+  }
   cv::Mat islands;
   int n = 0;
   {
@@ -158,22 +173,12 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
         if (on(mask, x, y) && !surface(x, y)) specular.at<unsigned char>(y, x) = 255;
     n = cv::connectedComponents(specular, islands, 8, CV_32S);
   }
-  // Reaching the edge: coming within kEdgeNear x R of it (a grazing lobe may fade in the last
-  // pixels before the silhouette); distance_to_edge's distances, read in place.
+  // An island reaching the edge is open.
   std::vector<char> open(static_cast<std::size_t>(n), 0);
-  {
-    cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
-    cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    object.release();
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const int l = islands.at<int>(y, x);
-        if (l > 0 && static_cast<double>(to_edge.at<float>(y + 1, x + 1)) <= kEdgeNear * R) open[static_cast<std::size_t>(l)] = 1;
-      }
-  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (const int l = islands.at<int>(y, x); l > 0 && near_edge.at<unsigned char>(y, x)) open[static_cast<std::size_t>(l)] = 1;
+  near_edge.release();
   // The islands the surface surrounds, as one byte a pixel (the labels are four).
   const bool any_closed = std::any_of(open.begin() + 1, open.end(), [](char o) { return !o; });
   cv::Mat closed;
@@ -186,17 +191,27 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
   islands.release();
   const double window = kBackgroundWindow * R;
   const auto L = [&](int x, int y) { return static_cast<float>(shown(specular_untextured, x, y)); };
-  // The background B, then K in place of it: c.untextured holds B until the last loop.
-  Image& median = c.untextured;
-  masked_median(w, h, L, [&](int x, int y) { return on(mask, x, y); }, window, median);
+  // The background B, then K in place of it: c.untextured holds B until the last loop. The
+  // surface's median is needed inside the closed islands only: taken there and freed before
+  // the plain median is made.
+  std::vector<float> surface_median;  // at the closed islands' pixels, in row order
   if (any_closed) {
     Image on_surface;
     masked_median(w, h, L, surface, window, on_surface);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        if (closed.at<unsigned char>(y, x)) median.at(x, y) = on_surface.at(x, y);
+        if (closed.at<unsigned char>(y, x)) surface_median.push_back(on_surface.at(x, y));
+  }
+  Image& median = c.untextured;
+  masked_median(w, h, L, [&](int x, int y) { return on(mask, x, y); }, window, median);
+  if (any_closed) {
+    std::size_t k = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (closed.at<unsigned char>(y, x)) median.at(x, y) = surface_median[k++];
   }
   closed.release();
+  std::vector<float>().swap(surface_median);
   c.textured = Image::gray(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

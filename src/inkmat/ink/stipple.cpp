@@ -339,7 +339,9 @@ double stipple_diameter_for_count(const Image& coverage, int count) {
   return std::sqrt(4 * area / kPi);
 }
 
-std::vector<Vec2> place_stipples(const Image& coverage, const StippleOptions& options) {
+namespace {
+/// place_stipples; `release` is null or the coverage itself, freed once read.
+std::vector<Vec2> place_stipples_releasing(const Image& coverage, const StippleOptions& options, Image* release) {
   if (coverage.empty()) return {};
   const int w = coverage.width(), h = coverage.height();
   const std::size_t np = coverage.pixel_count();
@@ -362,6 +364,7 @@ std::vector<Vec2> place_stipples(const Image& coverage, const StippleOptions& op
     ink[i] = std::max(1e-9, table[static_cast<std::size_t>(k)] * (1 - f) + table[static_cast<std::size_t>(k) + 1] * f);
     total += ink[i];
   }
+  if (release) *release = {};
   if (total <= 0) return {};
   const double d = options.dot_diameter_px;
   int count = 0;
@@ -409,6 +412,16 @@ std::vector<Vec2> place_stipples(const Image& coverage, const StippleOptions& op
     s = to;
   }
   return sites;
+}
+
+}  // namespace
+
+std::vector<Vec2> place_stipples(const Image& coverage, const StippleOptions& options) {
+  return place_stipples_releasing(coverage, options, nullptr);
+}
+
+std::vector<Vec2> place_stipples(Image&& coverage, const StippleOptions& options) {
+  return place_stipples_releasing(coverage, options, &coverage);
 }
 
 }  // namespace inkmat

@@ -28,6 +28,8 @@ struct StippleOptions {
 /// Deterministic for a given seed (independent of the thread count). Pixels with coverage 0
 /// never get a dot.
 std::vector<Vec2> place_stipples(const Image& coverage, const StippleOptions& options);
+/// The same, freeing the coverage once it is read (before the relaxation's grids are made).
+std::vector<Vec2> place_stipples(Image&& coverage, const StippleOptions& options);
 
 /// Nominal ink x = (number density) x (dot area) that relaxed stipples need for coverage c
 /// (overlaps make x > c at high coverage); the engine's calibrated table, inverted.

@@ -7,6 +7,7 @@
 #include <variant>
 
 #include <inkmat/abstraction/analyze.h>
+#include <inkmat/core/budget.h>
 
 namespace inkmat {
 
@@ -45,13 +46,17 @@ std::vector<PipelineDrawing> draw_styles(const Abstraction& abstraction, const s
 }
 
 namespace {
-// Costs on the reference machine (docs/BENCHMARKS.md "Resource estimates"), from peak memory
-// and stage times at 1024² and 2048²: per view pixel, the G-buffer with the photoreal image,
-// then the abstraction's maps and measures; per lobe, the lighting's precomputation and the
-// gloss analysis (independent of the view); per map float, the scene's maps with what the
-// lighting and the texture analysis derive from them (pyramids, FFT planes).
-constexpr double kRenderBytesPerPixel = 78, kRenderSecondsPerPixel = 0.8e-6;
-constexpr double kAnalysisBytesPerPixel = 27, kAnalysisSecondsPerPixel = 0.3e-6;
+// Costs on the reference machine (docs/BENCHMARKS.md "Resource estimates" and "Memory"), from
+// peak memory and stage times at 1024² to 4096²: per view pixel, the G-buffer's maps beyond
+// the abstraction's (ink/engine.h kViewMapBytesPerPixel): the photoreal image, and for the
+// whole G-buffer depth and shading normals; the render's own lists (the exposure's
+// luminances, 8 bytes an object pixel); per lobe, the lighting's precomputation and the gloss
+// analysis (independent of the view); per map float, the scene's maps with what the lighting
+// and the texture analysis derive from them (pyramids, FFT planes). The view's maps are made
+// once and handed on from stage to stage (moved, then freed as the drawing reads them): they
+// count once, with the largest stage's own scratch.
+constexpr double kPhotorealBytesPerPixel = 12, kInspectionBytesPerPixel = 16, kMaterialIdBytesPerPixel = 4;
+constexpr double kRenderScratchBytesPerPixel = 8, kRenderSecondsPerPixel = 0.5e-6;
 constexpr double kSecondsPerLobe = 0.3;
 constexpr double kMapBytesPerFloat = 4 * 3, kMapSecondsPerPixel = 0.1e-6;
 constexpr double kProcessBytes = 45e6;  // the program and its libraries, before the image codec
@@ -66,7 +71,11 @@ JobEstimate estimate_pipeline(const Scene& scene, const PipelineOptions& options
   const std::string view = "the " + std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height) + " view";
   const std::string lower_view = "lower the resolution (camera.resolution or --resolution)";
   job.add("the program", kProcessBytes, 0, lower_view);
-  job.add(view, px * kRenderBytesPerPixel, px * k * k * kRenderSecondsPerPixel, lower_view);
+  double view_bytes = 0;  // the G-buffer's maps besides the abstraction's
+  if (options.until == PipelineStop::gbuffer) view_bytes = kPhotorealBytesPerPixel + kInspectionBytesPerPixel + kMaterialIdBytesPerPixel;
+  else if (options.keep_photoreal) view_bytes = kPhotorealBytesPerPixel;
+  if (options.until != PipelineStop::drawing) view_bytes += kViewMapBytesPerPixel + (scene.part_count() > 1 ? kMaterialIdBytesPerPixel : 0);
+  job.add(view, px * (view_bytes + kRenderScratchBytesPerPixel), px * k * k * kRenderSecondsPerPixel, lower_view);
   std::size_t lobes = 0;  // every part's: each precomputes its own lighting
   for (std::size_t part = 0; part < scene.part_count(); ++part) lobes += scene.part(part).brdf.params().lobes.size();
   if (lobes > 0)
@@ -82,16 +91,17 @@ JobEstimate estimate_pipeline(const Scene& scene, const PipelineOptions& options
   if (map_floats > 0)
     job.add("the scene's maps and light probes", map_floats * kMapBytesPerFloat, map_px * kMapSecondsPerPixel,
             "use smaller maps or light probes");
-  if (options.until == PipelineStop::gbuffer) return job;
-  job.add("the analysis of " + view, px * kAnalysisBytesPerPixel, px * kAnalysisSecondsPerPixel, lower_view);
-  if (options.until == PipelineStop::abstraction) return job;
+  if (options.until != PipelineStop::drawing) return job;
   // The drawings are made one after another: the costliest one counts for memory, all for time.
+  // The last may free the maps as it goes.
   JobEstimate drawings;
-  for (const InkStyle& style : options.styles.empty() ? std::vector<InkStyle>{scene_style(scene)} : options.styles)
-    add_drawing_estimate(drawings, scene.camera.width, scene.camera.height, style);
+  const std::vector<InkStyle> styles = options.styles.empty() ? std::vector<InkStyle>{scene_style(scene)} : options.styles;
+  for (std::size_t i = 0; i < styles.size(); ++i)
+    add_drawing_estimate(drawings, scene.camera.width, scene.camera.height, styles[i],
+                         options.release_maps && !options.record_stages && i + 1 == styles.size(), scene.part_count());
   double bytes = 0, seconds = 0;
   for (const JobEstimate::Part& p : drawings.parts()) bytes = std::max(bytes, p.bytes), seconds += p.seconds;
-  job.add("the drawing's rasters", bytes, seconds, lower_view);
+  job.add("the drawing's maps and rasters", bytes, seconds, lower_view);
   return job;
 }
 
@@ -106,11 +116,13 @@ PipelineResult run_pipeline(const Scene& scene, const PipelineOptions& options) 
   render.progress = options.progress;
   render.timings = &r.timings;
   r.gbuffer = render_gbuffer(scene, render);
+  release_free_memory(static_cast<double>(scene.camera.width) * scene.camera.height);
   if (options.until == PipelineStop::gbuffer) return r;
 
   StageTimings analysis;
   r.abstraction = compute_abstraction(scene, std::move(r.gbuffer), &analysis, options.progress);
   append_timings(r.timings, "analysis: ", analysis);
+  release_free_memory(static_cast<double>(scene.camera.width) * scene.camera.height);
   if (options.until == PipelineStop::abstraction) return r;
 
   r.drawings = draw_styles_releasing(r.abstraction,

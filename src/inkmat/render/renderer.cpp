@@ -131,15 +131,14 @@ SurfaceSample surface(const Material& m, const SurfaceHit& hit) {
 
 constexpr double kDiffuseWhite = 0.8;  // tone of the brightest diffuse light under automatic exposure
 
-/// The p-quantile of the values of all the vectors (each freed as it is merged).
+/// The p-quantile of the values of all the vectors, merged into the first (which has the
+/// room: each was reserved for every pixel), the others freed as they are.
 double percentile(std::vector<std::vector<float>> parts, double p) {
-  std::vector<float> values;
-  std::size_t n = 0;
-  for (const auto& part : parts) n += part.size();
-  values.reserve(n);
-  for (auto& part : parts) {
-    values.insert(values.end(), part.begin(), part.end());
-    std::vector<float>().swap(part);
+  if (parts.empty()) return 0;
+  std::vector<float>& values = parts.front();
+  for (std::size_t k = 1; k < parts.size(); ++k) {
+    values.insert(values.end(), parts[k].begin(), parts[k].end());
+    std::vector<float>().swap(parts[k]);
   }
   if (values.empty()) return 0;
   const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(p * static_cast<double>(values.size() - 1) + 0.5));
@@ -188,6 +187,12 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   const bool automatic_exposure = !scene.render.exposure;
   std::vector<std::vector<float>> photo_lums(automatic_exposure ? thread_slot_count() : 0);
   std::vector<std::vector<float>> diffuse_lums(photo_lums.size());
+  // Room for every pixel in each: reserved address space, resident only as far as written, and
+  // never copied as it grows (the lists are up to 8 bytes an object pixel).
+  for (std::size_t t = 0; t < photo_lums.size(); ++t) {
+    photo_lums[t].reserve(g.mask.pixel_count());
+    diffuse_lums[t].reserve(g.mask.pixel_count());
+  }
 
   const Camera::Rays rays = cam.rays();
   const Vec3 view_axis = -rays.back;
