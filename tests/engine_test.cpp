@@ -116,6 +116,30 @@ TEST(Engine, DrawsTheFourLayersWithEveryKindOfMark) {
   EXPECT_GT(stats.texture_scale, 0);
 }
 
+TEST(Engine, FreeingTheMapsAsTheDrawingGoesChangesNothingButTheMaps) {
+  // draw_ink_releasing_maps frees the view maps once read (what `inkmat render` does at every
+  // size): the same drawing, every layout, every gloss method; the measures, mask and normals
+  // are left, and the stippled drawing also frees uv.
+  for (InkStyle style : {stipple_style(3), hatch_style(3)})
+    for (const auto gloss : {InkStyle::GlossMethod::swap, InkStyle::GlossMethod::plain, InkStyle::GlossMethod::none})
+      for (const auto layout : {InkStyle::HatchLayout::flow, InkStyle::HatchLayout::aligned}) {
+        if (style.marks == InkStyle::Marks::stipple && layout == InkStyle::HatchLayout::aligned) continue;
+        style.gloss = gloss;
+        style.hatch_layout = layout;
+        InkStats kept_stats, freed_stats;
+        const Drawing kept = draw_ink(bumpy(), style, &kept_stats);
+        Abstraction given_up = bumpy();
+        const Drawing freed = draw_ink_releasing_maps(given_up, style, &freed_stats);
+        EXPECT_EQ(freed, kept) << to_string(style.marks) << " gloss " << static_cast<int>(gloss);
+        EXPECT_EQ(freed_stats.tone_marks, kept_stats.tone_marks);
+        EXPECT_TRUE(given_up.tone.empty() && given_up.specular_textured.empty() && given_up.specular_untextured.empty());
+        EXPECT_EQ(given_up.uv.empty(), style.marks == InkStyle::Marks::stipple);
+        EXPECT_EQ(given_up.mask, bumpy().mask);
+        EXPECT_EQ(given_up.normal, bumpy().normal);
+        EXPECT_EQ(given_up.sharpness, bumpy().sharpness);
+      }
+}
+
 // A low highlight threshold: the bumpy sphere's sun is a small spot, and its sky's reflection
 // stands out from the sphere round it by a few hundredths; at 0.02 both are highlight.
 InkStyle low_threshold(InkStyle s) {

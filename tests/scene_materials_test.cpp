@@ -329,6 +329,29 @@ TEST(SceneMaterials, TheDrawingHasALineBetweenThePartsWhenAsked) {
   EXPECT_GT(right, 20);
 }
 
+TEST(SceneMaterials, PartsFreedAsTheyAreDrawnGiveTheSameDrawing) {
+  // Without stages each part's view (a copy of the maps) is freed as it is drawn; with them
+  // it is kept. The drawing is the same, stipples and hatching alike.
+  TempDir dir;
+  write_two_part_model(dir, kParts);
+  Scene s = load(dir, "");
+  s.camera.width = 192;
+  s.camera.height = 96;
+  PipelineOptions options;
+  options.until = PipelineStop::abstraction;
+  const Abstraction a = run_pipeline(s, options).abstraction;
+  ASSERT_EQ(a.part_count(), 2u);
+  for (const InkStyle::Marks marks : {InkStyle::Marks::stipple, InkStyle::Marks::hatch}) {
+    InkStyle style = scene_style(s);
+    style.marks = marks;
+    InkStages stages;
+    const Drawing kept = draw_ink(a, style, nullptr, &stages);
+    EXPECT_EQ(draw_ink(a, style), kept);
+    Abstraction given_up = a;
+    EXPECT_EQ(draw_ink_releasing_maps(given_up, style), kept);
+  }
+}
+
 TEST(SceneMaterials, ABrokenModelExitsWith2AndWritesNothing) {
   // Broken files of assimp-testmodels, and ones the test writes: each a message naming the
   // file, exit 2, and nothing in the output folder.
