@@ -64,6 +64,9 @@ bench: build
 	@./$(BUILD)/inkmat render -q --default --resolution 1024 --style hatch -o /tmp/inkmat-bench.svg --png /tmp/inkmat-bench.png --timings >/dev/null
 	@./$(BUILD)/inkmat eval
 	@echo ""
+	@echo "inkmat render of the default scene by view size (issue 16's goals: <= 48 bytes a pixel at 4096², <= 6 s there; 8192² within 4 GiB):"
+	@bash bench/view_sizes.sh ./$(BUILD)/inkmat
+	@echo ""
 	@echo "inkmat gallery: every built-in material and the figure pages at 512x512 (issue 5's goal: <= 60 s):"
 	@rm -rf /tmp/inkmat-bench-gallery && /usr/bin/time -f "gallery: %e s wall, %U s user, %M KB peak" ./$(BUILD)/inkmat gallery -q --out /tmp/inkmat-bench-gallery
 
