@@ -19,6 +19,9 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include <opencv2/imgproc.hpp>
+
+#include <inkmat/core/blur.h>
 #include <inkmat/core/error.h>
 #include <inkmat/core/image.h>
 #include <inkmat/core/json_reader.h>
@@ -593,6 +596,38 @@ TEST(Frame, OrthonormalRightHandedAroundAnyUnitVector) {
     const Vec3 n = normalize(Vec3{gauss(g), gauss(g), gauss(g)});
     expect_orthonormal_right_handed(n);
     if (HasFailure()) break;
+  }
+}
+
+}  // namespace
+}  // namespace inkmat
+
+namespace inkmat {
+namespace {
+
+// Large planes are blurred in bands on both cores: bit for bit what one OpenCV call gives, for
+// every border rule, small and wide kernels, sizes that do not divide into bands, both forms.
+TEST(Blur, BandsOnBothCoresAreOneCallBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> value(0, 1);
+  for (const auto& [w, h] : {std::pair{1500, 1001}, std::pair{1024, 1300}}) {
+    std::vector<float> plane(static_cast<std::size_t>(w) * h);
+    for (float& v : plane) v = value(rng);
+    for (const BlurBorder border : {BlurBorder::reflect, BlurBorder::replicate, BlurBorder::zero})
+      for (const double sigma : {1.0, 4.0, 40.0}) {
+        const int radius = static_cast<int>(std::ceil(4 * sigma));
+        std::vector<float> one = plane;
+        cv::Mat m(h, w, CV_32F, one.data());
+        const int rule = border == BlurBorder::replicate ? cv::BORDER_REPLICATE
+                         : border == BlurBorder::zero    ? cv::BORDER_CONSTANT
+                                                         : cv::BORDER_REFLECT;
+        cv::GaussianBlur(m, m, cv::Size(2 * radius + 1, 2 * radius + 1), sigma, sigma, rule);
+        std::vector<float> in_place = plane, into(plane.size());
+        gaussian_blur_plane(in_place.data(), w, h, sigma, {border});
+        gaussian_blur_plane(plane.data(), into.data(), w, h, sigma, {border});
+        EXPECT_TRUE(in_place == one) << w << "x" << h << " sigma " << sigma;
+        EXPECT_TRUE(into == one) << w << "x" << h << " sigma " << sigma;
+      }
   }
 }
 

@@ -20,7 +20,11 @@ struct BlurOptions {
 /// Kernels wider than the image are fine: the border rule is applied as often as needed.
 Image gaussian_blur(const Image& image, double sigma_px, const BlurOptions& options = {});
 
-/// One row-major float plane (width x height, rows contiguous) blurred in place.
+/// One row-major float plane (width x height, rows contiguous) blurred in place. Planes of a
+/// million pixels and more are blurred on both cores (a copy of the plane meanwhile).
 void gaussian_blur_plane(float* plane, int width, int height, double sigma_px, const BlurOptions& options = {});
+/// The same from `src` into `dst` (both width x height, not overlapping): no copy.
+void gaussian_blur_plane(const float* src, float* dst, int width, int height, double sigma_px,
+                         const BlurOptions& options = {});
 
 }  // namespace inkmat

@@ -410,19 +410,26 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
         return taps.mix([&](int gx, int gy) { return static_cast<double>(m.at<float>(gy, gx)); });
       };
       {
-        cv::Mat den = known_plane();
-        if (small != den.size()) {  // (to its own size a resize is a copy)
-          cv::Mat shrunk;
-          cv::resize(den, shrunk, small, 0, 0, cv::INTER_AREA);
-          den = shrunk;
+        // (To its own size a resize is a copy: the blur reads the plane itself.)
+        cv::Mat den;
+        if (const cv::Mat known = known_plane(); small == known.size()) {
+          den.create(small, CV_32F);
+          gaussian_blur_plane(known.ptr<float>(), den.ptr<float>(), den.cols, den.rows, s);
+        } else {
+          cv::resize(known, den, small, 0, 0, cv::INTER_AREA);
+          gaussian_blur_plane(den.ptr<float>(), den.cols, den.rows, s);
         }
-        gaussian_blur_plane(den.ptr<float>(), den.cols, den.rows, s);
         for (std::size_t k = 0; k < unknown.size(); ++k)
           if (!filled[k]) weight[k] = bilinear(den, k);
       }
       cv::Mat num;
-      cv::resize(value_m, num, small, 0, 0, cv::INTER_AREA);
-      gaussian_blur_plane(num.ptr<float>(), num.cols, num.rows, s);
+      if (small == value_m.size()) {
+        num.create(small, CV_32F);
+        gaussian_blur_plane(value_m.ptr<float>(), num.ptr<float>(), num.cols, num.rows, s);
+      } else {
+        cv::resize(value_m, num, small, 0, 0, cv::INTER_AREA);
+        gaussian_blur_plane(num.ptr<float>(), num.cols, num.rows, s);
+      }
       bool all = true;
       for (std::size_t k = 0; k < unknown.size(); ++k) {
         if (filled[k]) continue;

@@ -124,8 +124,7 @@ std::vector<Polyline> object_contour(const Image& mask, double min_length_px) {
   if (mask.empty()) return {};
   // Nothing outside the frame: an object cut by the frame is closed along it.
   Image soft = Image::gray(mask.width(), mask.height());
-  std::copy(mask.plane(0), mask.plane(0) + mask.pixel_count(), soft.plane(0));
-  gaussian_blur_plane(soft.plane(0), soft.width(), soft.height(), 1.0, {BlurBorder::zero});
+  gaussian_blur_plane(mask.plane(0), soft.plane(0), soft.width(), soft.height(), 1.0, {BlurBorder::zero});
   return iso_lines(soft, 0.5, min_length_px);
 }
 
