@@ -149,30 +149,41 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
   const auto surface = [&](int x, int y) {
     return on(mask, x, y) && static_cast<double>(specular_untextured.at(x, y)) < kSurfaceBelow;
   };
+  // The specular pixels (the islands' pixels) and their bounding box.
+  cv::Mat specular(h, w, CV_8U, cv::Scalar(0));
+  int bx0 = w, by0 = h, bx1 = -1, by1 = -1;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (on(mask, x, y) && !surface(x, y)) {
+        specular.at<unsigned char>(y, x) = 255;
+        bx0 = std::min(bx0, x), bx1 = std::max(bx1, x), by0 = std::min(by0, y), by1 = std::max(by1, y);
+      }
   // Near the edge: within kEdgeNear x R of it (a grazing lobe may fade in the last pixels
-  // before the silhouette), by distance_to_edge's distances, read in place. One byte a pixel
-  // is kept of them before the islands are labelled (four bytes a pixel).
+  // before the silhouette), by distance_to_edge's distances: the image's edge counts as the
+  // object's. Only the islands' pixels ask, so the transform is taken over their bounding box
+  // widened by more than that distance, zero round it: an edge within reach of an island lies
+  // inside, and the frame is farther than reach from every island pixel, so each answer is
+  // the whole view's.
   cv::Mat near_edge(h, w, CV_8U, cv::Scalar(0));
-  {
-    cv::Mat object(h + 2, w + 2, CV_8U, cv::Scalar(0)), to_edge;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (on(mask, x, y)) object.at<unsigned char>(y + 1, x + 1) = 255;
+  if (bx1 >= 0) {
+    const int reach = static_cast<int>(std::ceil(kEdgeNear * R)) + 2;
+    const int cx0 = std::max(0, bx0 - reach), cy0 = std::max(0, by0 - reach);
+    const int cx1 = std::min(w - 1, bx1 + reach), cy1 = std::min(h - 1, by1 + reach);
+    cv::Mat object(cy1 - cy0 + 3, cx1 - cx0 + 3, CV_8U, cv::Scalar(0)), to_edge;
+    for (int y = cy0; y <= cy1; ++y)
+      for (int x = cx0; x <= cx1; ++x)
+        if (on(mask, x, y)) object.at<unsigned char>(y - cy0 + 1, x - cx0 + 1) = 255;
     cv::distanceTransform(object, to_edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     object.release();
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (static_cast<double>(to_edge.at<float>(y + 1, x + 1)) <= kEdgeNear * R) near_edge.at<unsigned char>(y, x) = 1;
+    for (int y = by0; y <= by1; ++y)
+      for (int x = bx0; x <= bx1; ++x)
+        if (specular.at<unsigned char>(y, x) &&
+            static_cast<double>(to_edge.at<float>(y - cy0 + 1, x - cx0 + 1)) <= kEdgeNear * R)
+          near_edge.at<unsigned char>(y, x) = 1;
   }
   cv::Mat islands;
-  int n = 0;
-  {
-    cv::Mat specular(h, w, CV_8U, cv::Scalar(0));
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (on(mask, x, y) && !surface(x, y)) specular.at<unsigned char>(y, x) = 255;
-    n = cv::connectedComponents(specular, islands, 8, CV_32S);
-  }
+  const int n = cv::connectedComponents(specular, islands, 8, CV_32S);
+  specular.release();
   // An island reaching the edge is open.
   std::vector<char> open(static_cast<std::size_t>(n), 0);
   for (int y = 0; y < h; ++y)
