@@ -130,6 +130,23 @@ TEST_F(Cli, GbufferWritesExactlyTheTenBuffersAsPngAndExr) {
   EXPECT_EQ(entries(dir.path()), (std::set<std::string>{"small.json", "fast.json", "gbuf"}));
 }
 
+TEST_F(Cli, SceneCommandsTakeTheResolution) {
+  // gbuffer, analyze and photoreal at another view size, as render does it (W keeps the aspect).
+  const std::string out = dir.file("gbuf");
+  ASSERT_EQ(run_cli("gbuffer " + sh_quote(scene) + " --resolution 32 --out " + sh_quote(out) + " -q").exit_code, 0);
+  const Image mask = read_image(out + "/mask.exr");
+  EXPECT_EQ(mask.width(), 32);
+  EXPECT_EQ(mask.height(), 24);
+  const std::string photo = dir.file("p.png");
+  ASSERT_EQ(run_cli("photoreal " + sh_quote(scene) + " --resolution 40x20 -o " + sh_quote(photo) + " -q").exit_code, 0);
+  EXPECT_EQ(read_image(photo).width(), 40);
+  EXPECT_EQ(read_image(photo).height(), 20);
+  const CommandResult bad = run_cli("analyze " + sh_quote(scene) + " --resolution 8x8 --out " + sh_quote(dir.file("a")) + " -q");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--resolution: expected W or WxH"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir.file("a")));
+}
+
 TEST_F(Cli, PhotorealWritesThePng) {
   const std::string out = dir.file("out.png");
   const CommandResult r = run_cli("photoreal " + sh_quote(scene) + " -o " + sh_quote(out) + " -q");

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -51,14 +52,18 @@ constexpr int kOutOfMemoryExit = 3;  // std::bad_alloc: the job is too large for
 
 struct SceneArgs {
   std::string scene_path;
+  std::string resolution;  // --resolution: the view's size instead of the scene's
   bool use_default = false;
   bool quiet = false;
   bool timings = false;
   int supersample = 0;
 };
 void add_scene_args(CLI::App& cmd, SceneArgs& a, bool with_flags = true);
-/// The scene file, or the built-in default with --default (exactly one of them).
+/// The scene file, or the built-in default with --default (exactly one of them), at
+/// --resolution when given.
 inkmat::Scene load_scene_args(const SceneArgs& a);
+/// --resolution's W (the aspect ratio kept from width x height) or WxH, each 16 to 8192.
+std::pair<int, int> parse_resolution(const std::string& text, int width, int height);
 
 struct DrawArgs {
   std::string svg, png, pdf, marks, settings, resolution, debug_dir;

@@ -65,23 +65,6 @@ std::string settings_path(const std::string& svg) {
   return p.string();
 }
 
-std::pair<int, int> parse_resolution(const std::string& text, int width, int height) {
-  const auto fail = [&] {
-    throw inkmat::InputError("", "--resolution", "expected W or WxH with whole numbers from 16 to 8192, got '" + text + "'");
-  };
-  std::size_t x = text.find_first_of("xX");
-  auto number = [&](const std::string& s) {
-    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 5) fail();
-    const int v = std::stoi(s);
-    if (v < 16 || v > 8192) fail();
-    return v;
-  };
-  if (x == std::string::npos) {
-    const int w = number(text);
-    return {w, std::max(16, static_cast<int>(std::lround(static_cast<double>(w) * height / std::max(1, width))))};
-  }
-  return {number(text.substr(0, x)), number(text.substr(x + 1))};
-}
 
 double peak_memory_mb() {
   rusage u{};
@@ -114,6 +97,24 @@ void check_output(const std::string& path, const char* flag, const char* ext) {
   if (!fs::is_directory(parent))
     throw inkmat::InputError(path, flag, "the folder '" + parent.string() + "' does not exist");
   if (fs::is_directory(path)) throw inkmat::InputError(path, flag, "expected a file, and this is a folder");
+}
+
+std::pair<int, int> parse_resolution(const std::string& text, int width, int height) {
+  const auto fail = [&] {
+    throw inkmat::InputError("", "--resolution", "expected W or WxH with whole numbers from 16 to 8192, got '" + text + "'");
+  };
+  std::size_t x = text.find_first_of("xX");
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 5) fail();
+    const int v = std::stoi(s);
+    if (v < 16 || v > 8192) fail();
+    return v;
+  };
+  if (x == std::string::npos) {
+    const int w = number(text);
+    return {w, std::max(16, static_cast<int>(std::lround(static_cast<double>(w) * height / std::max(1, width))))};
+  }
+  return {number(text.substr(0, x)), number(text.substr(x + 1))};
 }
 
 // --- shared by the drawing commands (commands.h) ---------------------------------------

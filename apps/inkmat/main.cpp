@@ -5,6 +5,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <malloc.h>
@@ -36,13 +37,17 @@ void add_scene_args(CLI::App& cmd, SceneArgs& a, bool with_flags) {
   cmd.add_flag("--timings", a.timings, "print where the time went, stage by stage, on stderr");
   cmd.add_option("--supersample", a.supersample, "k: k x k stratified samples per pixel for the photoreal image")
       ->check(CLI::Range(1, 16));
+  cmd.add_option("--resolution", a.resolution, "view size W or WxH in pixels (W alone keeps the aspect ratio)");
 }
 
 inkmat::Scene load_scene_args(const SceneArgs& a) {
   if (a.use_default == !a.scene_path.empty())
     throw inkmat::InputError("", "command line", a.use_default ? "give either a scene file or --default, not both"
                                                                : "expected a scene file (or --default for the built-in scene)");
-  return a.use_default ? inkmat::default_scene() : inkmat::load_scene(a.scene_path);
+  inkmat::Scene scene = a.use_default ? inkmat::default_scene() : inkmat::load_scene(a.scene_path);
+  if (!a.resolution.empty())
+    std::tie(scene.camera.width, scene.camera.height) = parse_resolution(a.resolution, scene.camera.width, scene.camera.height);
+  return scene;
 }
 
 }  // namespace inkmat_cli
