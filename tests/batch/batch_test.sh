@@ -17,7 +17,8 @@ cat >m.json <<'JSON'
  "generate": {"materials": ["smooth-plastic", "oak"], "views": {"turntable": 3}}}
 JSON
 [ "$("$inkmat" batch m.json --out a --list | wc -l)" -eq 12 ] || fail "the manifest does not expand to 12 jobs"
-"$inkmat" batch m.json --out a --list | grep -qx "hatch.oak.view-001" || fail "generated ids: $("$inkmat" batch m.json --out a --list)"
+ids=$("$inkmat" batch m.json --out a --list)  # (not piped into grep -q: under pipefail its early exit fails the pipe)
+grep -qx "hatch.oak.view-001" <<<"$ids" || fail "generated ids: $ids"
 
 # Whole, then sharded 3 ways through GNU parallel: the same files, byte for byte.
 "$inkmat" batch -q m.json --out a
@@ -65,7 +66,7 @@ set +e
 code=$?
 set -e
 [ "$code" -eq 2 ] || fail "a batch with a failed job exited $code, expected 2"
-grep '"id":"bad"' d/status.jsonl | grep -q '"where":"material.preset"' || fail "the failed job's line lacks its JSON path: $(cat d/status.jsonl)"
+grep -q '"where":"material.preset"' <<<"$(grep '"id":"bad"' d/status.jsonl)" || fail "the failed job's line lacks its JSON path: $(cat d/status.jsonl)"
 [ "$(grep -c '"status":"done"' d/status.jsonl)" -eq 2 ] || fail "the good jobs did not run past the failed one"
 [ ! -e d/bad.svg ] || fail "the failed job left a file"
 # A turntable of a camera whose eye is not three numbers: its jobs fail naming it, no crash.

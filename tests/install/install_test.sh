@@ -24,7 +24,9 @@ run_examples() {
   (cd "$out" && ./build/draw_scene_string metal.svg metal.png) >"$out/draw.txt" || fail "draw_scene_string failed"
   grep -q " strokes" "$out/draw.txt" || fail "draw_scene_string printed no strokes"
   [ "$(grep -o '^[0-9]*' <(sed -n 2p "$out/draw.txt"))" -gt 100 ] || fail "draw_scene_string drew too few strokes: $(cat "$out/draw.txt")"
-  head -c 8 "$out/metal.png" | od -An -tx1 | grep -q "89 50 4e 47" || fail "metal.png is not a PNG"
+  # (Never `producer | grep -q` under pipefail: grep's early exit can kill the producer with
+  # SIGPIPE, and the pipeline then fails though it matched.)
+  grep -q "89 50 4e 47" <<<"$(head -c 8 "$out/metal.png" | od -An -tx1)" || fail "metal.png is not a PNG"
   grep -q "<svg" "$out/metal.svg" || fail "metal.svg is not an SVG"
   "$out/build/mesh_gbuffer" /usr/share/assimp/models/OBJ/spider.obj "$out/gbuffer" 96 >"$out/mesh.txt" || fail "mesh_gbuffer failed"
   for f in mask tone normal_shading depth; do [ -s "$out/gbuffer/$f.exr" ] || fail "mesh_gbuffer wrote no $f.exr"; done
@@ -81,7 +83,7 @@ d = inkmat.draw(inkmat.analyze(inkmat.default_scene().with_resolution(64, 64).re
 d.to_png(sys.argv[1])
 assert inkmat.__file__.startswith(sys.argv[2]), inkmat.__file__
 " "$work/py.png" "$work/prefix" || fail "the installed Python package does not draw"
-      head -c 8 "$work/py.png" | od -An -tx1 | grep -q "89 50 4e 47" || fail "the installed Python package wrote no PNG"
+      grep -q "89 50 4e 47" <<<"$(head -c 8 "$work/py.png" | od -An -tx1)" || fail "the installed Python package wrote no PNG"
       echo "installed Python package: ok"
     fi
     ;;
@@ -111,7 +113,8 @@ assert inkmat.__file__.startswith(sys.argv[2]), inkmat.__file__
     [ -z "$internal" ] || fail "libinkmat.so exports internal symbols: $internal"
     echo "shared: $soname, $(grep -c 'inkmat::api::' <<<"$exported") API symbols exported, $(du -h "$lib" | cut -f1)"
     mkdir -p "$work/ex" && run_examples "$work/prefix" "$work/ex"
-    ldd "$work/ex/build/draw_scene_string" | grep -q "libinkmat.so.0.1 => $work/prefix" || fail "the example does not link the shared library"
+    linked=$(ldd "$work/ex/build/draw_scene_string")
+    grep -qF "libinkmat.so.0.1 => $work/prefix" <<<"$linked" || fail "the example does not link the shared library: $linked"
     ;;
   package)
     build=$(cd "$3" && pwd)
