@@ -338,7 +338,7 @@ HatchOptions hatch_options(const InkStyle& style, double pen_px, double resoluti
 /// The element at n / 2 of the object's n values sorted (what nth_element gives), selected
 /// through a histogram of their float bits rather than a list of them: two passes, a few
 /// thousand values kept. Empty without an object.
-std::optional<float> object_median(const Image& values, const Image& mask) {
+std::optional<float> median_on_object(const Image& values, const Image& mask) {
   // Floats in the order of their values, as unsigned keys (-0 before +0, which compare equal).
   const auto key = [](float v) {
     const auto bits = std::bit_cast<std::uint32_t>(v);
@@ -797,7 +797,7 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
 
   // §5.4's visible texture: its claim on the object capped, at the object's median tone.
   if (textured) {
-    const double median_tone = object_median(tone_draw, a.mask).value_or(1.0f);
+    const double median_tone = median_on_object(tone_draw, a.mask).value_or(1.0f);
     const TextureThinning thin = thin_texture(a.mask, prototypes, texture_lines, prototype_of,
                                               texture_clearance_px(median_tone, style, pen, R), pen,
                                               a.orientations.dominant_orientations_rad.empty() ? kMaxTextureClaimTangled
