@@ -1,7 +1,8 @@
 // The cache of derived images (core/cache.h): entries round-trip through memory and the
 // folder exactly, a corrupt file is detected and computed again, the folder keeps to its size
 // limit by dropping the least recently used, concurrent writers of one key are safe, and a
-// render through the cache gives the same maps as one without it.
+// render through the cache gives the same maps as one without it; a light probe is decoded
+// once per content, and a bad one is never cached.
 #include <inkmat/core/cache.h>
 
 #include <filesystem>
@@ -11,7 +12,11 @@
 
 #include <gtest/gtest.h>
 
+#include <inkmat/core/error.h>
+#include <inkmat/core/image_io.h>
+
 #include <inkmat/render/gbuffer.h>
+#include <inkmat/scene/environment.h>
 #include <inkmat/scene/scene.h>
 
 #include "test_support.h"
@@ -170,6 +175,75 @@ TEST_F(Cache, RendersThroughTheCacheGiveTheSameMaps) {
       EXPECT_EQ(*a[i].second, *c[i].second) << a[i].first;
     }
   }
+}
+
+
+// A lat-long probe whose texels depend on `offset`; `bad` puts one negative texel in it.
+Image probe_image(float offset, bool bad = false) {
+  Image img = Image::rgb(32, 16);
+  for (std::size_t i = 0; i < img.data().size(); ++i) img.data()[i] = offset + 0.01f * static_cast<float>(i % 97);
+  if (bad) img.data()[40] = -1;
+  return img;
+}
+
+const std::vector<Image>& environment_pyramid(const Scene& s) {
+  return std::get<EnvironmentLight>(s.lights.at(0)).map->pyramid();
+}
+
+TEST_F(Cache, ALightProbeIsDecodedOncePerContentAndABadOneIsNeverKept) {
+  set_memory_cache_limit(1 << 28);
+  const std::string probe = dir.file("probe.exr");
+  const std::string text = R"({"camera": {"resolution": [32, 32]}, "object": {"sphere": {}}, "material": {"preset": "lambert-white"},
+      "lights": [{"type": "environment", "file": "probe.exr", "intensity": 2, "rotation_deg": 30}]})";
+  write_exr(probe_image(0.5f), probe);
+  const CacheStats before = cache_stats();
+  const Scene first = load_scene_json(text, "t", dir.path().string());
+  const Scene second = load_scene_json(text, "t", dir.path().string());
+  EXPECT_EQ(cache_stats().memory_hits, before.memory_hits + 1) << "the second load is a hit";
+  // The same pyramid as a map made without the cache, scaled by the intensity; the rotation
+  // is the scene's.
+  const EnvironmentMap direct(probe_image(0.5f), EnvMapping::latlong, 0, 2);
+  ASSERT_EQ(environment_pyramid(second).size(), direct.pyramid().size());
+  for (std::size_t i = 0; i < direct.pyramid().size(); ++i) {
+    EXPECT_EQ(environment_pyramid(first)[i], direct.pyramid()[i]) << "level " << i;
+    EXPECT_EQ(environment_pyramid(second)[i], direct.pyramid()[i]) << "level " << i;
+  }
+  EXPECT_EQ(std::get<EnvironmentLight>(second.lights.at(0)).map->rotation_deg(), 30);
+
+  // New bytes at the same path are a new entry, not the old one.
+  write_exr(probe_image(0.75f), probe);
+  const std::uint64_t misses = cache_stats().misses;
+  const Scene changed = load_scene_json(text, "t", dir.path().string());
+  EXPECT_EQ(cache_stats().misses, misses + 1);
+  EXPECT_EQ(environment_pyramid(changed)[0], EnvironmentMap(probe_image(0.75f), EnvMapping::latlong, 0, 2).pyramid()[0]);
+
+  // A probe that fails its checks fails every time, naming the field.
+  write_exr(probe_image(0.5f, true), probe);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    try {
+      (void)load_scene_json(text, "t", dir.path().string());
+      ADD_FAILURE() << "a negative texel was accepted (attempt " << attempt << ")";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("lights[0].file"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(EnvironmentPyramid, OnlyAChainOfSmallerRgbLevelsEndingAtOnePixelIsAccepted) {
+  const EnvironmentMap made(probe_image(0.5f), EnvMapping::latlong);
+  const EnvironmentMap copy(made.pyramid(), 45);
+  EXPECT_EQ(copy.levels(), made.levels());
+  EXPECT_EQ(copy.rotation_deg(), 45);
+  std::vector<Image> cut = made.pyramid();
+  cut.pop_back();
+  EXPECT_THROW(EnvironmentMap(cut, 0), std::invalid_argument) << "not ending at 1 x 1";
+  std::vector<Image> grown = made.pyramid();
+  std::swap(grown[0], grown[1]);
+  EXPECT_THROW(EnvironmentMap(grown, 0), std::invalid_argument) << "a level larger than the one before";
+  std::vector<Image> gray = made.pyramid();
+  gray[1] = Image::gray(gray[1].width(), gray[1].height());
+  EXPECT_THROW(EnvironmentMap(gray, 0), std::invalid_argument) << "one channel";
+  EXPECT_THROW(EnvironmentMap(std::vector<Image>{}, 0), std::invalid_argument) << "empty";
 }
 
 }  // namespace

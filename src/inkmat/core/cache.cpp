@@ -19,6 +19,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <inkmat/core/error.h>
 
@@ -59,6 +60,29 @@ CacheKeyBuilder& CacheKeyBuilder::add(const Image& image) {
   add(static_cast<std::int64_t>(image.height()));
   for (const std::string& name : image.channel_names()) add(name);
   return add(image.data().data(), image.data().size() * sizeof(float));
+}
+bool CacheKeyBuilder::add_file_contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  XXH3_state_t* state = XXH3_createState();
+  if (!state) return false;
+  XXH3_128bits_reset(state);
+  std::vector<char> chunk(1 << 20);
+  std::uint64_t size = 0;
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const std::streamsize got = in.gcount();
+    if (got <= 0) break;
+    XXH3_128bits_update(state, chunk.data(), static_cast<std::size_t>(got));
+    size += static_cast<std::uint64_t>(got);
+  }
+  const bool whole = in.eof() && !in.bad();
+  const XXH128_hash_t h = XXH3_128bits_digest(state);
+  XXH3_freeState(state);
+  if (!whole) return false;
+  const std::uint64_t parts[3] = {h.low64, h.high64, size};
+  bytes_.append(reinterpret_cast<const char*>(parts), sizeof parts);
+  return true;
 }
 CacheKey CacheKeyBuilder::key() const {
   const XXH128_hash_t h = XXH3_128bits(bytes_.data(), bytes_.size());

@@ -7,8 +7,10 @@
 //           the cache folder (other processes, earlier runs), else computed and kept in both
 //
 // What is cached: the environment pre-convolved with a sharp lobe (render/env_lighting.cpp,
-// up to seconds for a mirror-like metal, the same at every view of a turntable) and the
-// procedural maps' heights (scene/scene_reader.cpp). An entry is the same whoever computed it,
+// up to seconds for a mirror-like metal, the same at every view of a turntable), the
+// environments themselves as their lookup pyramids (a light probe decoded, resampled from an
+// angular map, scaled; a built-in sky or studio made), keyed by the probe file's bytes, and
+// the procedural maps' heights (scene/scene_reader.cpp). An entry is the same whoever computed it,
 // so the cache never changes a drawing.
 //
 // The folder (`--cache-dir`, INKMAT_CACHE_DIR) may be shared by processes and machines: an
@@ -45,6 +47,9 @@ class CacheKeyBuilder {
   CacheKeyBuilder& add(double value);
   CacheKeyBuilder& add(std::int64_t value);
   CacheKeyBuilder& add(const Image& image);  // its size, channel names and every float
+  /// The bytes of a file (streamed, never held whole); false, with nothing added, when it
+  /// cannot be read to its end.
+  bool add_file_contents(const std::string& path);
   CacheKey key() const;
 
  private:

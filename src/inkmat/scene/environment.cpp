@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <inkmat/core/parallel.h>
@@ -102,6 +103,22 @@ EnvironmentMap::EnvironmentMap(const Image& image, EnvMapping mapping, double ro
   for (float& v : base.data()) v = static_cast<float>(static_cast<double>(v) * intensity);
   pyramid_.push_back(std::move(base));
   while (pyramid_.back().width() > 1 || pyramid_.back().height() > 1) pyramid_.push_back(downsample(pyramid_.back()));
+  const double r = rotation_deg * kPi / 180;
+  cos_r_ = std::cos(r);
+  sin_r_ = std::sin(r);
+}
+
+EnvironmentMap::EnvironmentMap(std::vector<Image> pyramid, double rotation_deg)
+    : pyramid_(std::move(pyramid)), rotation_deg_(rotation_deg) {
+  if (pyramid_.empty() || pyramid_.front().empty()) throw std::invalid_argument("the environment pyramid is empty");
+  for (std::size_t i = 0; i < pyramid_.size(); ++i) {
+    const Image& level = pyramid_[i];
+    const bool shrinks = i == 0 || (level.width() <= pyramid_[i - 1].width() && level.height() <= pyramid_[i - 1].height());
+    if (level.empty() || level.channels() != 3 || !shrinks)
+      throw std::invalid_argument("the environment pyramid's level " + std::to_string(i) + " is not a smaller 3-channel image");
+  }
+  if (pyramid_.back().width() != 1 || pyramid_.back().height() != 1)
+    throw std::invalid_argument("the environment pyramid does not end at 1 x 1");
   const double r = rotation_deg * kPi / 180;
   cos_r_ = std::cos(r);
   sin_r_ = std::sin(r);

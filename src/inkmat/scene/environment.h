@@ -38,6 +38,11 @@ class EnvironmentMap {
   /// `image`: 3-channel linear radiance in the given mapping. Throws std::invalid_argument
   /// when it is empty or has non-finite/negative values (the scene reader names the file).
   EnvironmentMap(const Image& image, EnvMapping mapping, double rotation_deg = 0, double intensity = 1);
+  /// A map from the lookup pyramid another one made (pyramid()), as the cache keeps it.
+  /// Throws std::invalid_argument unless it is a chain of 3-channel levels, each no larger than
+  /// the one before, ending at 1 x 1.
+  EnvironmentMap(std::vector<Image> pyramid, double rotation_deg);
+  const std::vector<Image>& pyramid() const { return pyramid_; }
 
   /// Bilinear radiance at level 0 for a unit world direction.
   Vec3 radiance(const Vec3& dir) const;

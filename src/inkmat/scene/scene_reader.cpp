@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <unistd.h>
 
@@ -580,18 +581,32 @@ struct Reader {
       const std::string mapping = n.enum_or("mapping", "latlong", {"latlong", "angular"});
       const double rotation = n.number_or("rotation_deg", 0.0);
       const double intensity = n.number_or("intensity", 1.0, NumberRange::non_negative());
-      Image img;
+      // The lookup pyramid is cached (core/cache.h) by what it is made from: the probe file's
+      // bytes or the built-in's parameters, the mapping and the intensity (the rotation applies
+      // at lookup). The views of a batch decode and resample a probe once; with a cache folder,
+      // other processes need not even load the image codec. A failed check is never cached.
+      CacheKeyBuilder key("environment-pyramid", 1);
+      key.add(mapping).add(intensity);
+      bool cacheable = true;
+      std::function<Image()> load;
       if (has_file) {
         if (n.has("to_sun")) n.at("to_sun").fail("'to_sun' applies only to the built-in sky (\"builtin\": \"sky\"), not to an image");
-        img = read_named_image(n.at("file"), e.source, ImageSizeLimit{});
-        if (mapping == "latlong" && img.width() != 2 * img.height())
-          n.at("file").fail("a lat-long map must be twice as wide as it is high; '" + e.source + "' is " +
-                            std::to_string(img.width()) + "x" + std::to_string(img.height()) + " (is it an angular map? say \"mapping\": \"angular\")");
-        if (mapping == "angular" && img.width() != img.height())
-          n.at("file").fail("an angular map must be square; '" + e.source + "' is " + std::to_string(img.width()) + "x" +
-                            std::to_string(img.height()));
-        for (float v : img.data())
-          if (!std::isfinite(v) || v < 0) n.at("file").fail("expected non-negative finite radiance in '" + e.source + "'");
+        const std::string named = resolve(n.at("file").as_string());
+        std::error_code ec;
+        cacheable = std::filesystem::is_regular_file(named, ec) && key.add_file_contents(named);
+        e.source = named;
+        load = [&] {
+          Image img = read_named_image(n.at("file"), e.source, ImageSizeLimit{});
+          if (mapping == "latlong" && img.width() != 2 * img.height())
+            n.at("file").fail("a lat-long map must be twice as wide as it is high; '" + e.source + "' is " +
+                              std::to_string(img.width()) + "x" + std::to_string(img.height()) + " (is it an angular map? say \"mapping\": \"angular\")");
+          if (mapping == "angular" && img.width() != img.height())
+            n.at("file").fail("an angular map must be square; '" + e.source + "' is " + std::to_string(img.width()) + "x" +
+                              std::to_string(img.height()));
+          for (float v : img.data())
+            if (!std::isfinite(v) || v < 0) n.at("file").fail("expected non-negative finite radiance in '" + e.source + "'");
+          return img;
+        };
       } else {
         const std::string builtin = n.at("builtin").as_enum({"sky", "studio"});
         if (mapping != "latlong") n.at("mapping").fail("built-in environments are lat-long");
@@ -602,26 +617,31 @@ struct Reader {
                   "use a directional light or a light-probe file");
           enforce_budget(job, file, n.path());
         }
+        key.add(builtin);
         if (builtin == "sky") {
           SkyParams sky;
-          if (const auto s = n.get("to_sun")) sky.to_sun = s->as_direction();
-          img = make_sky_image(sky);
+          if (const auto sun = n.get("to_sun")) sky.to_sun = sun->as_direction();
+          key.add(&sky.to_sun, sizeof sky.to_sun);
+          load = [sky] { return make_sky_image(sky); };
         } else {
           if (n.has("to_sun"))
             n.at("to_sun").fail("'to_sun' applies only to the built-in sky; the studio's soft boxes stay where they are "
                                 "(turn the whole studio with 'rotation_deg')");
-          img = make_studio_image();
+          load = [] { return make_studio_image(); };
         }
         e.source = "builtin:" + builtin;
       }
-      if (img.channels() < 3) {
-        Image rgb = Image::rgb(img.width(), img.height());
-        for (int y = 0; y < img.height(); ++y)
-          for (int x = 0; x < img.width(); ++x) rgb.set_rgb(x, y, img.rgb_at(x, y));
-        img = std::move(rgb);
-      }
-      e.map = std::make_shared<EnvironmentMap>(img, mapping == "latlong" ? EnvMapping::latlong : EnvMapping::angular,
-                                               rotation, intensity);
+      auto make = [&] {
+        Image img = load();
+        if (img.channels() < 3) {
+          Image rgb = Image::rgb(img.width(), img.height());
+          for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x) rgb.set_rgb(x, y, img.rgb_at(x, y));
+          img = std::move(rgb);
+        }
+        return EnvironmentMap(img, mapping == "latlong" ? EnvMapping::latlong : EnvMapping::angular, 0, intensity).pyramid();
+      };
+      e.map = std::make_shared<EnvironmentMap>(cacheable ? cached_images(key.key(), make) : make(), rotation);
       result = e;
     }
     n.finish();
