@@ -131,14 +131,21 @@ SurfaceSample surface(const Material& m, const SurfaceHit& hit) {
 
 constexpr double kDiffuseWhite = 0.8;  // tone of the brightest diffuse light under automatic exposure
 
-/// The p-quantile of the values of all the vectors, merged into the first (which has the
+/// One thread's values, alone on its cache lines: the threads append to their lists at every
+/// pixel, and two lists' ends on one line made the cores trade it at each append (8% of a
+/// 4096² render).
+struct alignas(64) ThreadValues {
+  std::vector<float> values;
+};
+
+/// The p-quantile of the values of all the lists, merged into the first (which has the
 /// room: each was reserved for every pixel), the others freed as they are.
-double percentile(std::vector<std::vector<float>> parts, double p) {
+double percentile(std::vector<ThreadValues> parts, double p) {
   if (parts.empty()) return 0;
-  std::vector<float>& values = parts.front();
+  std::vector<float>& values = parts.front().values;
   for (std::size_t k = 1; k < parts.size(); ++k) {
-    values.insert(values.end(), parts[k].begin(), parts[k].end());
-    std::vector<float>().swap(parts[k]);
+    values.insert(values.end(), parts[k].values.begin(), parts[k].values.end());
+    std::vector<float>().swap(parts[k].values);
   }
   if (values.empty()) return 0;
   const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(p * static_cast<double>(values.size() - 1) + 0.5));
@@ -185,13 +192,13 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   // The object's photoreal and diffusely reflected luminances, for the exposure, collected per
   // thread: a percentile does not depend on the order of its values.
   const bool automatic_exposure = !scene.render.exposure;
-  std::vector<std::vector<float>> photo_lums(automatic_exposure ? thread_slot_count() : 0);
-  std::vector<std::vector<float>> diffuse_lums(photo_lums.size());
+  std::vector<ThreadValues> photo_lums(automatic_exposure ? thread_slot_count() : 0);
+  std::vector<ThreadValues> diffuse_lums(photo_lums.size());
   // Room for every pixel in each: reserved address space, resident only as far as written, and
   // never copied as it grows (the lists are up to 8 bytes an object pixel).
   for (std::size_t t = 0; t < photo_lums.size(); ++t) {
-    photo_lums[t].reserve(g.mask.pixel_count());
-    diffuse_lums[t].reserve(g.mask.pixel_count());
+    photo_lums[t].values.reserve(g.mask.pixel_count());
+    diffuse_lums[t].values.reserve(g.mask.pixel_count());
   }
 
   const Camera::Rays rays = cam.rays();
@@ -227,7 +234,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
           g.specular_textured.at(x, y) = static_cast<float>(luminance(rs.lobes));
           photo = mul(s.albedo, rs.irradiance) / kPi + rs.lobes;
           if (automatic_exposure)
-            diffuse_lums[static_cast<std::size_t>(thread)].push_back(static_cast<float>(luminance(mul(s.albedo, rs.irradiance) / kPi)));
+            diffuse_lums[static_cast<std::size_t>(thread)].values.push_back(static_cast<float>(luminance(mul(s.albedo, rs.irradiance) / kPi)));
         } else if (photoreal) {
           photo = background.background(ray.direction);
         }
@@ -253,7 +260,7 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
         }
         if (photoreal) g.photoreal.set_rgb(x, y, photo);
         if (hit && automatic_exposure)
-          photo_lums[static_cast<std::size_t>(thread)].push_back(
+          photo_lums[static_cast<std::size_t>(thread)].values.push_back(
               stored_luminance(static_cast<float>(photo.x), static_cast<float>(photo.y), static_cast<float>(photo.z)));
       }
       counter.add(1);
