@@ -1,14 +1,19 @@
 // Stipple placement (stipple.h) and the quality measures (quality.h): tone follows the target,
 // masks are respected, determinism, exact counts, blue-noise statistics, tone fidelity on a
 // shaded sphere, and the measures themselves on known cases.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include <inkmat/core/hash.h>
 #include <inkmat/reports/quality.h>
+#include <inkmat/ink/hilbert.h>
 #include <inkmat/ink/stipple.h>
 
 #include "test_support.h"
@@ -178,6 +183,42 @@ TEST(InkQuality, WhiteNoiseStatistics) {
   EXPECT_NEAR(mean, 1.0, 0.05);
   EXPECT_NEAR(ps[ps.size() - 1], 1.0, 0.1);
   EXPECT_NEAR(low_frequency_energy(pts, size), 1.0, 0.25);
+}
+
+
+// The block walk (hilbert.h) visits exactly the cells the index-by-index walk visits, in the
+// same order, for grids of every shape, and skips exactly the blocks it is told to.
+TEST(HilbertWalk, BlocksGiveTheCellByCellOrderAndSkipWhatTheyAreTold) {
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {5, 3}, {15, 17}, {16, 16}, {17, 16}, {100, 37}, {64, 300}, {513, 255}}) {
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    std::uint32_t n = 1;
+    while (n < static_cast<std::uint32_t>(std::max(w, h))) n *= 2;
+    // Every third block (by its column and row) is left out.
+    auto wanted = [](int bx, int by) { return (bx + 2 * by) % 3 != 0; };
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> expected, all, got, got_all;
+    for (std::uint64_t d = 0; d < static_cast<std::uint64_t>(n) * n; ++d) {
+      std::uint32_t x, y;
+      hilbert_d2xy(n, d, x, y);
+      if (x >= static_cast<std::uint32_t>(w) || y >= static_cast<std::uint32_t>(h)) continue;
+      all.emplace_back(x, y);
+      if (n < kHilbertBlock || wanted(static_cast<int>(x / kHilbertBlock), static_cast<int>(y / kHilbertBlock))) expected.emplace_back(x, y);
+    }
+    ASSERT_EQ(all.size(), static_cast<std::size_t>(w) * h) << "the reference visits every cell once";
+    hilbert_walk(w, h, wanted, [&](std::uint32_t x, std::uint32_t y) {
+      got.emplace_back(x, y);
+      return true;
+    });
+    hilbert_walk(w, h, [](int, int) { return true; }, [&](std::uint32_t x, std::uint32_t y) {
+      got_all.emplace_back(x, y);
+      return true;
+    });
+    EXPECT_EQ(got, expected);
+    EXPECT_EQ(got_all, all);
+    // It stops when told to.
+    std::size_t visits = 0;
+    hilbert_walk(w, h, [](int, int) { return true; }, [&](std::uint32_t, std::uint32_t) { return ++visits < 7; });
+    EXPECT_EQ(visits, std::min<std::size_t>(7, all.size()));
+  }
 }
 
 }  // namespace

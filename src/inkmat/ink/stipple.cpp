@@ -23,6 +23,7 @@
 
 #include <inkmat/core/hash.h>
 #include <inkmat/core/parallel.h>
+#include <inkmat/ink/hilbert.h>
 
 namespace inkmat {
 namespace {
@@ -51,27 +52,8 @@ struct Level {
 
 constexpr double kWeightScale = 1 << 20;
 
-// Hilbert index -> (x, y) on an n x n grid (n a power of two).
-void hilbert_d2xy(std::uint32_t n, std::uint64_t d, std::uint32_t& x, std::uint32_t& y) {
-  std::uint32_t rx, ry;
-  std::uint64_t t = d;
-  x = y = 0;
-  for (std::uint32_t s = 1; s < n; s *= 2) {
-    rx = 1 & static_cast<std::uint32_t>(t / 2);
-    ry = 1 & static_cast<std::uint32_t>(t ^ rx);
-    if (ry == 0) {
-      if (rx == 1) {
-        x = s - 1 - x;
-        y = s - 1 - y;
-      }
-      std::swap(x, y);
-    }
-    x += s * rx;
-    y += s * ry;
-    t /= 4;
-  }
-}
-
+// The first dots: one wherever the density accumulated along the Hilbert curve
+// (ink/hilbert.h) passes another 1/count of its total.
 std::vector<Vec2> hilbert_init(const std::vector<double>& density, int w, int h, int count, std::uint64_t seed) {
   double total = 0;
   for (double v : density) total += v;
@@ -79,27 +61,32 @@ std::vector<Vec2> hilbert_init(const std::vector<double>& density, int w, int h,
   pts.reserve(static_cast<std::size_t>(count));
   if (total <= 0 || count <= 0) return pts;
   const double step = total / count;
-  std::uint32_t n = 1;
-  while (n < static_cast<std::uint32_t>(std::max(w, h))) n *= 2;
   const double offset = unit_double(mix64(seed ^ 0x51ed270b27a3c2d1ULL));
   double acc = -offset * step;  // a point is emitted whenever acc crosses 0
   int last_x = -1, last_y = -1;
-  const std::uint64_t cells = static_cast<std::uint64_t>(n) * n;
-  for (std::uint64_t d = 0; d < cells && static_cast<int>(pts.size()) < count; ++d) {
-    std::uint32_t x, y;
-    hilbert_d2xy(n, d, x, y);
-    if (x >= static_cast<std::uint32_t>(w) || y >= static_cast<std::uint32_t>(h)) continue;
-    const double v = density[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x];
-    if (v <= 0) continue;
-    last_x = static_cast<int>(x);
-    last_y = static_cast<int>(y);
-    acc += v;
-    while (acc >= 0 && static_cast<int>(pts.size()) < count) {
-      const std::uint64_t k = mix64(seed * 0x9e3779b97f4a7c15ULL + pts.size());
-      pts.push_back({x + unit_double(k), y + unit_double(mix64(k))});
-      acc -= step;
-    }
-  }
+  // Blocks without ink (the paper round the object, a highlight) are skipped whole.
+  const int bw = (w + static_cast<int>(kHilbertBlock) - 1) / static_cast<int>(kHilbertBlock);
+  const int bh = (h + static_cast<int>(kHilbertBlock) - 1) / static_cast<int>(kHilbertBlock);
+  std::vector<std::uint8_t> inked(static_cast<std::size_t>(bw) * bh, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (density[static_cast<std::size_t>(y) * w + x] > 0)
+        inked[static_cast<std::size_t>(y / static_cast<int>(kHilbertBlock)) * bw + x / static_cast<int>(kHilbertBlock)] = 1;
+  hilbert_walk(
+      w, h, [&](int bx, int by) { return inked[static_cast<std::size_t>(by) * bw + bx] != 0; },
+      [&](std::uint32_t x, std::uint32_t y) {
+        const double v = density[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x];
+        if (v <= 0) return true;
+        last_x = static_cast<int>(x);
+        last_y = static_cast<int>(y);
+        acc += v;
+        while (acc >= 0 && static_cast<int>(pts.size()) < count) {
+          const std::uint64_t k = mix64(seed * 0x9e3779b97f4a7c15ULL + pts.size());
+          pts.push_back({x + unit_double(k), y + unit_double(mix64(k))});
+          acc -= step;
+        }
+        return static_cast<int>(pts.size()) < count;
+      });
   while (static_cast<int>(pts.size()) < count && last_x >= 0) {  // rounding leftovers
     const std::uint64_t k = mix64(seed * 0x9e3779b97f4a7c15ULL + pts.size());
     pts.push_back({last_x + unit_double(k), last_y + unit_double(mix64(k))});
@@ -378,13 +365,23 @@ std::vector<Vec2> place_stipples_releasing(const Image& coverage, const StippleO
 
   std::vector<Vec2> sites = hilbert_init(ink, w, h, count, options.seed);
   const double spacing = std::sqrt(static_cast<double>(np) / count);
+  // The grid most iterations run on: the image, or where the dots are 20 pixels apart and more
+  // (a 4096² view's 30k dots), a 2^k x coarser one that keeps them at least 10 of its pixels
+  // apart, as a 2048² view's are on the image itself; the last few then run on the image.
+  // Cells of a few hundred pixels converge no better than cells of a hundred, for 4x the work
+  // (most of a 4096² view's stipple stage).
+  int factor = 1;
+  while (spacing / (2 * factor) >= 10) factor *= 2;
   if (spacing >= 6 && w >= 64 && h >= 64) {
-    const Level coarse = make_level(ink, w, h, 2);
+    const Level coarse = make_level(ink, w, h, 2 * factor);
     lloyd(coarse, sites, 12, 1.8);
   }
-  const Level fine = make_level(ink, w, h, 1);
+  const Level fine = make_level(ink, w, h, factor);
   const int fine_iters = 16, up_iters = 4;
-  if (spacing < 8) {  // small cells: a few last iterations on a 2x finer grid (NN-CV 0.079 -> 0.065 at spacing 4)
+  if (factor > 1) {
+    lloyd(fine, sites, fine_iters - up_iters, 1.8);
+    lloyd(make_level(ink, w, h, 1), sites, up_iters, 1.8);
+  } else if (spacing < 8) {  // small cells: a few last iterations on a 2x finer grid (NN-CV 0.079 -> 0.065 at spacing 4)
     lloyd(fine, sites, fine_iters - up_iters, 1.8);
     const Level finer = make_fine_level(ink, w, h, 2);
     lloyd(finer, sites, up_iters, 1.8);
