@@ -368,8 +368,8 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
   const int W = a.mask.width(), H = a.mask.height();
   // t holds the known values (0 elsewhere) while the unknown ones are filled in, then 1 off
   // the object: the normalised convolution reads it in place of a copy. Its other input, the
-  // known pixels' indicator, is made for each scale and freed again, as are the blurred grids
-  // (full size at the first scales): two view planes at a time.
+  // known pixels' indicator, is made once; the blurred grids (full size at the first scales)
+  // are made for each scale and freed again.
   Image t = Image::gray(W, H);
   std::vector<std::size_t> unknown;
   for (int y = 0; y < H; ++y)
@@ -385,14 +385,12 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
   if (release) release->tone = {};  // read above alone
   std::vector<float> fill(unknown.size(), 1.0f);  // 1 where no scale reaches
   if (!unknown.empty()) {
-    std::vector<char> is_unknown(t.pixel_count(), 0);  // by pixel, for the indicator
-    for (std::size_t k : unknown) is_unknown[k] = 1;
-    const auto known_plane = [&] {
-      cv::Mat known(H, W, CV_32F);
+    cv::Mat known(H, W, CV_32F);
+    {
       auto* p = known.ptr<float>();
-      for (std::size_t i = 0; i < t.pixel_count(); ++i) p[i] = a.mask.data()[i] >= 0.5f && !is_unknown[i] ? 1.0f : 0.0f;
-      return known;
-    };
+      for (std::size_t i = 0; i < t.pixel_count(); ++i) p[i] = a.mask.data()[i] >= 0.5f ? 1.0f : 0.0f;
+      for (std::size_t k : unknown) p[k] = 0;
+    }
     // Coarse scales are blurred on a grid shrunk by sigma / 4 (area averaging keeps the sums'
     // ratio), then read back bilinearly: every scale costs about the same.
     const cv::Mat value_m(H, W, CV_32F, t.data().data());
@@ -412,7 +410,7 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
       {
         // (To its own size a resize is a copy: the blur reads the plane itself.)
         cv::Mat den;
-        if (const cv::Mat known = known_plane(); small == known.size()) {
+        if (small == known.size()) {
           den.create(small, CV_32F);
           gaussian_blur_plane(known.ptr<float>(), den.ptr<float>(), den.cols, den.rows, s);
         } else {
