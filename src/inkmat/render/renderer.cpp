@@ -280,12 +280,8 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
   } else {
     // The two percentiles on the two cores (each a selection over every object pixel).
     double diffuse_p = 0, photo_p = 0;
-    parallel_for(2, 1, [&](std::size_t b, std::size_t e, int) {
-      for (std::size_t i = b; i < e; ++i) {
-        if (i == 0) diffuse_p = percentile(std::move(diffuse_lums), 0.995);
-        else photo_p = percentile(std::move(photo_lums), 0.95);
-      }
-    });
+    parallel_invoke([&] { diffuse_p = percentile(std::move(diffuse_lums), 0.995); },
+                    [&] { photo_p = percentile(std::move(photo_lums), 0.95); });
     const double p = std::max(diffuse_p / kDiffuseWhite, photo_p);
     g.exposure = p > 0 ? 1.0 / p : 1.0;
   }
