@@ -770,27 +770,33 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   if (highlights) {
     contrast = highlight_contrast(tone_draw, a.specular_untextured, a.specular_textured, a.mask, R);
     release_free_memory(static_cast<double>(W) * H);
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x)
-        if (a.mask.at(x, y) >= 0.5f) {
-          const float s = std::max(0.0f, a.specular_untextured.at(x, y)), k = std::clamp(contrast.untextured.at(x, y), 0.0f, s);
-          tone_draw.at(x, y) = std::clamp(tone_draw.at(x, y) + s - k, 0.0f, 1.0f);
-        }
+    parallel_for_rows(H, 64, [&](int y0, int y1, int) {
+      for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < W; ++x)
+          if (a.mask.at(x, y) >= 0.5f) {
+            const float s = std::max(0.0f, a.specular_untextured.at(x, y)), k = std::clamp(contrast.untextured.at(x, y), 0.0f, s);
+            tone_draw.at(x, y) = std::clamp(tone_draw.at(x, y) + s - k, 0.0f, 1.0f);
+          }
+    });
   }
   if (style.gloss == InkStyle::GlossMethod::plain)
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x)
-        if (a.mask.at(x, y) >= 0.5f)
-          tone_draw.at(x, y) = std::min(1.0f, tone_draw.at(x, y) + std::max(0.0f, a.specular_textured.at(x, y)));
+    parallel_for_rows(H, 64, [&](int y0, int y1, int) {
+      for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < W; ++x)
+          if (a.mask.at(x, y) >= 0.5f)
+            tone_draw.at(x, y) = std::min(1.0f, tone_draw.at(x, y) + std::max(0.0f, a.specular_textured.at(x, y)));
+    });
   if (release) {  // the target tone is all the marks read of the speculars from here on
     release->specular_textured = {};
     release->specular_untextured = {};
     release_free_memory(static_cast<double>(W) * H);
   }
   Image coverage = Image::gray(W, H);
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x)
-      if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
+  parallel_for_rows(H, 64, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < W; ++x)
+        if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
+  });
   enforce_tone_mark_budget(coverage, style, pen, d, release != nullptr);
 
   // §5.4's visible texture: its claim on the object capped, at the object's median tone.

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/parallel.h>
 
 namespace inkmat {
 
@@ -195,9 +196,11 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
   cv::Mat closed;
   if (any_closed) {
     closed = cv::Mat(h, w, CV_8U, cv::Scalar(0));
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (const int l = islands.at<int>(y, x); l > 0 && !open[static_cast<std::size_t>(l)]) closed.at<unsigned char>(y, x) = 1;
+    parallel_for_rows(h, 64, [&](int y0, int y1, int) {
+      for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < w; ++x)
+          if (const int l = islands.at<int>(y, x); l > 0 && !open[static_cast<std::size_t>(l)]) closed.at<unsigned char>(y, x) = 1;
+    });
   }
   islands.release();
   const double window = kBackgroundWindow * R;
@@ -224,19 +227,21 @@ HighlightContrast highlight_contrast(const Image& diffuse_tone, const Image& spe
   closed.release();
   std::vector<float>().swap(surface_median);
   c.textured = Image::gray(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!on(mask, x, y)) {
-        median.at(x, y) = 0;
-        continue;
+  parallel_for_rows(h, 64, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!on(mask, x, y)) {
+          median.at(x, y) = 0;
+          continue;
+        }
+        const double B = median.at(x, y);
+        const double Su = std::max(0.0, static_cast<double>(specular_untextured.at(x, y)));
+        const double St = std::max(0.0, static_cast<double>(specular_textured.at(x, y)));
+        const double Lu = shown(specular_untextured, x, y), Lt = shown(specular_textured, x, y);
+        c.untextured.at(x, y) = static_cast<float>(std::min(Lu - B, Su));
+        c.textured.at(x, y) = static_cast<float>(std::min(Lt - B, St));
       }
-      const double B = median.at(x, y);
-      const double Su = std::max(0.0, static_cast<double>(specular_untextured.at(x, y)));
-      const double St = std::max(0.0, static_cast<double>(specular_textured.at(x, y)));
-      const double Lu = shown(specular_untextured, x, y), Lt = shown(specular_textured, x, y);
-      c.untextured.at(x, y) = static_cast<float>(std::min(Lu - B, Su));
-      c.textured.at(x, y) = static_cast<float>(std::min(Lt - B, St));
-    }
+  });
   return c;
 }
 
