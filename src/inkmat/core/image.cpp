@@ -2,9 +2,11 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstdint>
 
 #include <inkmat/core/error.h>
+#include <inkmat/core/parallel.h>
 #include <inkmat/core/sampling.h>
 
 namespace inkmat {
@@ -29,7 +31,13 @@ Image::Image(int width, int height, std::vector<std::string> channel_names, floa
   const std::size_t n = pixel_count() * names_.size();
   data_.reserve(n);
   advise_huge_pages(data_.data(), n * sizeof(float));
-  data_.assign(n, fill);
+  data_.resize(n);  // unwritten (ImageAllocator): filled below
+  constexpr std::size_t kChunk = std::size_t{1} << 20;  // floats: 4 MB, two huge pages
+  if (n >= 4 * kChunk) {
+    parallel_for(n, kChunk, [&](std::size_t b, std::size_t e, int) { std::fill(data_.begin() + static_cast<std::ptrdiff_t>(b), data_.begin() + static_cast<std::ptrdiff_t>(e), fill); });
+  } else {
+    std::fill(data_.begin(), data_.end(), fill);
+  }
 }
 
 Vec3 Image::rgb_at(int x, int y) const {

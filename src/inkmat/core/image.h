@@ -7,6 +7,7 @@
 //  * values are linear (never sRGB-encoded) unless a function says otherwise;
 //  * colour images name their channels "R","G","B"; single-channel images "Y".
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +15,28 @@
 #include <inkmat/core/vec.h>
 
 namespace inkmat {
+
+/// The allocator of image storage: as std::allocator, except that a value-initialised float is
+/// left unwritten, so that the constructor fills a large image's pages on both cores (their
+/// first touch, the kernel zeroing them, is most of the cost) instead of one.
+template <class T>
+struct ImageAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = ImageAllocator<U>;
+  };
+  ImageAllocator() = default;
+  template <class U>
+  ImageAllocator(const ImageAllocator<U>&) noexcept {}
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    if constexpr (sizeof...(Args) == 0) ::new (static_cast<void*>(p)) U;
+    else ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// An image's samples: a std::vector of floats with ImageAllocator.
+using ImageData = std::vector<float, ImageAllocator<float>>;
 
 class Image {
  public:
@@ -53,8 +76,8 @@ class Image {
   float at(int x, int y, int c = 0) const { return data_[index(x, y, c)]; }
   float* plane(int c) { return data_.data() + static_cast<std::size_t>(c) * pixel_count(); }
   const float* plane(int c) const { return data_.data() + static_cast<std::size_t>(c) * pixel_count(); }
-  std::vector<float>& data() { return data_; }
-  const std::vector<float>& data() const { return data_; }
+  ImageData& data() { return data_; }
+  const ImageData& data() const { return data_; }
 
   Vec3 rgb_at(int x, int y) const;  // channels 0..2 (a gray image repeats channel 0)
   void set_rgb(int x, int y, const Vec3& v);
@@ -72,7 +95,7 @@ class Image {
   }
   int width_ = 0, height_ = 0;
   std::vector<std::string> names_;
-  std::vector<float> data_;
+  ImageData data_;
 };
 
 }  // namespace inkmat

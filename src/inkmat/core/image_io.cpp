@@ -295,7 +295,8 @@ Image read_image(const std::string& path, const ImageSizeLimit& limit) {
   try {
     DecodedImage decoded = codec().read(path, format, limit.max_side_px, limit.max_pixels, resource_budget().memory_bytes);
     Image image(decoded.width, decoded.height, std::move(decoded.channel_names));
-    image.data() = std::move(decoded.data);
+    if (decoded.data.size() != image.data().size()) fail(path, "the decoder returned " + std::to_string(decoded.data.size()) + " samples for a " + std::to_string(decoded.width) + "x" + std::to_string(decoded.height) + " image");
+    std::copy(decoded.data.begin(), decoded.data.end(), image.data().begin());
     return image;
   } catch (const InputError&) {
     throw;
