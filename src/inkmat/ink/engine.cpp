@@ -497,20 +497,37 @@ double measure_texture_scale(const Abstraction& a) {
   auto wrapped = [](double d, double period) { return d - period * std::round(d / period); };
   // The scales of the pixels facing the camera (n_z > 0.7), or of all where too few face it:
   // two passes rather than one list of both, which would be 8 bytes an object pixel more.
+  // Gathered by bands of rows on both cores (a median does not depend on the values' order):
+  // each band's values counted, then written straight to its place in one list.
   const auto scales = [&](bool facing_only) {
-    std::vector<double> out;
-    for (int y = 0; y + 1 < H; ++y)
-      for (int x = 0; x + 1 < W; ++x) {
-        if (m.at(x, y) < 0.5f || m.at(x + 1, y) < 0.5f || m.at(x, y + 1) < 0.5f) continue;
-        if (facing_only && !(a.normal.at(x, y, 2) > 0.7f)) continue;
-        const double dux = wrapped(a.uv.at(x + 1, y, 0) - a.uv.at(x, y, 0), 1) * tw;
-        const double dvx = wrapped(a.uv.at(x + 1, y, 1) - a.uv.at(x, y, 1), 1) * th;
-        const double duy = wrapped(a.uv.at(x, y + 1, 0) - a.uv.at(x, y, 0), 1) * tw;
-        const double dvy = wrapped(a.uv.at(x, y + 1, 1) - a.uv.at(x, y, 1), 1) * th;
-        const double area = std::abs(dux * dvy - dvx * duy);  // texture px² per drawing px²
-        if (!(area > 0) || !std::isfinite(area)) continue;
-        out.push_back(1 / std::sqrt(area));
-      }
+    const auto scale_at = [&](int x, int y) {  // 0 where the pixel gives none
+      if (m.at(x, y) < 0.5f || m.at(x + 1, y) < 0.5f || m.at(x, y + 1) < 0.5f) return 0.0;
+      if (facing_only && !(a.normal.at(x, y, 2) > 0.7f)) return 0.0;
+      const double dux = wrapped(a.uv.at(x + 1, y, 0) - a.uv.at(x, y, 0), 1) * tw;
+      const double dvx = wrapped(a.uv.at(x + 1, y, 1) - a.uv.at(x, y, 1), 1) * th;
+      const double duy = wrapped(a.uv.at(x, y + 1, 0) - a.uv.at(x, y, 0), 1) * tw;
+      const double dvy = wrapped(a.uv.at(x, y + 1, 1) - a.uv.at(x, y, 1), 1) * th;
+      const double area = std::abs(dux * dvy - dvx * duy);  // texture px² per drawing px²
+      if (!(area > 0) || !std::isfinite(area)) return 0.0;
+      return 1 / std::sqrt(area);
+    };
+    constexpr int kBand = 64;
+    const int rows = std::max(0, H - 1);
+    std::vector<std::size_t> start(static_cast<std::size_t>((rows + kBand - 1) / kBand) + 1, 0);
+    parallel_for_rows(rows, kBand, [&](int y0, int y1, int) {
+      std::size_t n = 0;
+      for (int y = y0; y < y1; ++y)
+        for (int x = 0; x + 1 < W; ++x) n += scale_at(x, y) > 0 ? 1 : 0;
+      start[static_cast<std::size_t>(y0 / kBand) + 1] = n;
+    });
+    for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+    std::vector<double> out(start.back());
+    parallel_for_rows(rows, kBand, [&](int y0, int y1, int) {
+      std::size_t k = start[static_cast<std::size_t>(y0 / kBand)];
+      for (int y = y0; y < y1; ++y)
+        for (int x = 0; x + 1 < W; ++x)
+          if (const double v = scale_at(x, y); v > 0) out[k++] = v;
+    });
     return out;
   };
   std::vector<double> v = scales(true);

@@ -251,9 +251,17 @@ void lloyd(const Level& L, std::vector<Vec2>& sites, int iterations, double omeg
 // image of doubles less at every view size).
 double lloyd_weight(const std::vector<double>& ink, std::size_t i) { return ink[i] * ink[i]; }
 
+// (The largest is the same whichever core found it.)
 double max_lloyd_weight(const std::vector<double>& ink) {
+  constexpr std::size_t kChunk = std::size_t{1} << 18;
+  std::vector<double> chunk_max((ink.size() + kChunk - 1) / kChunk, 0.0);
+  parallel_for(ink.size(), kChunk, [&](std::size_t b, std::size_t e, int) {
+    double m = 0;
+    for (std::size_t i = b; i < e; ++i) m = std::max(m, lloyd_weight(ink, i));
+    chunk_max[b / kChunk] = m;
+  });
   double wmax = 0;
-  for (std::size_t i = 0; i < ink.size(); ++i) wmax = std::max(wmax, lloyd_weight(ink, i));
+  for (double m : chunk_max) wmax = std::max(wmax, m);
   return wmax;
 }
 
@@ -268,16 +276,24 @@ Level make_level(const std::vector<double>& ink, int w, int h, int factor) {
   const double norm = kWeightScale / (wmax * factor * factor);
   const auto quantise = [&](double sum) { return static_cast<std::uint32_t>(std::max(1.0, std::round(sum * norm))); };
   if (factor == 1) {  // a level pixel's sum is its one pixel's weight
-    for (std::size_t i = 0; i < L.wq.size(); ++i)
-      if (const double v = lloyd_weight(ink, i); v > 0) L.wq[i] = quantise(v);
+    parallel_for(L.wq.size(), std::size_t{1} << 18, [&](std::size_t b, std::size_t e, int) {
+      for (std::size_t i = b; i < e; ++i)
+        if (const double v = lloyd_weight(ink, i); v > 0) L.wq[i] = quantise(v);
+    });
     return L;
   }
-  std::vector<double> sum(L.wq.size(), 0.0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      sum[static_cast<std::size_t>(y / factor) * L.w + x / factor] += lloyd_weight(ink, static_cast<std::size_t>(y) * w + x);
-  for (std::size_t i = 0; i < sum.size(); ++i)
-    if (sum[i] > 0) L.wq[i] = quantise(sum[i]);
+  // By rows of the level: each level pixel sums its image pixels in the same order (rows down,
+  // then along each row) whichever core takes it.
+  parallel_for_rows(L.h, 16, [&](int ly0, int ly1, int) {
+    std::vector<double> sum(static_cast<std::size_t>(L.w));
+    for (int ly = ly0; ly < ly1; ++ly) {
+      std::fill(sum.begin(), sum.end(), 0.0);
+      for (int y = ly * factor; y < std::min(h, (ly + 1) * factor); ++y)
+        for (int x = 0; x < w; ++x) sum[static_cast<std::size_t>(x / factor)] += lloyd_weight(ink, static_cast<std::size_t>(y) * w + x);
+      for (int lx = 0; lx < L.w; ++lx)
+        if (sum[static_cast<std::size_t>(lx)] > 0) L.wq[static_cast<std::size_t>(ly) * L.w + lx] = quantise(sum[static_cast<std::size_t>(lx)]);
+    }
+  });
   return L;
 }
 
@@ -338,19 +354,21 @@ std::vector<Vec2> place_stipples_releasing(const Image& coverage, const StippleO
   std::vector<double> table(kTable + 1);
   for (int i = 0; i <= kTable; ++i) table[static_cast<std::size_t>(i)] = stipple_ink_for_coverage(static_cast<double>(i) / kTable);
   std::vector<double> ink(np);
-  double total = 0;
-  for (std::size_t i = 0; i < np; ++i) {
-    const float c = clean(src[i]);
-    if (c <= 0) {
-      ink[i] = 0;
-      continue;
+  parallel_for(np, std::size_t{1} << 18, [&](std::size_t b, std::size_t e, int) {
+    for (std::size_t i = b; i < e; ++i) {
+      const float c = clean(src[i]);
+      if (c <= 0) {
+        ink[i] = 0;
+        continue;
+      }
+      const double t = static_cast<double>(c) * kTable;
+      const int k = std::min(kTable - 1, static_cast<int>(t));
+      const double f = t - k;
+      ink[i] = std::max(1e-9, table[static_cast<std::size_t>(k)] * (1 - f) + table[static_cast<std::size_t>(k) + 1] * f);
     }
-    const double t = static_cast<double>(c) * kTable;
-    const int k = std::min(kTable - 1, static_cast<int>(t));
-    const double f = t - k;
-    ink[i] = std::max(1e-9, table[static_cast<std::size_t>(k)] * (1 - f) + table[static_cast<std::size_t>(k) + 1] * f);
-    total += ink[i];
-  }
+  });
+  double total = 0;  // summed in pixel order, as hilbert_init sums it
+  for (double v : ink) total += v;
   if (release) *release = {};
   if (total <= 0) return {};
   const double d = options.dot_diameter_px;
