@@ -388,7 +388,9 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
     cv::Mat known(H, W, CV_32F);
     {
       auto* p = known.ptr<float>();
-      for (std::size_t i = 0; i < t.pixel_count(); ++i) p[i] = a.mask.data()[i] >= 0.5f ? 1.0f : 0.0f;
+      parallel_for(t.pixel_count(), std::size_t{1} << 18, [&](std::size_t b, std::size_t e, int) {
+        for (std::size_t i = b; i < e; ++i) p[i] = a.mask.data()[i] >= 0.5f ? 1.0f : 0.0f;
+      });
       for (std::size_t k : unknown) p[k] = 0;
     }
     // Coarse scales are blurred on a grid shrunk by sigma / 4 (area averaging keeps the sums'
@@ -441,8 +443,10 @@ Image diffuse_tone(const Abstraction& a, Abstraction* release) {
       if (all) break;
     }
   }
-  for (std::size_t i = 0; i < t.pixel_count(); ++i)
-    if (a.mask.data()[i] < 0.5f) t.data()[i] = 1;
+  parallel_for(t.pixel_count(), std::size_t{1} << 18, [&](std::size_t b, std::size_t e, int) {
+    for (std::size_t i = b; i < e; ++i)
+      if (a.mask.data()[i] < 0.5f) t.data()[i] = 1;
+  });
   for (std::size_t k = 0; k < unknown.size(); ++k) t.data()[unknown[k]] = fill[k];
   return t;
 }
