@@ -41,6 +41,31 @@ double area_above(const Image& k, double t) {
   return n;
 }
 
+// farther_from_edge answers as the whole view's distance transform does, pixel by pixel, on
+// masks with holes, a frame-touching part and an empty mask, at limits round the distances.
+TEST(HighlightContrast, FartherFromEdgeAgreesWithTheDistanceTransform) {
+  const int w = 61, h = 47;
+  Image blobs = Image::gray(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double a = std::hypot(x - 25.0, y - 22.0), b = std::hypot(x - 55.0, y - 5.0);
+      blobs.at(x, y) = (a < 20 && std::hypot(x - 30.0, y - 20.0) > 4) || b < 9 ? 1.0f : 0.0f;
+    }
+  for (const bool whole : {false, true}) {
+    const Image m = whole ? Image() : blobs;
+    const Image d = distance_to_edge(m, w, h);
+    int checked = 0;
+    for (double limit : {-1.0, 0.0, 0.99, 1.0, 1.5, 2.2360679, 3.0, 4.5, 7.07, 12.0, 30.0, 80.0})
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const bool expected = static_cast<double>(d.at(x, y)) > limit;
+          ASSERT_EQ(farther_from_edge(m, w, h, x, y, limit), expected) << x << "," << y << " limit " << limit << " distance " << d.at(x, y);
+          ++checked;
+        }
+    EXPECT_EQ(checked, 12 * w * h);
+  }
+}
+
 TEST(HighlightContrast, DiffuseSurfaceHasNone) {
   // A diffuse gradient (the lit side of a sphere, say) and no specular: no contrast anywhere.
   Image d = constant(0);

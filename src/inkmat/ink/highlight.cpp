@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 
 #include <opencv2/imgproc.hpp>
@@ -110,6 +111,26 @@ Image distance_to_edge(const Image& mask, int w, int h) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) out.at(x, y) = dist.at<float>(y + 1, x + 1);
   return out;
+}
+
+bool farther_from_edge(const Image& mask, int w, int h, int x, int y, double limit_px) {
+  if (x < 0 || y < 0 || x >= w || y >= h || !on(mask, x, y)) return 0 > limit_px;
+  if (!(limit_px >= 0)) return true;  // an object pixel is at least 1 from the edge
+  // The nearest off-object pixel centre within the square of half-width R (pixels beyond the
+  // view are off): if there is none, every one is more than R > limit away; if there is, one
+  // outside the square is more than R away, so only a nearer one can answer no.
+  const int R = static_cast<int>(std::min<double>(std::ceil(limit_px) + 1, std::max(w, h) + 1.0));
+  std::int64_t best = -1;
+  for (int yy = y - R; yy <= y + R; ++yy)
+    for (int xx = x - R; xx <= x + R; ++xx) {
+      const bool off = xx < 0 || yy < 0 || xx >= w || yy >= h || !on(mask, xx, yy);
+      if (!off) continue;
+      const std::int64_t dx = xx - x, dy = yy - y, d2 = dx * dx + dy * dy;
+      if (best < 0 || d2 < best) best = d2;
+    }
+  if (best < 0) return true;
+  // As the transform (DIST_MASK_PRECISE) gives it: the float root of the squared distance.
+  return static_cast<double>(std::sqrt(static_cast<float>(best))) > limit_px;
 }
 
 Image object_median(const Image& values, const Image& mask, double window_px) {
@@ -277,11 +298,10 @@ std::vector<SmallHighlight> small_highlights(const Image& contrast_untextured, c
   std::vector<SmallHighlight> out;
   const int w = contrast_untextured.width(), h = contrast_untextured.height();
   if (w == 0 || h == 0) return out;
-  const Image to_edge = distance_to_edge(mask, w, h);
   const double edge = kEdgeNear * std::max(w, h);
   for (const ContrastRegion& r : contrast_regions(contrast_untextured, mask, kSmallFrom * threshold)) {
     const int x = static_cast<int>(r.peak.x), y = static_cast<int>(r.peak.y);
-    if (r.peak_contrast < kSmallPeakAbove * threshold || !(static_cast<double>(to_edge.at(x, y)) > edge)) continue;
+    if (r.peak_contrast < kSmallPeakAbove * threshold || !farther_from_edge(mask, w, h, x, y, edge)) continue;
     const double coverage = 1 - std::clamp(static_cast<double>(diffuse_tone.at(x, y)), 0.0, 1.0);
     const double s = spacing_px(coverage);
     if (!(s > 0) || !std::isfinite(s)) continue;

@@ -77,6 +77,9 @@ std::vector<ContrastRegion> contrast_regions(const Image& contrast, const Image&
 /// (`mask` < 0.5; an empty mask is all object), pixels beyond the view counting as off it; 0
 /// off the object.
 Image distance_to_edge(const Image& mask, int width, int height);
+/// Whether distance_to_edge(mask, width, height).at(x, y) > limit_px, asked of one pixel: the
+/// same answer, from the pixels within limit_px + 1 of it alone.
+bool farther_from_edge(const Image& mask, int width, int height, int x, int y, double limit_px);
 
 /// The median of `values` (clamped to [0, 1], 8-bit steps) over a square window of `window_px`
 /// on the object alone: outside it the values are extended from the nearest object pixel.
