@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <inkmat/core/hash.h>
+#include <inkmat/core/image.h>
 #include <inkmat/core/parallel.h>
 #include <inkmat/ink/hilbert.h>
 
@@ -44,17 +45,21 @@ double coverage_of_ink(double x) {
 
 float clean(float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; }
 
+// The nominal ink per pixel: a view-sized plane, written on both cores, never zeroed first
+// (ImageAllocator).
+using InkPlane = std::vector<double, ImageAllocator<double>>;
+
 struct Level {
   int w = 0, h = 0;
   double scale = 1;  // full-resolution pixels per level pixel
-  std::vector<std::uint32_t> wq;  // quantised Lloyd weight, 0 = no ink
+  std::vector<std::uint32_t, ImageAllocator<std::uint32_t>> wq;  // quantised Lloyd weight, 0 = no ink
 };
 
 constexpr double kWeightScale = 1 << 20;
 
 // The first dots: one wherever the density accumulated along the Hilbert curve
 // (ink/hilbert.h) passes another 1/count of its total.
-std::vector<Vec2> hilbert_init(const std::vector<double>& density, int w, int h, int count, std::uint64_t seed) {
+std::vector<Vec2> hilbert_init(const InkPlane& density, int w, int h, int count, std::uint64_t seed) {
   double total = 0;
   for (double v : density) total += v;
   std::vector<Vec2> pts;
@@ -249,10 +254,10 @@ void lloyd(const Level& L, std::vector<Vec2>& sites, int iterations, double omeg
 
 // The Lloyd weight of a pixel: its ink squared (computed where it is read, not stored: an
 // image of doubles less at every view size).
-double lloyd_weight(const std::vector<double>& ink, std::size_t i) { return ink[i] * ink[i]; }
+double lloyd_weight(const InkPlane& ink, std::size_t i) { return ink[i] * ink[i]; }
 
 // (The largest is the same whichever core found it.)
-double max_lloyd_weight(const std::vector<double>& ink) {
+double max_lloyd_weight(const InkPlane& ink) {
   constexpr std::size_t kChunk = std::size_t{1} << 18;
   std::vector<double> chunk_max((ink.size() + kChunk - 1) / kChunk, 0.0);
   parallel_for(ink.size(), kChunk, [&](std::size_t b, std::size_t e, int) {
@@ -265,20 +270,25 @@ double max_lloyd_weight(const std::vector<double>& ink) {
   return wmax;
 }
 
-Level make_level(const std::vector<double>& ink, int w, int h, int factor) {
+Level make_level(const InkPlane& ink, int w, int h, int factor) {
   Level L;
   L.w = (w + factor - 1) / factor;
   L.h = (h + factor - 1) / factor;
   L.scale = factor;
-  L.wq.assign(static_cast<std::size_t>(L.w) * L.h, 0);
   const double wmax = max_lloyd_weight(ink);
-  if (wmax <= 0) return L;
+  if (wmax <= 0) {
+    L.wq.assign(static_cast<std::size_t>(L.w) * L.h, 0);
+    return L;
+  }
+  L.wq.resize(static_cast<std::size_t>(L.w) * L.h);  // every entry written below
   const double norm = kWeightScale / (wmax * factor * factor);
   const auto quantise = [&](double sum) { return static_cast<std::uint32_t>(std::max(1.0, std::round(sum * norm))); };
   if (factor == 1) {  // a level pixel's sum is its one pixel's weight
     parallel_for(L.wq.size(), std::size_t{1} << 18, [&](std::size_t b, std::size_t e, int) {
-      for (std::size_t i = b; i < e; ++i)
-        if (const double v = lloyd_weight(ink, i); v > 0) L.wq[i] = quantise(v);
+      for (std::size_t i = b; i < e; ++i) {
+        const double v = lloyd_weight(ink, i);
+        L.wq[i] = v > 0 ? quantise(v) : 0;
+      }
     });
     return L;
   }
@@ -290,15 +300,17 @@ Level make_level(const std::vector<double>& ink, int w, int h, int factor) {
       std::fill(sum.begin(), sum.end(), 0.0);
       for (int y = ly * factor; y < std::min(h, (ly + 1) * factor); ++y)
         for (int x = 0; x < w; ++x) sum[static_cast<std::size_t>(x / factor)] += lloyd_weight(ink, static_cast<std::size_t>(y) * w + x);
-      for (int lx = 0; lx < L.w; ++lx)
-        if (sum[static_cast<std::size_t>(lx)] > 0) L.wq[static_cast<std::size_t>(ly) * L.w + lx] = quantise(sum[static_cast<std::size_t>(lx)]);
+      for (int lx = 0; lx < L.w; ++lx) {
+        const double v = sum[static_cast<std::size_t>(lx)];
+        L.wq[static_cast<std::size_t>(ly) * L.w + lx] = v > 0 ? quantise(v) : 0;
+      }
     }
   });
   return L;
 }
 
 // A level `up` times finer than the image (each pixel split into up x up cells of its weight).
-Level make_fine_level(const std::vector<double>& ink, int w, int h, int up) {
+Level make_fine_level(const InkPlane& ink, int w, int h, int up) {
   Level L;
   L.w = w * up;
   L.h = h * up;
@@ -353,7 +365,7 @@ std::vector<Vec2> place_stipples_releasing(const Image& coverage, const StippleO
   constexpr int kTable = 4096;
   std::vector<double> table(kTable + 1);
   for (int i = 0; i <= kTable; ++i) table[static_cast<std::size_t>(i)] = stipple_ink_for_coverage(static_cast<double>(i) / kTable);
-  std::vector<double> ink(np);
+  InkPlane ink(np);
   parallel_for(np, std::size_t{1} << 18, [&](std::size_t b, std::size_t e, int) {
     for (std::size_t i = b; i < e; ++i) {
       const float c = clean(src[i]);
