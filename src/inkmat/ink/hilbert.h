@@ -19,36 +19,15 @@
 
 namespace inkmat {
 
-/// Hilbert index d -> cell (x, y) on an n x n grid, n a power of two.
-inline void hilbert_d2xy(std::uint32_t n, std::uint64_t d, std::uint32_t& x, std::uint32_t& y) {
-  std::uint64_t t = d;
-  x = y = 0;
-  for (std::uint32_t s = 1; s < n; s *= 2) {
-    const std::uint32_t rx = 1 & static_cast<std::uint32_t>(t / 2);
-    const std::uint32_t ry = 1 & static_cast<std::uint32_t>(t ^ rx);
-    if (ry == 0) {
-      if (rx == 1) {
-        x = s - 1 - x;
-        y = s - 1 - y;
-      }
-      std::swap(x, y);
-    }
-    x += s * rx;
-    y += s * ry;
-    t /= 4;
-  }
-}
-
-inline constexpr std::uint32_t kHilbertBlock = 16;
-
 namespace hilbert_detail {
 
-// The steps of hilbert_d2xy above a block (s = 16 .. n/2) applied to (x, y), for block q.
-inline void upper_steps(std::uint32_t n, std::uint64_t q, std::int64_t& x, std::int64_t& y) {
-  std::uint64_t t = q;
-  for (std::uint32_t s = kHilbertBlock; s < n; s *= 2) {
-    const std::int64_t rx = 1 & static_cast<std::int64_t>(t / 2);
-    const std::int64_t ry = 1 & static_cast<std::int64_t>(t ^ static_cast<std::uint64_t>(rx));
+// The steps of the index-to-cell map at scales s = from, 2 from, ... < n, on (x, y) so far
+// (t: the index's bits from that scale up). Each is affine in (x, y).
+template <class T>
+void steps(std::uint32_t from, std::uint32_t n, std::uint64_t t, T& x, T& y) {
+  for (std::uint32_t s = from; s < n; s *= 2) {
+    const T rx = 1 & static_cast<T>(t / 2);
+    const T ry = 1 & static_cast<T>(t ^ static_cast<std::uint64_t>(rx));
     if (ry == 0) {
       if (rx == 1) {
         x = s - 1 - x;
@@ -63,6 +42,14 @@ inline void upper_steps(std::uint32_t n, std::uint64_t q, std::int64_t& x, std::
 }
 
 }  // namespace hilbert_detail
+
+/// Hilbert index d -> cell (x, y) on an n x n grid, n a power of two.
+inline void hilbert_d2xy(std::uint32_t n, std::uint64_t d, std::uint32_t& x, std::uint32_t& y) {
+  x = y = 0;
+  hilbert_detail::steps<std::uint32_t>(1, n, d, x, y);
+}
+
+inline constexpr std::uint32_t kHilbertBlock = 16;
 
 /// Calls visit(x, y) for the cells of a w x h grid in Hilbert order, skipping the aligned
 /// 16 x 16 blocks for which wanted_block(bx, by) (block column and row) is false; stops early
@@ -92,9 +79,9 @@ void hilbert_walk(int w, int h, const WantedBlock& wanted_block, const Visit& vi
   for (std::uint64_t q = 0; q < blocks; ++q) {
     // global = o + local.x * (xx, yx) + local.y * (xy, yy): a signed permutation and a shift.
     std::int64_t ox = 0, oy = 0, x1 = 1, y1 = 0, x2 = 0, y2 = 1;
-    hilbert_detail::upper_steps(n, q, ox, oy);
-    hilbert_detail::upper_steps(n, q, x1, y1);
-    hilbert_detail::upper_steps(n, q, x2, y2);
+    hilbert_detail::steps<std::int64_t>(kHilbertBlock, n, q, ox, oy);
+    hilbert_detail::steps<std::int64_t>(kHilbertBlock, n, q, x1, y1);
+    hilbert_detail::steps<std::int64_t>(kHilbertBlock, n, q, x2, y2);
     const std::int64_t xx = x1 - ox, yx = y1 - oy, xy = x2 - ox, yy = y2 - oy;
     const std::int64_t corner_x = std::min(ox, ox + last * (xx + xy)), corner_y = std::min(oy, oy + last * (yx + yy));
     if (corner_x >= w || corner_y >= h) continue;
