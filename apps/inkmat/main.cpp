@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   // The cache of derived images (core/cache.h): a folder shared by processes, and its size.
   std::string cache_dir, cache_size = "4G";
   app.add_option("--cache-dir", cache_dir,
-                 "keep pre-convolved environments and procedural maps in this folder for later runs, which "
+                 "keep pre-convolved environments, decoded light probes and procedural maps in this folder for later runs, which "
                  "may run at the same time (default: $INKMAT_CACHE_DIR, else none)")
       ->type_name("DIR");
   app.add_option("--cache-size", cache_size, "the cache folder's size limit (default 4G): past it, the entries used least recently go")
