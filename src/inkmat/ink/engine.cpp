@@ -42,6 +42,17 @@ bool on_object(const Image& mask, const Vec2& p) {
   return x >= 0 && y >= 0 && x < mask.width() && y < mask.height() && mask.at(x, y) >= 0.5f;
 }
 
+// f(x, y) at every pixel on the object (mask >= 1/2), rows on both cores: for per-pixel
+// updates that read and write that pixel alone.
+template <class F>
+void for_each_object_pixel(const Image& mask, const F& f) {
+  parallel_for_rows(mask.height(), 64, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < mask.width(); ++x)
+        if (mask.at(x, y) >= 0.5f) f(x, y);
+  });
+}
+
 double sample_nearest(const Image& img, const Vec2& p) {
   const int x = std::clamp(static_cast<int>(std::floor(p.x)), 0, img.width() - 1);
   const int y = std::clamp(static_cast<int>(std::floor(p.y)), 0, img.height() - 1);
@@ -791,21 +802,14 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   if (highlights) {
     contrast = highlight_contrast(tone_draw, a.specular_untextured, a.specular_textured, a.mask, R);
     release_free_memory(static_cast<double>(W) * H);
-    parallel_for_rows(H, 64, [&](int y0, int y1, int) {
-      for (int y = y0; y < y1; ++y)
-        for (int x = 0; x < W; ++x)
-          if (a.mask.at(x, y) >= 0.5f) {
-            const float s = std::max(0.0f, a.specular_untextured.at(x, y)), k = std::clamp(contrast.untextured.at(x, y), 0.0f, s);
-            tone_draw.at(x, y) = std::clamp(tone_draw.at(x, y) + s - k, 0.0f, 1.0f);
-          }
+    for_each_object_pixel(a.mask, [&](int x, int y) {
+      const float s = std::max(0.0f, a.specular_untextured.at(x, y)), k = std::clamp(contrast.untextured.at(x, y), 0.0f, s);
+      tone_draw.at(x, y) = std::clamp(tone_draw.at(x, y) + s - k, 0.0f, 1.0f);
     });
   }
   if (style.gloss == InkStyle::GlossMethod::plain)
-    parallel_for_rows(H, 64, [&](int y0, int y1, int) {
-      for (int y = y0; y < y1; ++y)
-        for (int x = 0; x < W; ++x)
-          if (a.mask.at(x, y) >= 0.5f)
-            tone_draw.at(x, y) = std::min(1.0f, tone_draw.at(x, y) + std::max(0.0f, a.specular_textured.at(x, y)));
+    for_each_object_pixel(a.mask, [&](int x, int y) {
+      tone_draw.at(x, y) = std::min(1.0f, tone_draw.at(x, y) + std::max(0.0f, a.specular_textured.at(x, y)));
     });
   if (release) {  // the target tone is all the marks read of the speculars from here on
     release->specular_textured = {};
@@ -813,11 +817,7 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
     release_free_memory(static_cast<double>(W) * H);
   }
   Image coverage = Image::gray(W, H);
-  parallel_for_rows(H, 64, [&](int y0, int y1, int) {
-    for (int y = y0; y < y1; ++y)
-      for (int x = 0; x < W; ++x)
-        if (a.mask.at(x, y) >= 0.5f) coverage.at(x, y) = 1 - tone_draw.at(x, y);
-  });
+  for_each_object_pixel(a.mask, [&](int x, int y) { coverage.at(x, y) = 1 - tone_draw.at(x, y); });
   enforce_tone_mark_budget(coverage, style, pen, d, release != nullptr);
 
   // §5.4's visible texture: its claim on the object capped, at the object's median tone.
