@@ -146,7 +146,7 @@ double iou(const cv::Mat& a, const cv::Mat& b) {
 
 /// The default scene drawn at a small size, in plotting order, on a small sheet (so that the
 /// PNG can be fine enough for the pen's edge to be a small part of its ink).
-PipelineDrawing default_drawing(InkStyle::Marks marks) {
+PipelineDrawing default_drawing(InkStyle::Marks marks, double plotter_step_mm = 0) {
   Scene scene = default_scene();
   scene.camera.width = scene.camera.height = 160;
   InkStyle style = scene_style(scene);
@@ -155,6 +155,7 @@ PipelineDrawing default_drawing(InkStyle::Marks marks) {
   style.page.paper_width_mm = style.page.paper_height_mm = 60;
   style.page.fit = true;
   style.page.margin_mm = 5;
+  style.plotter.step_mm = plotter_step_mm;
   PipelineOptions options;
   options.supersample = 1;
   options.styles = {style};
@@ -206,29 +207,37 @@ TEST_P(PlotFilesMatchThePng, GcodeAndHpglReadBackAndRasterisedCoverTheSameInk) {
   dump_difference(gcode, fine, name + "_gcode");
   EXPECT_GE(iou(gcode, fine), 0.98) << "G-code against the PNG";
   // HPGL at 20 px a millimetre, where its unit (0.025 mm, a 7475A's step) is half a pixel. That
-  // step is 5% of a 0.5 mm dot, so a stipple drawing's dots move by up to it: against the drawing
-  // itself HPGL reaches IoU 0.96 on stipples (0.98 on hatching), and against the same marks at
-  // its step (the grid rounding done here, apart from the writer), 0.98.
-  PipelineDrawing on_grid = drawn;
-  const PageLayout& L = plan.layout;
-  for (DrawingLayer& layer : on_grid.drawing.layers) {
-    const auto snap = [&](Vec2& p) {
-      const double x = std::round((L.offset_x_mm + p.x * L.mm_per_px) * 40) / 40;
-      const double y = sheet_h - std::round((sheet_h - (L.offset_y_mm + p.y * L.mm_per_px)) * 40) / 40;
-      p = {(x - L.offset_x_mm) / L.mm_per_px, (y - L.offset_y_mm) / L.mm_per_px};
-    };
-    for (Polyline& st : layer.strokes)
-      for (Vec2& p : st.points) snap(p);
-    for (Vec2& p : layer.dots) snap(p);
-  }
-  const cv::Mat coarse = png_ink(drawn, 508, dir), coarse_on_grid = png_ink(on_grid, 508, dir);
-  const cv::Mat hpgl = rasterise(read_hpgl(plan_to_hpgl(plan), sheet_h), pen, 20, coarse.cols, coarse.rows);
-  dump_difference(hpgl, coarse, name + "_hpgl");
+  // step is 5% of a 0.5 mm dot: a stipple drawing left off the step (the library's default) has
+  // its dots moved by up to half of it, IoU 0.96 on stipples (0.98 on hatching). With the
+  // plotter's step (`plotter.step_mm`, what `--hpgl` does by default) the drawing is put on the
+  // step before any output, and its PNG shows what the plotter draws.
+  const cv::Mat coarse = png_ink(drawn, 508, dir);
+  const cv::Mat hpgl_off_step = rasterise(read_hpgl(plan_to_hpgl(plan), sheet_h), pen, 20, coarse.cols, coarse.rows);
+  EXPECT_GE(iou(hpgl_off_step, coarse), GetParam() == InkStyle::Marks::stipple ? 0.96 : 0.98) << "HPGL off the step";
+  const PipelineDrawing stepped = default_drawing(GetParam(), 1 / kHpglUnitsPerMm);
+  const PlotPlan stepped_plan = plan_plot(stepped.drawing, stepped.style.page, stepped.style.plotter);
+  const std::string hpgl_text = plan_to_hpgl(stepped_plan);
+  const cv::Mat stepped_png = png_ink(stepped, 508, dir);
+  const cv::Mat hpgl = rasterise(read_hpgl(hpgl_text, sheet_h), pen, 20, stepped_png.cols, stepped_png.rows);
+  dump_difference(hpgl, stepped_png, name + "_hpgl");
   RecordProperty("iou_gcode", std::to_string(iou(gcode, fine)));
-  RecordProperty("iou_hpgl", std::to_string(iou(hpgl, coarse)));
-  RecordProperty("iou_hpgl_grid", std::to_string(iou(hpgl, coarse_on_grid)));
-  EXPECT_GE(iou(hpgl, coarse_on_grid), 0.98) << "HPGL against the PNG of its grid";
-  EXPECT_GE(iou(hpgl, coarse), GetParam() == InkStyle::Marks::stipple ? 0.96 : 0.98) << "HPGL against the PNG";
+  RecordProperty("iou_hpgl", std::to_string(iou(hpgl, stepped_png)));
+  RecordProperty("iou_hpgl_off_step", std::to_string(iou(hpgl_off_step, coarse)));
+  EXPECT_GE(iou(hpgl, stepped_png), 0.98) << "HPGL against the PNG";
+  // On the step every point is a whole number of plotter units (no rounding left to the writer),
+  // and the drawing is the same one moved by at most half a step.
+  const PageLayout& L = stepped_plan.layout;
+  double largest_off_grid = 0;
+  for (const PlotLayer& layer : plan_plot(stepped.drawing, stepped.style.page, PlotterSettings{}).layers)
+    for (const std::vector<Vec2>& path : layer.paths)
+      for (const Vec2& p : path) {
+        const double u = p.x * kHpglUnitsPerMm, v = (L.sheet_height_mm - p.y) * kHpglUnitsPerMm;
+        largest_off_grid = std::max({largest_off_grid, std::abs(u - std::round(u)), std::abs(v - std::round(v))});
+      }
+  EXPECT_LT(largest_off_grid, 1e-6) << "plotter units";
+  const PlotMotion& off_step = drawn.engine_order.total;
+  EXPECT_EQ(stepped.engine_order.total.lifts, off_step.lifts) << "the same marks";
+  EXPECT_NEAR(stepped.engine_order.total.pen_down_mm, off_step.pen_down_mm, 0.01 * off_step.pen_down_mm);
 
   // The other corners and axis directions and the z lift say the same marks.
   for (const auto origin : {PlotterSettings::Origin::bottom_left, PlotterSettings::Origin::top_left})
@@ -365,6 +374,17 @@ TEST(PlotFiles, SameSeedSameBytesAndTheCliWritesThem) {
   EXPECT_NE(svg.find("stroke=\"#236\""), std::string::npos);
   const std::string record = testing::read_text(dir.file("d.settings.json"));
   EXPECT_NE(record.find("\"engine_order\""), std::string::npos);
+  // With --hpgl the drawing is on the plotter's step, which the record keeps: drawn again from it
+  // without --hpgl, it is the same SVG. Without --hpgl, no step.
+  const nlohmann::json recorded = nlohmann::json::parse(record);
+  EXPECT_DOUBLE_EQ(recorded["style"]["plotter"]["step_mm"].get<double>(), 0.025);
+  ASSERT_EQ(testing::run_cli("render -q --default --resolution 128 --settings " + dir.file("d.settings.json") + " -o " +
+                             dir.file("again.svg")).exit_code, 0);
+  EXPECT_EQ(testing::read_text(dir.file("again.svg")), svg);
+  ASSERT_EQ(testing::run_cli("render -q --default --resolution 128 --style hatch --settings " + settings + " -o " +
+                             dir.file("off.svg")).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(testing::read_text(dir.file("off.settings.json")))["style"]["plotter"]["step_mm"], 0);
+  EXPECT_NE(testing::read_text(dir.file("off.svg")), svg) << "off the step, the marks are where the engine put them";
 
   // One file per layer on request.
   const testing::CommandResult r = testing::run_cli("render -q --default --resolution 64 -o " + dir.file("e.svg") + " --gcode " +
@@ -392,6 +412,8 @@ TEST(PlotFiles, BadPenPageAndPlotterSettingsNameTheirJsonPath) {
       {R"({"plotter": {"gcode": {"pen_up": "M5 ; up"}}})", "style.plotter.gcode.pen_up"},
       {R"({"plotter": {"gcode": {"lift": "z", "z_up_mm": -1}}})", "style.plotter.gcode.z_up_mm"},
       {R"({"plotter": {"pen_down_speed_mm_s": 0}})", "style.plotter.pen_down_speed_mm_s"},
+      {R"({"plotter": {"step_mm": 2}})", "style.plotter.step_mm"},
+      {R"({"plotter": {"step_mm": "fine"}})", "style.plotter.step_mm"},
   };
   TempDir dir;
   for (const Bad& c : cases) {

@@ -182,7 +182,7 @@ TEST(SettingsTables, StyleJsonHasExactlyTheTablesKeys) {
   std::sort(written.begin(), written.end());
   std::sort(listed.begin(), listed.end());
   EXPECT_EQ(written, listed);
-  EXPECT_EQ(listed.size(), 69u);
+  EXPECT_EQ(listed.size(), 70u);
 }
 
 TEST(SettingsTables, StyleEnumsSuggestTheClosestName) {

@@ -359,7 +359,8 @@ std::vector<std::string> run_job(const Job& job, const std::string& manifest, co
   }
   // The SVG is the drawing's record (with its settings.json beside it): always written.
   if (a.svg.empty()) a.svg = file("svg");
-  const inkmat::InkStyle style = inkmat::scene_style(scene);
+  inkmat::InkStyle style = inkmat::scene_style(scene);
+  style.plotter.step_mm = inkmat::resolved_plotter_step_mm(style.plotter, !a.hpgl.empty());  // as `render` does
   inkmat::PipelineOptions options;
   options.supersample = 1;
   options.styles = {style};

@@ -153,6 +153,9 @@ inkmat::InkStyle effective_style(const nlohmann::json& scene_style, const std::s
   if (!a.marks.empty()) s.marks = a.marks == "hatch" ? inkmat::InkStyle::Marks::hatch : inkmat::InkStyle::Marks::stipple;
   if (a.seed) s.seed = *a.seed;
   if (a.no_optimize) s.plotter.optimize = false;
+  // `auto`: the plotter's step is HPGL's when an HPGL file is asked for, so that the SVG and PNG
+  // beside it show the marks where the plotter draws them; the value used is recorded.
+  s.plotter.step_mm = inkmat::resolved_plotter_step_mm(s.plotter, !a.hpgl.empty());
   return s;
 }
 

@@ -69,6 +69,12 @@ struct PlotterSettings {
   double merge_tolerance_mm = 0.1;   // strokes whose ends lie this close are joined
   enum class Dots { point, circle };
   Dots dots = Dots::point;           // a dot: a pen-down at a point, or a circle of the pen's width
+  // The plotter's step: every mark's points are put on this grid of the sheet (from its
+  // bottom-left corner, as HPGL counts) before any output, so that the SVG and PNG show where the
+  // plotter will draw. kPlotterStepAuto: the HPGL unit when an HPGL file is written (the command
+  // line resolves it), none otherwise; 0: none.
+  static constexpr double kPlotterStepAuto = -1;
+  double step_mm = kPlotterStepAuto;
   // The motion model (AxiDraw-like defaults): trapezoidal moves at these speeds and acceleration,
   // and a fixed time for each pen lift (raise + lower).
   double pen_down_speed_mm_s = 95;

@@ -117,6 +117,11 @@ const SettingsTable<InkStyle>& style_table() {
     t.enumeration("plotter.dots", member(&S::plotter, &PS::dots), kDots,
         "how a plotter draws a dot: `point`, the pen lowered and raised at the point; `circle`, a circle "
         "of the pen's diameter drawn round it (G-code and HPGL; the SVG keeps discs)");
+    t.number_or_word("plotter.step_mm", member(&S::plotter, &PS::step_mm), NumberRange::closed(0, 1), "auto",
+        PS::kPlotterStepAuto,
+        "the plotter's step: every point of every mark is put on this grid of the sheet before any output, "
+        "so that the SVG and PNG show where the plotter draws; `auto`: 0.025 mm (the HP 7475A's unit) when "
+        "`--hpgl` is written, else none; `0`: none. `drawing.settings.json` records the value used", "mm");
     t.number("plotter.pen_down_speed_mm_s", member(&S::plotter, &PS::pen_down_speed_mm_s), NumberRange{0, 10000, true, false},
         "the plot-time model: drawing speed (AxiDraw's default, 25% of its 380 mm/s)", "mm/s");
     t.number("plotter.pen_up_speed_mm_s", member(&S::plotter, &PS::pen_up_speed_mm_s), NumberRange{0, 10000, true, false},

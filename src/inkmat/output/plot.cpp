@@ -109,7 +109,32 @@ PlotReport plot_report(const PlotPlan& plan, const PlotterSettings& plotter) {
   return report;
 }
 
+double resolved_plotter_step_mm(const PlotterSettings& plotter, bool writes_hpgl) {
+  if (plotter.step_mm != PlotterSettings::kPlotterStepAuto) return plotter.step_mm;
+  return writes_hpgl ? 1 / kHpglUnitsPerMm : 0;
+}
+
+void snap_to_plotter_step(Drawing& d, const PageSettings& page, double step_mm) {
+  if (!(step_mm > 0)) return;
+  const PageLayout L = page_layout(d.width, d.height, page);
+  const double h = L.sheet_height_mm;
+  // Through sheet millimetres and back; HPGL's y runs up from the bottom edge, so y is rounded
+  // as a height above it. A point that is not finite is left as it is (plan_plot skips it).
+  const auto snap = [&](Vec2& p) {
+    if (!finite(p)) return;
+    const double x = std::round((L.offset_x_mm + p.x * L.mm_per_px) / step_mm) * step_mm;
+    const double y = h - std::round((h - (L.offset_y_mm + p.y * L.mm_per_px)) / step_mm) * step_mm;
+    p = {(x - L.offset_x_mm) / L.mm_per_px, (y - L.offset_y_mm) / L.mm_per_px};
+  };
+  for (DrawingLayer& layer : d.layers) {
+    for (Polyline& stroke : layer.strokes)
+      for (Vec2& p : stroke.points) snap(p);
+    for (Vec2& p : layer.dots) snap(p);
+  }
+}
+
 PlotReport reorder_for_plotting(Drawing& d, const PageSettings& page, const PlotterSettings& plotter) {
+  snap_to_plotter_step(d, page, resolved_plotter_step_mm(plotter, false));
   PlotReport engine_order = plot_report(plan_plot(d, page, plotter), plotter);
   if (plotter.optimize) d = plot_order(d, page, plotter);
   return engine_order;
@@ -205,10 +230,9 @@ std::string plan_to_gcode(const PlotPlan& plan, const PlotterSettings& plotter, 
 }
 
 std::string plan_to_hpgl(const PlotPlan& plan) {
-  constexpr double kUnitsPerMm = 40;  // HP 7475A: 0.025 mm a plotter unit
   const double sheet_h = plan.layout.sheet_height_mm;
   const auto xy = [&](const Vec2& p) {
-    return std::to_string(std::llround(p.x * kUnitsPerMm)) + "," + std::to_string(std::llround((sheet_h - p.y) * kUnitsPerMm));
+    return std::to_string(std::llround(p.x * kHpglUnitsPerMm)) + "," + std::to_string(std::llround((sheet_h - p.y) * kHpglUnitsPerMm));
   };
   std::string out = "IN;\n";
   for (const PlotLayer& layer : plan.layers) {

@@ -64,8 +64,21 @@ PlotReport plot_report(const PlotPlan& plan, const PlotterSettings& plotter);
 /// The time of one trapezoidal move of `length_mm` from rest to rest.
 double move_seconds(double length_mm, double speed_mm_s, double acceleration_mm_s2);
 
-/// Puts `d` in plotting order (plot_order) and returns the report of the order it had (the
-/// engine's), for the before-and-after of `inkmat render`. `d` is unchanged when not optimising.
+/// HPGL's plotter unit: 40 a millimetre, the HP 7475A's step.
+inline constexpr double kHpglUnitsPerMm = 40;
+
+/// The step `plotter.step_mm` asks for: kPlotterStepAuto is HPGL's unit when an HPGL file is
+/// written, else 0 (none).
+double resolved_plotter_step_mm(const PlotterSettings& plotter, bool writes_hpgl);
+
+/// Puts every point of every mark of `d` on the sheet grid of `step_mm`, counted from the
+/// sheet's bottom-left corner (HPGL's origin), so that each moves by at most step/2 along each
+/// axis and the plotter's rounding moves it no further. Nothing happens for step_mm <= 0.
+void snap_to_plotter_step(Drawing& d, const PageSettings& page, double step_mm);
+
+/// Puts `d` on the plotter's step (snap_to_plotter_step, when `plotter.step_mm` > 0) and in
+/// plotting order (plot_order), and returns the report of the order it had (the engine's), for
+/// the before-and-after of `inkmat render`. `d` keeps its order when not optimising.
 PlotReport reorder_for_plotting(Drawing& d, const PageSettings& page, const PlotterSettings& plotter);
 
 /// {"layers": {id: {...}}, "total": {...}} with pen_down_mm, pen_up_mm, lifts, seconds.
