@@ -1,5 +1,5 @@
 // Environment lighting against brute-force Monte Carlo (issue: ≤ 2% relative error on the tone
-// and specular maps for a diffuse, a glossy n≈50 and a sharp n≈1000 lobe).
+// and specular maps for a diffuse, a glossy n≈50 and sharp n≈1000 and n≈6000 lobes).
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -81,7 +81,12 @@ struct Case {
   const char* name;
   double rho_d, rho_s, n;
 };
-const Case kCases[] = {{"diffuse", 0.8, 0.0, 1}, {"glossy n=50", 0.3, 0.5, 50}, {"sharp n=1000", 0.3, 0.5, 1000}};
+// n = 6000: about polished metal's, a lobe of 0.7 degrees (its map is convolved separably but
+// near the poles).
+const Case kCases[] = {{"diffuse", 0.8, 0.0, 1},
+                       {"glossy n=50", 0.3, 0.5, 50},
+                       {"sharp n=1000", 0.3, 0.5, 1000},
+                       {"sharp n=6000", 0.3, 0.5, 6000}};
 
 void check_environment(const std::shared_ptr<const EnvironmentMap>& env, const char* env_name) {
   // The reference must be much better than 2% itself: a sharp lobe over small bright sources

@@ -192,9 +192,10 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
     } else {
       // The same at every view and for every material with this exponent under this
       // environment: shared by the renders of a batch, a turntable, the gallery (core/cache.h).
-      // Version 1: bump it when convolved_moments, extract_spikes or splat_spikes change.
+      // Version 2 (the separable convolution): bump it when convolved_moments,
+      // convolve_separably, extract_spikes or splat_spikes change.
       if (!env_key_) env_key_ = CacheKeyBuilder("environment", 1).add(base).add(env_->rotation_deg()).key();
-      const CacheKey key = CacheKeyBuilder("env-sharp-lobe", 1)
+      const CacheKey key = CacheKeyBuilder("env-sharp-lobe", 2)
                                .add(&env_key_->hash, sizeof env_key_->hash)
                                .add(l.n)
                                .add(static_cast<std::int64_t>(kSharpSamples))
@@ -254,9 +255,13 @@ Image EnvironmentIntegrator::convolved_moments(const SpecularLobe& l, double tex
   w = std::clamp(w + (w & 1), 16, std::max(16, std::min(2048, 2 * base.width())));
   const int h = std::max(8, w / 2);
   Image convolved = moment_image(w, h);
+  // Sharp lobes away from the poles: a separable convolution (exact to second order in the
+  // lobe's width there); the rows it cannot do, and wide lobes, by filtered samples.
+  const std::vector<bool> done = l.n >= kSharpExponent ? convolve_separably(l, convolved) : std::vector<bool>(static_cast<std::size_t>(h), false);
   const LobeSamples samples(l.n, kSharpSamples);
   parallel_for_rows(h, 4, [&](int y0, int y1, int) {
-    for (int y = y0; y < y1; ++y)
+    for (int y = y0; y < y1; ++y) {
+      if (done[static_cast<std::size_t>(y)]) continue;
       for (int x = 0; x < w; ++x) {
         const Vec3 r = latlong_direction((x + 0.5) / w, (y + 0.5) / h);  // map space
         const Frame f = Frame::around(r);
@@ -268,8 +273,128 @@ Image EnvironmentIntegrator::convolved_moments(const SpecularLobe& l, double tex
         m.scale(1.0 / static_cast<double>(samples.local.size()));
         m.store(convolved, x, y);
       }
+    }
   });
   return convolved;
+}
+
+std::vector<bool> EnvironmentIntegrator::convolve_separably(const SpecularLobe& l, Image& convolved) const {
+  // P(r) = ∫ L(d) cos^n(r, d) dd / ∫ cos^n(r, d) dd and its moments (the same with L d). For a
+  // lobe of width sigma = 1/sqrt(n), the angle between r (latitude lat) and d is, to second
+  // order, dlat² + cos(lat) cos(lat') dlon²; taking cos(lat) for cos(lat') (first order in
+  // dlat tan(lat), odd in dlat, so that it cancels over the lobe) makes the kernel
+  // cos^n(dlat) cos^n(cos(lat) dlon): one pass along the meridians, one along each row.
+  // Where (sigma tan lat)² > 1% or the lobe reaches the pole, the rows are left to the caller.
+  const int w = convolved.width(), h = convolved.height();
+  const double n = l.n;
+  const double support = std::acos(std::pow(1e-5, 1 / n));  // cos^n below 1e-5 beyond it
+  const double lat_max = std::min(kPi / 2 - support, std::atan(0.1 * std::sqrt(n)));
+  std::vector<bool> done(static_cast<std::size_t>(h), false);
+  for (int y = 0; y < h; ++y) done[static_cast<std::size_t>(y)] = std::abs(kPi / 2 - kPi * (y + 0.5) / h) <= lat_max;
+
+  // The residual map on the output grid, area-weighted (the finest level at least as fine):
+  // per output texel, sums of dΩ times 1, L and L d (d the source texel's direction).
+  int level = 0;
+  while (level + 1 < residual_->levels() && residual_->level(level + 1).width() >= w) ++level;
+  const Image& src = residual_->level(level);
+  const int ws = src.width(), hs = src.height();
+  constexpr int kChannels = 13;  // dΩ, L (3), L d (9)
+  const std::size_t plane = static_cast<std::size_t>(w) * h;
+  std::vector<float> g(kChannels * plane, 0.0f);
+  // Overlaps of source cells with output cells along one axis: (output index, weight) pairs.
+  const auto overlaps = [](int from, int to) {
+    std::vector<std::vector<std::pair<int, double>>> o(static_cast<std::size_t>(from));
+    for (int i = 0; i < from; ++i) {
+      const double a = static_cast<double>(i) * to / from, b = static_cast<double>(i + 1) * to / from;
+      for (int j = static_cast<int>(a); j < to && j < b; ++j) {
+        const double part = std::min(b, j + 1.0) - std::max(a, static_cast<double>(j));
+        if (part > 0) o[static_cast<std::size_t>(i)].push_back({j, part / (b - a)});
+      }
+    }
+    return o;
+  };
+  const auto ox = overlaps(ws, w), oy = overlaps(hs, h);
+  std::vector<double> lon_sin(static_cast<std::size_t>(ws)), lon_cos(static_cast<std::size_t>(ws));
+  for (int xs = 0; xs < ws; ++xs) {
+    const double lon = kPi - 2 * kPi * (xs + 0.5) / ws;
+    lon_sin[static_cast<std::size_t>(xs)] = std::sin(lon);
+    lon_cos[static_cast<std::size_t>(xs)] = std::cos(lon);
+  }
+  // Output rows are written only from the source rows over them: split the work by output row.
+  parallel_for_rows(h, 8, [&](int y0, int y1, int) {
+    for (int ys = 0; ys < hs; ++ys) {
+      const double lat_top = kPi / 2 - kPi * ys / hs, lat_bottom = kPi / 2 - kPi * (ys + 1) / hs;
+      const double d_omega = (2 * kPi / ws) * (std::sin(lat_top) - std::sin(lat_bottom));
+      for (const auto& [yo, wy] : oy[static_cast<std::size_t>(ys)]) {
+        if (yo < y0 || yo >= y1) continue;
+        const double lat = kPi / 2 - kPi * (ys + 0.5) / hs, cos_lat = std::cos(lat), sin_lat = std::sin(lat);
+        for (int xs = 0; xs < ws; ++xs) {
+          const Vec3 L = src.rgb_at(xs, ys);
+          // latlong_direction, from the columns' table
+          const Vec3 d{cos_lat * lon_sin[static_cast<std::size_t>(xs)], sin_lat, cos_lat * lon_cos[static_cast<std::size_t>(xs)]};
+          const double f[kChannels] = {1, L.x, L.y, L.z, L.x * d.x, L.x * d.y, L.x * d.z,
+                                       L.y * d.x, L.y * d.y, L.y * d.z, L.z * d.x, L.z * d.y, L.z * d.z};
+          for (const auto& [xo, wx] : ox[static_cast<std::size_t>(xs)]) {
+            const double weight = d_omega * wy * wx;
+            const std::size_t i = static_cast<std::size_t>(yo) * w + xo;
+            for (int c = 0; c < kChannels; ++c) g[c * plane + i] += static_cast<float>(weight * f[c]);
+          }
+        }
+      }
+    }
+  });
+
+  // Per output row: along the meridians (rows within the support, weights cos^n(dlat)), then
+  // along the row, wrapping (weights cos^n(cos(lat) dlon)); then the ratios.
+  const double dlat = kPi / h, dlon = 2 * kPi / w;
+  const int reach_y = static_cast<int>(support / dlat) + 1;
+  std::vector<float> k_lat(static_cast<std::size_t>(reach_y) + 1);
+  for (int j = 0; j <= reach_y; ++j)
+    k_lat[static_cast<std::size_t>(j)] = j * dlat < support ? static_cast<float>(std::pow(std::cos(j * dlat), n)) : 0.0f;
+  parallel_for_rows(h, 4, [&](int y0, int y1, int) {
+    std::vector<float> column(static_cast<std::size_t>(kChannels) * w), padded, sum(static_cast<std::size_t>(kChannels) * w), k_lon;
+    for (int y = y0; y < y1; ++y) {
+      if (!done[static_cast<std::size_t>(y)]) continue;
+      std::fill(column.begin(), column.end(), 0.0f);
+      for (int j = -reach_y; j <= reach_y; ++j) {
+        const int ys = y + j;
+        const float k = k_lat[static_cast<std::size_t>(std::abs(j))];
+        if (ys < 0 || ys >= h || !(k > 0)) continue;
+        for (int c = 0; c < kChannels; ++c) {
+          float* out = &column[static_cast<std::size_t>(c) * w];
+          const float* in = &g[c * plane + static_cast<std::size_t>(ys) * w];
+          for (int x = 0; x < w; ++x) out[x] += k * in[x];
+        }
+      }
+      const double c_lat = std::cos(kPi / 2 - kPi * (y + 0.5) / h);
+      const int reach_x = std::min(w / 2 - 1, static_cast<int>(support / (c_lat * dlon)) + 1);
+      k_lon.assign(static_cast<std::size_t>(reach_x) + 1, 0.0f);
+      for (int i = 0; i <= reach_x; ++i)
+        if (c_lat * i * dlon < support) k_lon[static_cast<std::size_t>(i)] = static_cast<float>(std::pow(std::cos(c_lat * i * dlon), n));
+      std::fill(sum.begin(), sum.end(), 0.0f);
+      padded.resize(static_cast<std::size_t>(w + 2 * reach_x));
+      for (int c = 0; c < kChannels; ++c) {
+        const float* row = &column[static_cast<std::size_t>(c) * w];
+        std::copy(row + w - reach_x, row + w, padded.begin());
+        std::copy(row, row + w, padded.begin() + reach_x);
+        std::copy(row, row + reach_x, padded.begin() + reach_x + w);
+        float* out = &sum[static_cast<std::size_t>(c) * w];
+        for (int i = -reach_x; i <= reach_x; ++i) {
+          const float k = k_lon[static_cast<std::size_t>(std::abs(i))];
+          if (!(k > 0)) continue;
+          const float* in = &padded[static_cast<std::size_t>(reach_x + i)];
+          for (int x = 0; x < w; ++x) out[x] += k * in[x];
+        }
+      }
+      for (int x = 0; x < w; ++x) {
+        const double norm = static_cast<double>(sum[static_cast<std::size_t>(x)]);
+        for (int c = 1; c < kChannels; ++c)
+          convolved.at(x, y, c - 1) =
+              norm > 0 ? static_cast<float>(static_cast<double>(sum[static_cast<std::size_t>(c) * w + x]) / norm) : 0.0f;
+      }
+    }
+  });
+  return done;
 }
 
 void EnvironmentIntegrator::extract_spikes() {

@@ -23,7 +23,10 @@
 //    approximation (below) there, and each pixel adds that approximation at its own view: a
 //    control variate, exact at the axis, whose error grows slowly off it (<= 2% at 20 degrees).
 //  * sharp lobes: a lat-long map of the environment pre-convolved with the lobe,
-//    P(r) = ∫ L(w) max(0, w·r)^n dw, at the resolution the lobe width needs; then
+//    P(r) = ∫ L(w) max(0, w·r)^n dw, at the resolution the lobe width needs (two texels a
+//    lobe width); away from the poles by a separable convolution of the map, along the
+//    meridians then along each row (exact to second order in the lobe's width), near them by
+//    filtered samples as for wide lobes; then
 //    lobe_radiance ≈ |D|^n e^{log_scale} P(D̂) (D̂·n)(n+1)/(n+2), where (n+1)/(n+2) is the
 //    exact mean cosine over a cos^n lobe. Lobes narrower than half a texel use L itself.
 #include <memory>
@@ -77,6 +80,9 @@ class EnvironmentIntegrator {
   /// The lat-long map of the residual environment convolved with the lobe (moments), at the
   /// resolution its width needs.
   Image convolved_moments(const SpecularLobe& l, double texels_per_sigma) const;
+  /// The rows of `convolved` (a moment map) that a separable convolution gets right, filled;
+  /// returns which rows they are (the others are left for filtered samples).
+  std::vector<bool> convolve_separably(const SpecularLobe& l, Image& convolved) const;
 
   std::shared_ptr<const EnvironmentMap> env_;
   std::shared_ptr<const EnvironmentMap> residual_;  // env_ with the spikes clipped off
