@@ -119,6 +119,9 @@ TEST(EnvLighting, MatchesMonteCarloUnderBuiltinSky) {
 // n = 6000). The wide lobe does not yet: glossy n = 50 measured 2.6% (the filtered samples'
 // mip footprints blur the boxes' edges), so it is held at 3% until that path is improved.
 TEST(EnvLighting, MatchesMonteCarloUnderBuiltinStudio) {
+  if (testing::sanitized()) {
+    GTEST_SKIP() << "slow under the sanitizers; the Release suite runs it (the sky runs there)";
+  }
   auto env = std::make_shared<EnvironmentMap>(make_studio_image(), EnvMapping::latlong);
   check_environment(env, "studio", 0.03);
 }
