@@ -88,7 +88,7 @@ const Case kCases[] = {{"diffuse", 0.8, 0.0, 1},
                        {"sharp n=1000", 0.3, 0.5, 1000},
                        {"sharp n=6000", 0.3, 0.5, 6000}};
 
-void check_environment(const std::shared_ptr<const EnvironmentMap>& env, const char* env_name, double wide_limit = 0.02) {
+void check_environment(const std::shared_ptr<const EnvironmentMap>& env, const char* env_name) {
   // The reference must be much better than 2% itself: a sharp lobe over small bright sources
   // (Grace's windows) needs ~50k samples per normal for that. Under the sanitizers the grid is
   // coarser, never the reference.
@@ -101,10 +101,9 @@ void check_environment(const std::shared_ptr<const EnvironmentMap>& env, const c
       ::testing::Test::RecordProperty(std::string(env_name) + " " + c.name + (table ? " ortho" : " per-pixel"), std::to_string(e.tone));
       std::printf("  %-10s %-13s %-9s tone error %.4f  specular error %.4f\n", env_name, c.name,
                   table ? "table" : "per-pixel", e.tone, e.specular);
-      const double limit = c.n < kSharpExponent ? wide_limit : 0.02;
-      EXPECT_LE(e.tone, limit) << env_name << " " << c.name;
+      EXPECT_LE(e.tone, 0.02) << env_name << " " << c.name;
       if (c.rho_s > 0) {
-        EXPECT_LE(e.specular, limit) << env_name << " " << c.name;
+        EXPECT_LE(e.specular, 0.02) << env_name << " " << c.name;
       }
     }
   }
@@ -115,15 +114,15 @@ TEST(EnvLighting, MatchesMonteCarloUnderBuiltinSky) {
   check_environment(env, "sky");
 }
 
-// Soft boxes with hard edges. The sharp lobes hold 2% (measured 0.3% at n = 1000, 0.1% at
-// n = 6000). The wide lobe does not yet: glossy n = 50 measured 2.6% (the filtered samples'
-// mip footprints blur the boxes' edges), so it is held at 3% until that path is improved.
+// Soft boxes with hard edges, most of them above the clipping level: they are point lights
+// (sharp lobes: splatted; wide lobes: merged into clusters, whose grid must be fine against the
+// widest lobe's width: at 11 degrees the glossy n = 50 lobe was 2.6% off, at 5.6 degrees 1.0%).
 TEST(EnvLighting, MatchesMonteCarloUnderBuiltinStudio) {
   if (testing::sanitized()) {
     GTEST_SKIP() << "slow under the sanitizers; the Release suite runs it (the sky runs there)";
   }
   auto env = std::make_shared<EnvironmentMap>(make_studio_image(), EnvMapping::latlong);
-  check_environment(env, "studio", 0.03);
+  check_environment(env, "studio");
 }
 
 TEST(EnvLighting, MatchesMonteCarloUnderRealProbe) {

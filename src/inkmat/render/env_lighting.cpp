@@ -402,7 +402,9 @@ void EnvironmentIntegrator::extract_spikes() {
   const int w = base.width(), h = base.height();
   const double threshold = 8 * env_->mean_luminance();
   Image residual = Image::rgb(w, h);
-  constexpr int kClusterW = 32, kClusterH = 16;
+  // Clusters for the wide lobes: cells of 5.6 degrees, under the widest sharp-ish lobe's width
+  // (n = 50: 8 degrees); 11-degree cells put the studio's glossy lobes 2.6% off Monte Carlo.
+  constexpr int kClusterW = 64, kClusterH = 32;
   std::vector<Spike> bins(kClusterW * kClusterH);
   std::vector<Vec3> centroid(bins.size());
   for (int y = 0; y < h; ++y) {
