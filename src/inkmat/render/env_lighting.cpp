@@ -136,9 +136,11 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
       cam_back_(camera_back.value_or(view_axis.value_or(Vec3{0, 0, 1}))) {
   // --- irradiance: each coarse source texel is a point light at the radiance-weighted
   // centroid of its level-0 texels, which keeps its first moment exact (so normals that see
-  // the whole texel get the exact cosine integral).
-  {
-    const Image& base = env_->level(0);
+  // the whole texel get the exact cosine integral). The same for every render under this
+  // environment (core/cache.h); version 1: bump it when the table changes.
+  const Image& base = env_->level(0);
+  env_key_ = CacheKeyBuilder("environment", 1).add(base).add(env_->rotation_deg()).key();
+  irradiance_table_ = std::move(cached_images(CacheKeyBuilder("env-irradiance", 1).add(&env_key_->hash, sizeof env_key_->hash).key(), [&] {
     const int bw = std::min(base.width(), 128), bh = std::max(1, bw / 2);
     const int fx = std::max(1, base.width() / bw), fy = std::max(1, base.height() / bh);
     std::vector<Vec3> power(static_cast<std::size_t>(bw * bh)), centroid(static_cast<std::size_t>(bw * bh));
@@ -157,7 +159,7 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
     // Rows are vertex-centred (row 0 is the north pole, the last row the south pole) so that
     // normals near the poles interpolate instead of clamping to the nearest row.
     constexpr int kTableW = 64, kTableH = 33;
-    irradiance_table_ = Image::rgb(kTableW, kTableH);
+    Image table = Image::rgb(kTableW, kTableH);
     parallel_for_rows(kTableH, 2, [&](int y0, int y1, int) {
       for (int y = y0; y < y1; ++y)
         for (int x = 0; x < kTableW; ++x) {
@@ -167,10 +169,11 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
             const double c = dot(centroid[k], n);
             if (c > 0) e += power[k] * c;
           }
-          irradiance_table_.set_rgb(x, y, e);
+          table.set_rgb(x, y, e);
         }
     });
-  }
+    return std::vector<Image>{std::move(table)};
+  }).at(0));
 
   extract_spikes();
 
@@ -184,7 +187,6 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
     }
     SharpLobe s;
     s.lobe = l;
-    const Image& base = env_->level(0);
     const double sigma = 1 / std::sqrt(l.n);
     const double texel = 2 * kPi / base.width();
     if (sigma < 0.5 * texel) {
@@ -194,7 +196,6 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
       // environment: shared by the renders of a batch, a turntable, the gallery (core/cache.h).
       // Version 2 (the separable convolution): bump it when convolved_moments,
       // convolve_separably, extract_spikes or splat_spikes change.
-      if (!env_key_) env_key_ = CacheKeyBuilder("environment", 1).add(base).add(env_->rotation_deg()).key();
       const CacheKey key = CacheKeyBuilder("env-sharp-lobe", 2)
                                .add(&env_key_->hash, sizeof env_key_->hash)
                                .add(l.n)
