@@ -2,6 +2,9 @@
 // environment map in ≤ 0.5 s on the 2-core machine). Figures go to docs/BENCHMARKS.md.
 #include <benchmark/benchmark.h>
 
+#include <memory>
+
+#include <inkmat/render/env_lighting.h>
 #include <inkmat/render/gbuffer.h>
 #include <inkmat/scene/scene.h>
 
@@ -37,8 +40,29 @@ void BM_RenderSphere_SharpLobe(benchmark::State& state) {
                  "normal_map": {"procedural": "fbm", "size": 1024, "amplitude": 24}})");
 }
 
+// The lighting's precomputation alone for one sharp lobe under the sky (the moment map, the
+// sky's spikes splatted into it, the irradiance table): no cache in this process.
+void BM_SharpLobePreconvolution(benchmark::State& state) {
+  inkmat::LafortuneParams p;
+  p.form = inkmat::LafortuneForm::ngan;
+  p.rho_d = {0.2, 0.2, 0.2};
+  inkmat::LafortuneLobeParams l;
+  l.cxy = {-1, -1, -1};
+  l.cz = {1, 1, 1};
+  l.n = static_cast<double>(state.range(0));
+  l.rho_s = {0.6, 0.6, 0.6};
+  p.lobes.push_back(l);
+  const inkmat::LafortuneBrdf brdf(p);
+  const auto sky = std::make_shared<inkmat::EnvironmentMap>(inkmat::make_sky_image(), inkmat::EnvMapping::latlong);
+  for (auto _ : state) {
+    const inkmat::EnvironmentIntegrator integrator(sky, brdf, inkmat::Vec3{0, 0, 1}, inkmat::Vec3{1, 0, 0}, inkmat::Vec3{0, 1, 0});
+    benchmark::DoNotOptimize(integrator.lobe_radiance({0, 0, 1}, {0, 0, 1}));
+  }
+}
+
 }  // namespace
 
+BENCHMARK(BM_SharpLobePreconvolution)->Arg(1000)->Arg(6600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderSphere_GlossyBumps)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderSphere_WideLobe)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderSphere_SharpLobe)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
