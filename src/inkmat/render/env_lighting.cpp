@@ -293,8 +293,9 @@ std::vector<bool> EnvironmentIntegrator::convolve_separably(const SpecularLobe& 
   std::vector<bool> done(static_cast<std::size_t>(h), false);
   for (int y = 0; y < h; ++y) done[static_cast<std::size_t>(y)] = std::abs(kPi / 2 - kPi * (y + 0.5) / h) <= lat_max;
 
-  // The residual map on the output grid, area-weighted (the finest level at least as fine):
-  // per output texel, sums of dΩ times 1, L and L d (d the source texel's direction).
+  // The residual map on the output grid, area-weighted from its coarsest level at least as fine
+  // (level 0 where none is): per output texel, sums of dΩ times 1, L and L d (d the source
+  // texel's direction).
   int level = 0;
   while (level + 1 < residual_->levels() && residual_->level(level + 1).width() >= w) ++level;
   const Image& src = residual_->level(level);
