@@ -102,6 +102,8 @@ struct PageLayout {
   double sheet_width_mm = 0, sheet_height_mm = 0;
   double mm_per_px = 0;
   double offset_x_mm = 0, offset_y_mm = 0;
+  Vec2 to_sheet(const Vec2& px) const { return {offset_x_mm + px.x * mm_per_px, offset_y_mm + px.y * mm_per_px}; }
+  Vec2 to_drawing(const Vec2& mm) const { return {(mm.x - offset_x_mm) / mm_per_px, (mm.y - offset_y_mm) / mm_per_px}; }
 };
 /// The sheet of these settings, portrait (width <= height) for the named sizes; {0, 0} without
 /// a paper size.

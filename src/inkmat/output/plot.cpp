@@ -45,7 +45,6 @@ PlotPlan plan_plot(const Drawing& d, const PageSettings& page, const PlotterSett
   PlotPlan plan;
   plan.layout = page_layout(d.width, d.height, page);
   const PageLayout& L = plan.layout;
-  const auto to_sheet = [&](const Vec2& p) { return Vec2{L.offset_x_mm + p.x * L.mm_per_px, L.offset_y_mm + p.y * L.mm_per_px}; };
   for (const DrawingLayer& layer : d.layers) {
     PlotLayer out;
     out.id = layer.id;
@@ -55,7 +54,7 @@ PlotPlan plan_plot(const Drawing& d, const PageSettings& page, const PlotterSett
       std::vector<Vec2> path;
       path.reserve(s.points.size() + 1);
       for (const Vec2& p : s.points)
-        if (finite(p)) path.push_back(to_sheet(p));
+        if (finite(p)) path.push_back(L.to_sheet(p));
       if (path.empty()) continue;
       if (s.closed && path.size() > 1) path.push_back(path.front());
       out.paths.push_back(std::move(path));
@@ -63,8 +62,8 @@ PlotPlan plan_plot(const Drawing& d, const PageSettings& page, const PlotterSett
     const double dot_radius = 0.5 * page.pen_width_mm;
     for (const Vec2& p : layer.dots) {
       if (!finite(p)) continue;
-      if (plotter.dots == PlotterSettings::Dots::circle) out.paths.push_back(circle_path(to_sheet(p), dot_radius));
-      else out.paths.push_back({to_sheet(p)});
+      if (plotter.dots == PlotterSettings::Dots::circle) out.paths.push_back(circle_path(L.to_sheet(p), dot_radius));
+      else out.paths.push_back({L.to_sheet(p)});
     }
     plan.layers.push_back(std::move(out));
   }
@@ -122,9 +121,8 @@ void snap_to_plotter_step(Drawing& d, const PageSettings& page, double step_mm) 
   // as a height above it. A point that is not finite is left as it is (plan_plot skips it).
   const auto snap = [&](Vec2& p) {
     if (!finite(p)) return;
-    const double x = std::round((L.offset_x_mm + p.x * L.mm_per_px) / step_mm) * step_mm;
-    const double y = h - std::round((h - (L.offset_y_mm + p.y * L.mm_per_px)) / step_mm) * step_mm;
-    p = {(x - L.offset_x_mm) / L.mm_per_px, (y - L.offset_y_mm) / L.mm_per_px};
+    const Vec2 mm = L.to_sheet(p);
+    p = L.to_drawing({std::round(mm.x / step_mm) * step_mm, h - std::round((h - mm.y) / step_mm) * step_mm});
   };
   for (DrawingLayer& layer : d.layers) {
     for (Polyline& stroke : layer.strokes)

@@ -140,7 +140,7 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
   // environment (core/cache.h); version 1: bump it when the table changes.
   const Image& base = env_->level(0);
   env_key_ = CacheKeyBuilder("environment", 1).add(base).add(env_->rotation_deg()).key();
-  irradiance_table_ = std::move(cached_images(CacheKeyBuilder("env-irradiance", 1).add(&env_key_->hash, sizeof env_key_->hash).key(), [&] {
+  irradiance_table_ = std::move(cached_images(CacheKeyBuilder("env-irradiance", 1).add(&env_key_.hash, sizeof env_key_.hash).key(), [&] {
     const int bw = std::min(base.width(), 128), bh = std::max(1, bw / 2);
     const int fx = std::max(1, base.width() / bw), fy = std::max(1, base.height() / bh);
     std::vector<Vec3> power(static_cast<std::size_t>(bw * bh)), centroid(static_cast<std::size_t>(bw * bh));
@@ -197,7 +197,7 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
       // Version 2 (the separable convolution): bump it when convolved_moments,
       // convolve_separably, extract_spikes or splat_spikes change.
       const CacheKey key = CacheKeyBuilder("env-sharp-lobe", 2)
-                               .add(&env_key_->hash, sizeof env_key_->hash)
+                               .add(&env_key_.hash, sizeof env_key_.hash)
                                .add(l.n)
                                .add(static_cast<std::int64_t>(kSharpSamples))
                                .add(kFilterBias)

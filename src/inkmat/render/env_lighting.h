@@ -71,7 +71,7 @@ class EnvironmentIntegrator {
     Vec3 power;      // radiance times solid angle (W/m^2 at normal incidence)
     int x = 0, y = 0;  // the level-0 texel (for sub-texel splatting), or -1 for a merged cluster
   };
-  std::optional<CacheKey> env_key_;  // the environment's content, for the cache (core/cache.h)
+  CacheKey env_key_;  // the environment's content, for the cache (core/cache.h)
   void extract_spikes();
   void splat_spikes(const SpecularLobe& lobe, Image& convolved) const;
   Vec3 wide_lobes_sampled(const Vec3& n, const Vec3& wo) const;
