@@ -244,7 +244,9 @@ std::string describe_unknown(const std::string& b, const std::string& path) {
 std::uint16_t quantise(float v, bool encode, double max) {
   double d = std::isnan(v) ? 0.0 : std::clamp(static_cast<double>(v), 0.0, 1.0);
   if (encode) d = linear_to_srgb(d);
-  return static_cast<std::uint16_t>(std::lround(d * max));
+  // d * max is in [0, max]: truncating d * max + 0.5 rounds half up, as std::lround does for
+  // non-negative values, without its library call (a third of writing a PNG).
+  return static_cast<std::uint16_t>(d * max + 0.5);
 }
 
 #ifndef INKMAT_CODEC_DIR
@@ -325,14 +327,15 @@ void write_png(const Image& image, const std::string& path, const PngWriteOption
     const std::size_t samples = static_cast<std::size_t>(y1 - y0) * static_cast<std::size_t>(image.width()) * out;
     if (deep) deep_strip.resize(samples);
     else strip.resize(samples);
-    std::size_t i = 0;
-    for (int y = y0; y < y1; ++y)
-      for (int x = 0; x < image.width(); ++x)
-        for (int k = 0; k < out; ++k, ++i) {
-          const std::uint16_t q = quantise(image.at(x, y, k), options.encode_srgb, max);
-          if (deep) deep_strip[i] = q;
-          else strip[i] = static_cast<unsigned char>(q);
-        }
+    const std::size_t row = static_cast<std::size_t>(image.width());
+    for (int k = 0; k < out; ++k) {  // plane by plane: each read in order
+      const float* src = image.plane(k) + static_cast<std::size_t>(y0) * row;
+      for (std::size_t p = 0, n = static_cast<std::size_t>(y1 - y0) * row; p < n; ++p) {
+        const std::uint16_t q = quantise(src[p], options.encode_srgb, max);
+        if (deep) deep_strip[p * out + k] = q;
+        else strip[p * out + k] = static_cast<unsigned char>(q);
+      }
+    }
     return deep ? static_cast<const void*>(deep_strip.data()) : strip.data();
   };
   write_atomically(path, [&](const std::string& temp) { codec().write(Format::png, temp, path, spec, fill); });
