@@ -24,6 +24,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -344,8 +345,31 @@ void append_line(const std::string& path, const std::string& line) {
   if (!ok) throw inkmat::InputError(path, "", "cannot write the status file");
 }
 
+/// What a job's render and analysis depend on: its scene less the style and the seed (the
+/// seed only jitters supersamples, and a batch takes one sample a pixel), and where its file
+/// names are resolved. Jobs of one key draw from one abstraction.
+std::string render_key(const Job& job) {
+  json scene = job.scene;
+  scene.erase("style");
+  scene.erase("seed");
+  return scene.dump() + "\n" + job.base_dir;
+}
+
+/// The abstraction of the last job, held while the next job of the shard has the same
+/// render_key (a sweep of a style key or of seeds, several outputs of one view): that job
+/// draws from it and skips the render and the analysis.
+struct HeldRender {
+  std::string key;
+  std::optional<inkmat::Abstraction> abstraction;
+  std::size_t reused = 0;  // jobs drawn from a held abstraction
+};
+
 /// Runs one job: its scene through the pipeline, its files into `out`. Returns the file names.
-std::vector<std::string> run_job(const Job& job, const std::string& manifest, const std::string& out) {
+/// `next_key` is the render_key of the shard's next job ("" if none).
+std::vector<std::string> run_job(const Job& job, const std::string& manifest, const std::string& out, HeldRender& held,
+                                 const std::string& next_key) {
+  const std::string key = render_key(job);
+  if (held.key != key) held.abstraction.reset();
   const inkmat::Scene scene = inkmat::load_scene_json(job.scene.dump(), manifest + " (job " + job.id + ")", job.base_dir);
   DrawArgs a;
   a.quiet = true;
@@ -366,10 +390,34 @@ std::vector<std::string> run_job(const Job& job, const std::string& manifest, co
   options.styles = {style};
   options.release_maps = true;
   enforce_job(inkmat::estimate_pipeline(scene, options), scene.camera.width, scene.camera.height, style, a, scene.file);
-  const inkmat::PipelineResult run = inkmat::run_pipeline(scene, options);
+  // Holding the abstraction for the next job keeps the view's maps while this one draws: only
+  // when that fits the budget too.
+  bool hold = !held.abstraction && next_key == key;
+  if (hold) {
+    inkmat::PipelineOptions kept = options;
+    kept.release_maps = false;
+    try {
+      enforce_job(inkmat::estimate_pipeline(scene, kept), scene.camera.width, scene.camera.height, style, a, scene.file);
+    } catch (const inkmat::BudgetError&) {
+      hold = false;
+    }
+  }
+  std::vector<inkmat::PipelineDrawing> drawings;
+  if (held.abstraction) {
+    drawings = inkmat::draw_styles(*held.abstraction, {style});
+    ++held.reused;
+  } else if (hold) {
+    options.until = inkmat::PipelineStop::abstraction;
+    held.key = key;
+    held.abstraction = inkmat::run_pipeline(scene, options).abstraction;
+    drawings = inkmat::draw_styles(*held.abstraction, {style});
+  } else {
+    drawings = inkmat::run_pipeline(scene, options).drawings;
+  }
+  if (next_key != key) held.abstraction.reset();
   inkmat::StageTimings timings;
   json record = {{"command", "batch"}, {"manifest", fs::absolute(manifest).string()}, {"job", job.id}};
-  const inkmat::PipelineDrawing& d = run.drawings.front();
+  const inkmat::PipelineDrawing& d = drawings.front();
   const WrittenDrawing written = write_drawing_files(d.drawing, d.style, d.stats, d.engine_order, a, record, timings);
   inkmat::commit_outputs();  // this job's files are in place now, whatever happens to the next
   std::vector<std::string> names;
@@ -415,17 +463,29 @@ int run_batch(const BatchArgs& a) {
   const std::map<std::string, json> recorded = recorded_status(m.out);
   std::size_t ran = 0, failed = 0, skipped = 0;
   const char* abort_after = std::getenv("INKMAT_BATCH_ABORT_AFTER");  // tests: a kill after N jobs
+  // The jobs this shard runs, in order, and which of them were done before (skipped).
+  std::vector<std::size_t> mine;
+  std::vector<bool> done_before;
   for (std::size_t k = shard; k < m.jobs.size(); k += shards) {
-    const Job& job = m.jobs[k];
-    if (const auto it = recorded.find(job.id); it != recorded.end() && still_done(it->second, m.out)) {
+    const auto it = recorded.find(m.jobs[k].id);
+    mine.push_back(k);
+    done_before.push_back(it != recorded.end() && still_done(it->second, m.out));
+  }
+  HeldRender held;
+  for (std::size_t t = 0; t < mine.size(); ++t) {
+    const Job& job = m.jobs[mine[t]];
+    if (done_before[t]) {
       ++skipped;
       if (!a.quiet) std::cout << json{{"id", job.id}, {"status", "skipped"}, {"reason", "done before, outputs unchanged"}}.dump() << "\n" << std::flush;
       continue;
     }
+    std::string next_key;  // the render of the next job this shard runs
+    for (std::size_t u = t + 1; u < mine.size() && next_key.empty(); ++u)
+      if (!done_before[u]) next_key = render_key(m.jobs[mine[u]]);
     const auto t0 = std::chrono::steady_clock::now();
     json line = {{"id", job.id}};
     try {
-      const std::vector<std::string> files = run_job(job, a.manifest, m.out);
+      const std::vector<std::string> files = run_job(job, a.manifest, m.out, held, next_key);
       json outputs = json::object();
       for (const std::string& f : files) outputs[f] = file_sha256((fs::path(m.out) / f).string());
       line["status"] = "done";
@@ -447,7 +507,8 @@ int run_batch(const BatchArgs& a) {
             << status_file << "\n";
   const inkmat::CacheStats c = inkmat::cache_stats();
   std::cerr << "inkmat batch: cache: " << c.memory_hits << " from memory, " << c.folder_hits << " from the folder, "
-            << c.misses << " computed, " << c.corrupt << " corrupt\n";
+            << c.misses << " computed, " << c.corrupt << " corrupt; " << held.reused
+            << " job(s) drawn from the previous job's render (the same scene but for style and seed)\n";
   if (failed > 0) {
     std::cerr << "inkmat: error: " << failed << " job(s) failed (their lines in " << status_file << " say why)\n";
     return kInputErrorExit;

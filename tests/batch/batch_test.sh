@@ -36,6 +36,21 @@ for f in a/*.svg a/*.png; do cmp -s "$f" "b/$(basename "$f")" || fail "$(basenam
 [ -n "$(find cache -name '*.inkmatcache')" ] || fail "the shards left no cache entry"
 echo "batch_test: 12 jobs whole and in 3 shards through parallel (one cache folder between them): the same 24 files"
 
+# A sweep of seeds and a style key over one view: the jobs after the first draw from its render
+# (the same scene but for style and seed), and give the files that each job run alone gives.
+cat >sweep.json <<'JSON'
+{"scene": "default", "outputs": ["svg", "png"],
+ "jobs": [{"id": "st", "resolution": [64, 64]}, {"id": "ha", "resolution": [64, 64], "style": {"marks": "hatch"}}],
+ "generate": {"sweep": {"path": "seed", "values": [1, 2, 3]}}}
+JSON
+"$inkmat" batch -q sweep.json --out s 2>s.err
+grep -q "; 5 job(s) drawn from the previous job's render" s.err || fail "the sweep did not draw 5 jobs from one render: $(cat s.err)"
+for i in 0 1 2 3 4 5; do "$inkmat" batch -q sweep.json --out s1 --shard "$i/6" 2>s1.err
+  grep -q "; 0 job(s) drawn from the previous" s1.err || fail "a job alone was drawn from another's render"; done
+for f in s/*.svg s/*.png; do cmp -s "$f" "s1/$(basename "$f")" || fail "$(basename "$f"): drawn from the held render, it differs from the job run alone"; done
+[ "$(ls s/*.svg | wc -l)" -eq 6 ] || fail "the sweep wrote $(ls s/*.svg | wc -l) drawings, expected 6"
+echo "batch_test: a sweep of 6 jobs over one view: 1 render, the same 12 files as each job alone"
+
 # Killed after 5 jobs (as by SIGKILL: no cleanup), then resumed: 5 skipped, 7 run.
 set +e
 INKMAT_BATCH_ABORT_AFTER=5 "$inkmat" batch -q m.json --out c
