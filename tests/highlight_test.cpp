@@ -20,6 +20,70 @@
 namespace inkmat {
 namespace {
 
+// Small highlights' outlines: the edge of the union of their widened clear disks.
+SmallHighlight outlined(Vec2 peak, double clear) {
+  SmallHighlight h;
+  h.peak = peak;
+  h.clear_radius_px = clear;
+  h.outline = true;
+  return h;
+}
+
+// Distance from p to the union's boundary, signed: negative inside some disk.
+double union_distance(const std::vector<SmallHighlight>& small, double pen, const Vec2& p) {
+  double d = 1e300;
+  for (const SmallHighlight& h : small)
+    if (h.outline) d = std::min(d, length(p - h.peak) - (h.clear_radius_px + 0.5 * pen));
+  return d;
+}
+
+TEST(SmallHighlightOutlines, OverlappingClearAreasGetOneOutlineRoundTheirUnion) {
+  const double pen = 2;
+  // Apart: a ring each, every point on its circle.
+  const std::vector<SmallHighlight> apart{outlined({20, 20}, 5), outlined({60, 20}, 5)};
+  const std::vector<Polyline> two = small_highlight_outlines(apart, pen);
+  ASSERT_EQ(two.size(), 2u);
+  for (const Polyline& l : two) {
+    EXPECT_TRUE(l.closed);
+    for (const Vec2& p : l.points) EXPECT_NEAR(union_distance(apart, pen, p), 0, 1e-9);
+  }
+  // Three in a chain (each overlapping the next), one not outlined, and one inside another:
+  // one closed outline, on the union's edge and never inside a disk; no ring for the others.
+  SmallHighlight plain = outlined({100, 100}, 6);
+  plain.outline = false;
+  const std::vector<SmallHighlight> chain{outlined({20, 20}, 5), outlined({28, 22}, 5), outlined({36, 20}, 6),
+                                          outlined({29, 21}, 1), plain};
+  const std::vector<Polyline> one = small_highlight_outlines(chain, pen);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_TRUE(one[0].closed);
+  double min_x = 1e9, max_x = -1e9;
+  for (const Vec2& p : one[0].points) {
+    EXPECT_NEAR(union_distance(chain, pen, p), 0, 1e-6);
+    min_x = std::min(min_x, p.x);
+    max_x = std::max(max_x, p.x);
+  }
+  EXPECT_NEAR(min_x, 20 - 6, 0.5);  // round all three
+  EXPECT_NEAR(max_x, 36 + 7, 0.5);
+  // Points about a pen apart along the outline, none jumping across the union.
+  for (std::size_t k = 0; k < one[0].points.size(); ++k)
+    EXPECT_LT(length(one[0].points[(k + 1) % one[0].points.size()] - one[0].points[k]), 1.5 * pen);
+  EXPECT_TRUE(small_highlight_outlines({plain}, pen).empty());
+  // Six round a gap: the outer outline, and the gap's own outline (the other way round) only
+  // when it is wider than a disk of two pens.
+  // (Disks of radius 6 at 8 and 11 from the centre leave gaps of 14 and 98 px², against 50.)
+  for (const auto& [spread, loops_expected] : {std::pair{8.0, 1u}, std::pair{11.0, 2u}}) {
+    std::vector<SmallHighlight> ring;
+    for (int k = 0; k < 6; ++k)
+      ring.push_back(outlined(Vec2{50, 50} + Vec2{std::cos(k * kPi / 3), std::sin(k * kPi / 3)} * spread, 5));
+    const std::vector<Polyline> loops = small_highlight_outlines(ring, pen);
+    EXPECT_EQ(loops.size(), loops_expected) << "spread " << spread;
+    for (const Polyline& l : loops) {
+      EXPECT_TRUE(l.closed);
+      for (const Vec2& p : l.points) EXPECT_NEAR(union_distance(ring, pen, p), 0, 1e-6);
+    }
+  }
+}
+
 constexpr int kMap = 200;
 
 Image constant(float v) { return Image::gray(kMap, kMap, v); }

@@ -991,20 +991,9 @@ Drawing draw_one_material(const Abstraction& a, const InkStyle& style, InkStats*
   }
   // A small highlight on a light tone, where too few marks surround it for a hole to read, is
   // outlined whatever the sharpness (unless demarcation is off): a small ring just outside
-  // its clear area.
+  // its clear area; where several such areas overlap, one outline round their union.
   if (style.demarcation != InkStyle::Demarcation::never)
-    for (const SmallHighlight& h : small) {
-      if (!h.outline) continue;
-      const double r = h.clear_radius_px + 0.5 * pen;
-      const int n = std::max(12, static_cast<int>(std::ceil(2 * kPi * r / pen)));
-      Polyline ring;
-      ring.closed = true;
-      for (int i = 0; i < n; ++i) {
-        const double t = 2 * kPi * i / n;
-        ring.points.push_back(h.peak + Vec2{r * std::cos(t), r * std::sin(t)});
-      }
-      curves.push_back(std::move(ring));
-    }
+    for (Polyline& l : small_highlight_outlines(small, pen)) curves.push_back(std::move(l));
   if (!curves.empty()) {
     for (const Polyline& l : sketchy_strokes(curves, sketchy, sub_seed(style.seed, SeedStream::demarcation))) {
       std::vector<Polyline> pieces;

@@ -317,4 +317,101 @@ std::vector<SmallHighlight> small_highlights(const Image& contrast_untextured, c
   return out;
 }
 
+std::vector<Polyline> small_highlight_outlines(const std::vector<SmallHighlight>& small, double pen_px) {
+  struct Disk {
+    Vec2 centre;
+    double radius;
+  };
+  std::vector<Disk> disks;
+  for (const SmallHighlight& h : small)
+    if (h.outline) disks.push_back({h.peak, h.clear_radius_px + 0.5 * pen_px});
+  const double step = pen_px > 0 ? pen_px : 1;
+  // Whether a point of disk i's circle lies inside another disk (of two equal disks, the
+  // first one's circle is drawn).
+  const auto covered = [&](std::size_t i, const Vec2& p) {
+    for (std::size_t j = 0; j < disks.size(); ++j) {
+      if (j == i) continue;
+      const bool same = length(disks[j].centre - disks[i].centre) < 1e-9 && std::abs(disks[j].radius - disks[i].radius) < 1e-9;
+      if (same ? j < i : length(p - disks[j].centre) < disks[j].radius) return true;
+    }
+    return false;
+  };
+  std::vector<Polyline> outlines, arcs;
+  for (std::size_t i = 0; i < disks.size(); ++i) {
+    const Disk& d = disks[i];
+    const int n = std::max(12, static_cast<int>(std::ceil(2 * kPi * d.radius / step)));
+    const auto at = [&](double t) { return d.centre + Vec2{d.radius * std::cos(t), d.radius * std::sin(t)}; };
+    std::vector<Vec2> points(static_cast<std::size_t>(n));
+    std::vector<bool> hidden(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      points[static_cast<std::size_t>(k)] = at(2 * kPi * k / n);
+      hidden[static_cast<std::size_t>(k)] = covered(i, points[static_cast<std::size_t>(k)]);
+    }
+    const auto first_hidden = std::find(hidden.begin(), hidden.end(), true);
+    if (first_hidden == hidden.end()) {  // the whole ring
+      Polyline ring;
+      ring.closed = true;
+      ring.points = std::move(points);
+      outlines.push_back(std::move(ring));
+      continue;
+    }
+    // Where the circle passes into another disk, between samples at angles a (outside) and b
+    // (inside), or out of it: by bisection, to well under a pixel.
+    const auto crossing = [&](double a, double b) {
+      for (int it = 0; it < 30; ++it) {
+        const double m = 0.5 * (a + b);
+        (covered(i, at(m)) ? b : a) = m;
+      }
+      return at(0.5 * (a + b));
+    };
+    // Runs of visible samples, starting after the first hidden one (so none wraps round).
+    const int start = static_cast<int>(first_hidden - hidden.begin());
+    Polyline arc;
+    for (int s = 1; s <= n; ++s) {
+      const int k = (start + s) % n, prev = (start + s - 1) % n;
+      const double tk = 2 * kPi * (start + s) / n, tp = 2 * kPi * (start + s - 1) / n;
+      const bool vis = !hidden[static_cast<std::size_t>(k)], prev_vis = !hidden[static_cast<std::size_t>(prev)];
+      if (vis && !prev_vis) arc.points = {crossing(tk, tp)};
+      if (vis) arc.points.push_back(points[static_cast<std::size_t>(k)]);
+      if (!vis && prev_vis) {
+        arc.points.push_back(crossing(tp, tk));
+        arcs.push_back(std::move(arc));
+        arc = {};
+      }
+    }
+  }
+  // The arcs, each counter-clockwise on its circle, chain into the union's closed outlines:
+  // where one ends on another circle, the next begins (to bisection's precision).
+  std::vector<bool> used(arcs.size(), false);
+  for (std::size_t first = 0; first < arcs.size(); ++first) {
+    if (used[first]) continue;
+    used[first] = true;
+    Polyline loop = std::move(arcs[first]);
+    const Vec2 start = loop.points.front();
+    for (;;) {
+      if (loop.points.size() > 2 && length(loop.points.back() - start) < 1e-3 * step) {
+        loop.points.pop_back();
+        loop.closed = true;
+        break;
+      }
+      std::size_t next = arcs.size();
+      for (std::size_t j = 0; j < arcs.size(); ++j)
+        if (!used[j] && length(arcs[j].points.front() - loop.points.back()) < 1e-3 * step) next = j;
+      if (next == arcs.size()) break;  // (not expected: an open piece of outline)
+      used[next] = true;
+      loop.points.insert(loop.points.end(), arcs[next].points.begin() + 1, arcs[next].points.end());
+    }
+    // A hole in the union (a loop the other way round: negative area) smaller than a disk of
+    // two pens would show as a dot inside the highlight, not as paper that keeps its marks.
+    double twice_area = 0;
+    for (std::size_t k = 0; k < loop.points.size(); ++k) {
+      const Vec2 &p = loop.points[k], &q = loop.points[(k + 1) % loop.points.size()];
+      twice_area += p.x * q.y - q.x * p.y;
+    }
+    if (loop.closed && twice_area < 0 && -0.5 * twice_area < kPi * 4 * step * step) continue;
+    outlines.push_back(std::move(loop));
+  }
+  return outlines;
+}
+
 }  // namespace inkmat

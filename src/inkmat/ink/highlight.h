@@ -30,6 +30,7 @@
 #include <vector>
 
 #include <inkmat/core/image.h>
+#include <inkmat/core/polyline.h>
 #include <inkmat/core/vec.h>
 
 namespace inkmat {
@@ -91,5 +92,13 @@ Image object_median(const Image& values, const Image& mask, double window_px);
 std::vector<SmallHighlight> small_highlights(const Image& contrast_untextured, const Image& diffuse_tone,
                                              const Image& mask, double threshold,
                                              const std::function<double(double)>& spacing_px);
+
+/// The outlines of the small highlights marked `outline`: the edge of the union of their clear
+/// disks widened by half a pen, so that where two overlap one outline goes round both (the
+/// cleared area is their union) instead of two crossing rings. Per highlight, its ring (points
+/// about a pen apart; a closed polyline), or where disks overlap the arcs outside the others,
+/// chained into one closed outline of their union; nothing for a disk inside others, nor for a
+/// hole in the union smaller than a disk of two pens (it would read as a dot).
+std::vector<Polyline> small_highlight_outlines(const std::vector<SmallHighlight>& small, double pen_px);
 
 }  // namespace inkmat
