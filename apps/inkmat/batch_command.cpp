@@ -7,7 +7,7 @@
 // the job finishes, and its result is one JSON line, on stdout and appended to OUT's status
 // file. A batch run again skips every job whose recorded outputs are still there with the
 // recorded hashes, so a killed batch resumes; a failed job is recorded and the batch goes on,
-// exiting 2 at the end. `--shard I/N` runs the jobs whose index is I modulo N: any scheduler
+// exiting 2 at the end. `--shard I/N` runs the I-th of N shares (shard_jobs): any scheduler
 // (GNU parallel, Slurm arrays) spreads a batch, and a job's files do not depend on the shard.
 #include <fcntl.h>
 #include <openssl/evp.h>
@@ -436,12 +436,32 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
   throw inkmat::InputError("", "--shard", "expected I/N with 0 <= I < N (e.g. 0/8), found '" + text + "'");
 }
 
+/// The jobs of shard I of N, in order. Runs of consecutive jobs that share a render (render_key:
+/// a sweep of seeds or of a style key) stay together so that they draw from one render, cut to
+/// at most ceil(jobs / N) so that every shard gets work; the runs are dealt out in turn (with no
+/// shared renders: job index modulo N). Deterministic: the same manifest, the same shares.
+std::vector<std::size_t> shard_jobs(const std::vector<Job>& jobs, std::size_t shard, std::size_t shards) {
+  const std::size_t most = (jobs.size() + shards - 1) / shards;
+  std::vector<std::size_t> mine;
+  std::string key, previous;
+  std::size_t run = 0, in_run = 0;  // the run's index, and its length so far
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    key = render_key(jobs[k]);
+    if (k > 0 && (key != previous || in_run == most)) ++run, in_run = 0;
+    ++in_run;
+    previous = key;
+    if (run % shards == shard) mine.push_back(k);
+  }
+  return mine;
+}
+
 }  // namespace
 
 void add_batch_args(CLI::App& cmd, BatchArgs& a) {
   cmd.add_option("manifest", a.manifest, "the batch manifest (JSON; docs/BATCH.md)")->required();
   cmd.add_option("--out", a.out, "the output folder (default: the manifest's \"out\", relative to the manifest)");
-  cmd.add_option("--shard", a.shard, "run the I-th of N deterministic shares of the jobs (job index modulo N), e.g. 0/8")
+  cmd.add_option("--shard", a.shard,
+                 "run the I-th of N deterministic shares of the jobs (runs of jobs sharing a render dealt out in turn; else job index modulo N), e.g. 0/8")
       ->type_name("I/N");
   cmd.add_flag("--list", a.list, "print the expanded jobs' ids, one per line (with --shard: that share's), and stop");
   cmd.add_flag("-q,--quiet", a.quiet, "no status lines on stdout");
@@ -451,7 +471,7 @@ int run_batch(const BatchArgs& a) {
   const auto [shard, shards] = a.shard.empty() ? std::pair<std::size_t, std::size_t>{0, 1} : parse_shard(a.shard);
   const Manifest m = read_manifest(a.manifest, a.out);
   if (a.list) {
-    for (std::size_t k = shard; k < m.jobs.size(); k += shards) std::cout << m.jobs[k].id << "\n";
+    for (std::size_t k : shard_jobs(m.jobs, shard, shards)) std::cout << m.jobs[k].id << "\n";
     return 0;
   }
   inkmat::create_output_folder(m.out);
@@ -464,11 +484,10 @@ int run_batch(const BatchArgs& a) {
   std::size_t ran = 0, failed = 0, skipped = 0;
   const char* abort_after = std::getenv("INKMAT_BATCH_ABORT_AFTER");  // tests: a kill after N jobs
   // The jobs this shard runs, in order, and which of them were done before (skipped).
-  std::vector<std::size_t> mine;
+  const std::vector<std::size_t> mine = shard_jobs(m.jobs, shard, shards);
   std::vector<bool> done_before;
-  for (std::size_t k = shard; k < m.jobs.size(); k += shards) {
+  for (std::size_t k : mine) {
     const auto it = recorded.find(m.jobs[k].id);
-    mine.push_back(k);
     done_before.push_back(it != recorded.end() && still_done(it->second, m.out));
   }
   HeldRender held;

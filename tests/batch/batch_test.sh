@@ -49,7 +49,13 @@ for i in 0 1 2 3 4 5; do "$inkmat" batch -q sweep.json --out s1 --shard "$i/6" 2
   grep -q "; 0 job(s) drawn from the previous" s1.err || fail "a job alone was drawn from another's render"; done
 for f in s/*.svg s/*.png; do cmp -s "$f" "s1/$(basename "$f")" || fail "$(basename "$f"): drawn from the held render, it differs from the job run alone"; done
 [ "$(ls s/*.svg | wc -l)" -eq 6 ] || fail "the sweep wrote $(ls s/*.svg | wc -l) drawings, expected 6"
-echo "batch_test: a sweep of 6 jobs over one view: 1 render, the same 12 files as each job alone"
+# In 2 shards the run of 6 splits in two runs of 3, one per shard: each renders once.
+for i in 0 1; do "$inkmat" batch -q sweep.json --out s2 --shard "$i/2" 2>s2.err
+  grep -q "; 2 job(s) drawn from the previous" s2.err || fail "shard $i/2 did not draw 2 jobs from one render: $(cat s2.err)"; done
+[ "$("$inkmat" batch sweep.json --out s2 --list --shard 1/2 | tr '\n' ' ')" = "ha.seed=1 ha.seed=2 ha.seed=3 " ] ||
+  fail "shard 1/2 of the sweep: $("$inkmat" batch sweep.json --out s2 --list --shard 1/2 | tr '\n' ' ')"
+for f in s/*.svg s/*.png; do cmp -s "$f" "s2/$(basename "$f")" || fail "$(basename "$f") differs in 2 shards"; done
+echo "batch_test: a sweep of 6 jobs over one view: 1 render (2 in 2 shards), the same 12 files as each job alone"
 
 # Killed after 5 jobs (as by SIGKILL: no cleanup), then resumed: 5 skipped, 7 run.
 set +e
