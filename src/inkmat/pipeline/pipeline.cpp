@@ -74,7 +74,11 @@ JobEstimate estimate_pipeline(const Scene& scene, const PipelineOptions& options
   double view_bytes = 0;  // the G-buffer's maps besides the abstraction's
   if (options.until == PipelineStop::gbuffer) view_bytes = kPhotorealBytesPerPixel + kInspectionBytesPerPixel + kMaterialIdBytesPerPixel;
   else if (options.keep_photoreal) view_bytes = kPhotorealBytesPerPixel;
-  if (options.until != PipelineStop::drawing) view_bytes += kViewMapBytesPerPixel + (scene.part_count() > 1 ? kMaterialIdBytesPerPixel : 0);
+  // The material ids: with the whole G-buffer (counted above), else with the view's maps for a
+  // scene of several parts.
+  if (options.until != PipelineStop::drawing)
+    view_bytes += kViewMapBytesPerPixel +
+                  (scene.part_count() > 1 && options.until != PipelineStop::gbuffer ? kMaterialIdBytesPerPixel : 0);
   job.add(view, px * (view_bytes + kRenderScratchBytesPerPixel), px * k * k * kRenderSecondsPerPixel, lower_view);
   std::size_t lobes = 0;  // every part's: each precomputes its own lighting
   for (std::size_t part = 0; part < scene.part_count(); ++part) lobes += scene.part(part).brdf.params().lobes.size();
