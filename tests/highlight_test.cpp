@@ -68,6 +68,16 @@ TEST(SmallHighlightOutlines, OverlappingClearAreasGetOneOutlineRoundTheirUnion) 
   for (std::size_t k = 0; k < one[0].points.size(); ++k)
     EXPECT_LT(length(one[0].points[(k + 1) % one[0].points.size()] - one[0].points[k]), 1.5 * pen);
   EXPECT_TRUE(small_highlight_outlines({plain}, pen).empty());
+  // A patch of sparkles (a 5 x 5 grid, each clear area 1.6 spacings from the next): no rings;
+  // two of them: a ring each; three in a row: a patch too; three 2.4 spacings apart: rings.
+  for (const auto& [pitch, rings_of_three] : {std::pair{20.0, 0u}, std::pair{24.0, 3u}}) {
+    std::vector<SmallHighlight> patch;
+    for (int gy = 0; gy < 5; ++gy)
+      for (int gx = 0; gx < 5; ++gx) patch.push_back(outlined({100 + pitch * gx, 100 + pitch * gy}, 5));
+    EXPECT_EQ(small_highlight_outlines(patch, pen).size(), rings_of_three == 0 ? 0u : 25u) << "pitch " << pitch;
+    EXPECT_EQ(small_highlight_outlines({patch[0], patch[1]}, pen).size(), 2u);
+    EXPECT_EQ(small_highlight_outlines({patch[0], patch[1], patch[2]}, pen).size(), rings_of_three) << "pitch " << pitch;
+  }
   // Six round a gap: the outer outline, and the gap's own outline (the other way round) only
   // when it is wider than a disk of two pens.
   // (Disks of radius 6 at 8 and 11 from the centre leave gaps of 14 and 98 px², against 50.)

@@ -322,9 +322,33 @@ std::vector<Polyline> small_highlight_outlines(const std::vector<SmallHighlight>
     Vec2 centre;
     double radius;
   };
+  // Clear areas that overlap form one group; groups within two mark spacings of each other
+  // form one patch. A patch of three groups or more (a weave's bumps each catching the sun) reads
+  // as a highlight by its holes alone, where rings round each would read as rivets: only the
+  // other patches are outlined.
+  const std::size_t n_all = small.size();
+  const auto reach = [&](std::size_t i) { return small[i].clear_radius_px + 0.5 * pen_px; };
+  const auto find_root = [](std::vector<std::size_t>& parent, std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::vector<std::size_t> group(n_all), patch(n_all);
+  for (std::size_t i = 0; i < n_all; ++i) group[i] = patch[i] = i;
+  for (std::size_t i = 0; i < n_all; ++i)
+    for (std::size_t j = i + 1; j < n_all; ++j) {
+      const double d = length(small[i].peak - small[j].peak);
+      if (d < reach(i) + reach(j)) group[find_root(group, j)] = find_root(group, i);
+      if (d < reach(i) + reach(j) + small[i].clear_radius_px + small[j].clear_radius_px)
+        patch[find_root(patch, j)] = find_root(patch, i);
+    }
+  std::vector<std::vector<std::size_t>> groups_in_patch(n_all);
+  for (std::size_t i = 0; i < n_all; ++i) {
+    std::vector<std::size_t>& g = groups_in_patch[find_root(patch, i)];
+    if (std::find(g.begin(), g.end(), find_root(group, i)) == g.end()) g.push_back(find_root(group, i));
+  }
   std::vector<Disk> disks;
-  for (const SmallHighlight& h : small)
-    if (h.outline) disks.push_back({h.peak, h.clear_radius_px + 0.5 * pen_px});
+  for (std::size_t i = 0; i < n_all; ++i)
+    if (small[i].outline && groups_in_patch[find_root(patch, i)].size() < 3) disks.push_back({small[i].peak, reach(i)});
   const double step = pen_px > 0 ? pen_px : 1;
   // Whether a point of disk i's circle lies inside another disk (of two equal disks, the
   // first one's circle is drawn).

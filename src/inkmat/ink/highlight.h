@@ -98,7 +98,9 @@ std::vector<SmallHighlight> small_highlights(const Image& contrast_untextured, c
 /// cleared area is their union) instead of two crossing rings. Per highlight, its ring (points
 /// about a pen apart; a closed polyline), or where disks overlap the arcs outside the others,
 /// chained into one closed outline of their union; nothing for a disk inside others, nor for a
-/// hole in the union smaller than a disk of two pens (it would read as a dot).
+/// hole in the union smaller than a disk of two pens (it would read as a dot). Nor for a patch
+/// of sparkles: three groups of overlapping clear areas (of any small highlights) or more, each
+/// within two mark spacings (two clear radii) of the next, read by their holes alone.
 std::vector<Polyline> small_highlight_outlines(const std::vector<SmallHighlight>& small, double pen_px);
 
 }  // namespace inkmat
