@@ -159,6 +159,24 @@ TEST(Renderer, AutomaticExposureAndDeterminism) {
   EXPECT_LE(hi, 1.0f);
 }
 
+TEST(Renderer, TheExposureAndTheMapsDoNotDependOnSupersampling) {
+  // A mirror-like metal under the sky: its exposure comes from the photoreal percentile (little
+  // diffuse light), so a supersampled photoreal luminance would move it.
+  const std::string text = scene_text(R"({"preset": "polished-metal"})", R"([{"type": "environment", "builtin": "sky"}])",
+                                      96, R"({"sphere": {"center": [0,0,0], "radius": 1}})", R"({"exposure": "auto", "supersample": 1})");
+  const Scene scene = load_scene_json(text, "metal.json", "");
+  const GBuffer one = render_gbuffer(scene);
+  for (const int k : {2, 3}) {
+    RenderOptions options;
+    options.supersample = k;
+    const GBuffer many = render_gbuffer(scene, options);
+    EXPECT_EQ(many.exposure, one.exposure) << k;
+    EXPECT_EQ(many.tone, one.tone) << k;
+    EXPECT_EQ(many.specular_textured, one.specular_textured) << k;
+    EXPECT_NE(many.photoreal, one.photoreal) << k << ": the photoreal image is supersampled";
+  }
+}
+
 TEST(Renderer, TheDrawingsMapsAreThoseOfTheFullRenderBitForBit) {
   // A normal map (two normals to shade), supersampled photoreal and automatic exposure: the
   // maps the drawing reads, and the exposure, do not depend on which maps a render keeps.

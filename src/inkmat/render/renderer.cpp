@@ -238,8 +238,13 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
         } else if (photoreal) {
           photo = background.background(ray.direction);
         }
-        // (The exposure reads the supersampled photoreal luminance, kept or not.)
-        if (k > 1 && (photoreal || (hit && automatic_exposure))) {
+        // The exposure reads the centre ray's photoreal luminance whatever k is, so that a
+        // scene's maps, and its drawing, are the same with the photoreal image supersampled
+        // (gallery, photoreal) or not (render, batch).
+        if (hit && automatic_exposure)
+          photo_lums[static_cast<std::size_t>(thread)].values.push_back(
+              stored_luminance(static_cast<float>(photo.x), static_cast<float>(photo.y), static_cast<float>(photo.z)));
+        if (k > 1 && photoreal) {
           // Stratified k x k jittered rays; the centre ray above feeds the G-buffer only.
           photo = {};
           const std::uint64_t pixel = (static_cast<std::uint64_t>(y) << 32) | static_cast<std::uint32_t>(x);
@@ -259,9 +264,6 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
           photo = photo / static_cast<double>(k * k);
         }
         if (photoreal) g.photoreal.set_rgb(x, y, photo);
-        if (hit && automatic_exposure)
-          photo_lums[static_cast<std::size_t>(thread)].values.push_back(
-              stored_luminance(static_cast<float>(photo.x), static_cast<float>(photo.y), static_cast<float>(photo.z)));
       }
       counter.add(1);
     }
