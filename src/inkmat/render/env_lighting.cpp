@@ -3,11 +3,9 @@
 #include <inkmat/core/cache.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <random>
 
-#include <inkmat/core/error.h>
 #include <inkmat/core/parallel.h>
 #include <inkmat/core/sampling.h>
 
@@ -90,25 +88,12 @@ struct LobeMoments {
     for (int c = 0; c < 3; ++c) m.moment[c] = {img.at(x, y, 3 + 3 * c), img.at(x, y, 4 + 3 * c), img.at(x, y, 5 + 3 * c)};
     return m;
   }
-  // Bilinear in a lat-long table (wrapping in longitude, clamped in latitude): per channel the
-  // arithmetic of sample_bilinear_channels (core/sampling.h), so the values of a planar lookup.
-  template <class Table>
-  static LobeMoments bilinear(const Table& table, double s, double t) {
-    const BilinearTaps taps = bilinear_taps(s * table.width, t * table.height, table.width, table.height, Edge::wrap, Edge::clamp);
-    const auto texel = [&](int x, int y) {
-      return table.texels.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(table.width) + static_cast<std::size_t>(x)) * 12;
-    };
-    const float *a = texel(taps.x.i0, taps.y.i0), *b = texel(taps.x.i1, taps.y.i0);
-    const float *c = texel(taps.x.i0, taps.y.i1), *d = texel(taps.x.i1, taps.y.i1);
-    std::array<double, 12> acc;
-    for (std::size_t k = 0; k < 12; ++k) {
-      const double top = static_cast<double>(a[k]) * (1 - taps.x.f) + static_cast<double>(b[k]) * taps.x.f;
-      const double bottom = static_cast<double>(c[k]) * (1 - taps.x.f) + static_cast<double>(d[k]) * taps.x.f;
-      acc[k] = top * (1 - taps.y.f) + bottom * taps.y.f;
-    }
+  // Bilinear in a lat-long image (wrapping in longitude, clamped in latitude).
+  static LobeMoments bilinear(const Image& img, double s, double t) {
+    const auto acc = sample_bilinear_channels<12>(img, s * img.width(), t * img.height(), Edge::wrap, Edge::clamp);
     LobeMoments m;
     m.radiance = {acc[0], acc[1], acc[2]};
-    for (int ch = 0; ch < 3; ++ch) m.moment[ch] = {acc[static_cast<std::size_t>(3 + 3 * ch)], acc[static_cast<std::size_t>(4 + 3 * ch)], acc[static_cast<std::size_t>(5 + 3 * ch)]};
+    for (int c = 0; c < 3; ++c) m.moment[c] = {acc[3 + 3 * c], acc[4 + 3 * c], acc[5 + 3 * c]};
     return m;
   }
 };
@@ -118,17 +103,6 @@ Image moment_image(int w, int h) {
 }
 
 }  // namespace
-
-EnvironmentIntegrator::MomentTable::MomentTable(const Image& planar) : width(planar.width()), height(planar.height()) {
-  INKMAT_CHECK(planar.empty() || planar.channels() == 12, planar.channels() << " channels");
-  if (planar.empty()) return;
-  const std::size_t n = planar.pixel_count();
-  texels.resize(12 * n);
-  for (int c = 0; c < 12; ++c) {
-    const float* plane = planar.plane(c);
-    for (std::size_t i = 0; i < n; ++i) texels[12 * i + static_cast<std::size_t>(c)] = plane[i];
-  }
-}
 
 void octahedral_coords(const Vec3& n, double& s, double& t) {
   const double l1 = std::abs(n.x) + std::abs(n.y) + std::abs(n.z);
@@ -240,8 +214,8 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
         }
         return made;
       });
-      s.convolved = MomentTable(maps.at(0));
-      if (maps.size() > 1) s.spike_map = MomentTable(maps[1]);
+      s.convolved = std::move(maps.at(0));
+      if (maps.size() > 1) s.spike_map = std::move(maps[1]);
     }
     sharp_.push_back(std::move(s));
   }
@@ -255,7 +229,7 @@ EnvironmentIntegrator::EnvironmentIntegrator(std::shared_ptr<const EnvironmentMa
       m.lobe = l;
       // Finer than a sharp lobe's: the correction is a difference of two lookups, whose
       // interpolation errors do not cancel.
-      m.convolved = MomentTable(convolved_moments(l, kWideMomentTexelsPerSigma));
+      m.convolved = convolved_moments(l, kWideMomentTexelsPerSigma);
       wide_moments_.push_back(std::move(m));
     }
   }

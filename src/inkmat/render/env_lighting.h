@@ -58,19 +58,10 @@ class EnvironmentIntegrator {
   Vec3 lobe_radiance(const Vec3& n, const Vec3& wo) const;
 
  private:
-  // A moment map (below) for lookups: each texel's 12 values side by side, so that a bilinear
-  // lookup reads four texels' lines of memory, not two rows of each of 12 planes.
-  struct MomentTable {
-    int width = 0, height = 0;
-    std::vector<float> texels;  // (y * width + x) * 12 + channel
-    MomentTable() = default;
-    explicit MomentTable(const Image& planar);
-    bool empty() const { return texels.empty(); }
-  };
   struct SharpLobe {
     SpecularLobe lobe;
-    MomentTable convolved;  // lat-long P(r) of the residual map, map space (no rotation)
-    MomentTable spike_map;  // the spikes' part of P(r), at twice the resolution (empty: no spikes)
+    Image convolved;  // lat-long P(r) of the residual map, map space (no rotation)
+    Image spike_map;  // the spikes' part of P(r), at twice the resolution (empty: no spikes)
     bool direct = false;  // narrower than a texel: P = L * 2pi/(n+1)
   };
   // A small bright source cut out of the map (a sun, a window): exact point lights instead of
