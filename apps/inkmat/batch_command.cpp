@@ -346,8 +346,8 @@ void append_line(const std::string& path, const std::string& line) {
 }
 
 /// What a job's render and analysis depend on: its scene less the style and the seed (the
-/// seed only jitters supersamples, and a batch takes one sample a pixel), and where its file
-/// names are resolved. Jobs of one key draw from one abstraction.
+/// seed only jitters the photoreal image's supersamples, which a batch does not make), and
+/// where its file names are resolved. Jobs of one key draw from one abstraction.
 std::string render_key(const Job& job) {
   json scene = job.scene;
   scene.erase("style");
@@ -365,10 +365,9 @@ struct HeldRender {
 };
 
 /// Runs one job: its scene through the pipeline, its files into `out`. Returns the file names.
-/// `next_key` is the render_key of the shard's next job ("" if none).
+/// `key` is the job's render_key, `next_key` that of the shard's next job ("" if none).
 std::vector<std::string> run_job(const Job& job, const std::string& manifest, const std::string& out, HeldRender& held,
-                                 const std::string& next_key) {
-  const std::string key = render_key(job);
+                                 const std::string& key, const std::string& next_key) {
   if (held.key != key) held.abstraction.reset();
   const inkmat::Scene scene = inkmat::load_scene_json(job.scene.dump(), manifest + " (job " + job.id + ")", job.base_dir);
   DrawArgs a;
@@ -440,16 +439,14 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
 /// a sweep of seeds or of a style key) stay together so that they draw from one render, cut to
 /// at most ceil(jobs / N) so that every shard gets work; the runs are dealt out in turn (with no
 /// shared renders: job index modulo N). Deterministic: the same manifest, the same shares.
-std::vector<std::size_t> shard_jobs(const std::vector<Job>& jobs, std::size_t shard, std::size_t shards) {
-  const std::size_t most = (jobs.size() + shards - 1) / shards;
+/// `keys`: every job's render_key, in the manifest's order.
+std::vector<std::size_t> shard_jobs(const std::vector<std::string>& keys, std::size_t shard, std::size_t shards) {
+  const std::size_t most = (keys.size() + shards - 1) / shards;
   std::vector<std::size_t> mine;
-  std::string key, previous;
   std::size_t run = 0, in_run = 0;  // the run's index, and its length so far
-  for (std::size_t k = 0; k < jobs.size(); ++k) {
-    key = render_key(jobs[k]);
-    if (k > 0 && (key != previous || in_run == most)) ++run, in_run = 0;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (k > 0 && (keys[k] != keys[k - 1] || in_run == most)) ++run, in_run = 0;
     ++in_run;
-    previous = key;
     if (run % shards == shard) mine.push_back(k);
   }
   return mine;
@@ -470,8 +467,10 @@ void add_batch_args(CLI::App& cmd, BatchArgs& a) {
 int run_batch(const BatchArgs& a) {
   const auto [shard, shards] = a.shard.empty() ? std::pair<std::size_t, std::size_t>{0, 1} : parse_shard(a.shard);
   const Manifest m = read_manifest(a.manifest, a.out);
+  std::vector<std::string> keys;
+  for (const Job& job : m.jobs) keys.push_back(render_key(job));
   if (a.list) {
-    for (std::size_t k : shard_jobs(m.jobs, shard, shards)) std::cout << m.jobs[k].id << "\n";
+    for (std::size_t k : shard_jobs(keys, shard, shards)) std::cout << m.jobs[k].id << "\n";
     return 0;
   }
   inkmat::create_output_folder(m.out);
@@ -484,7 +483,7 @@ int run_batch(const BatchArgs& a) {
   std::size_t ran = 0, failed = 0, skipped = 0;
   const char* abort_after = std::getenv("INKMAT_BATCH_ABORT_AFTER");  // tests: a kill after N jobs
   // The jobs this shard runs, in order, and which of them were done before (skipped).
-  const std::vector<std::size_t> mine = shard_jobs(m.jobs, shard, shards);
+  const std::vector<std::size_t> mine = shard_jobs(keys, shard, shards);
   std::vector<bool> done_before;
   for (std::size_t k : mine) {
     const auto it = recorded.find(m.jobs[k].id);
@@ -500,11 +499,11 @@ int run_batch(const BatchArgs& a) {
     }
     std::string next_key;  // the render of the next job this shard runs
     for (std::size_t u = t + 1; u < mine.size() && next_key.empty(); ++u)
-      if (!done_before[u]) next_key = render_key(m.jobs[mine[u]]);
+      if (!done_before[u]) next_key = keys[mine[u]];
     const auto t0 = std::chrono::steady_clock::now();
     json line = {{"id", job.id}};
     try {
-      const std::vector<std::string> files = run_job(job, a.manifest, m.out, held, next_key);
+      const std::vector<std::string> files = run_job(job, a.manifest, m.out, held, keys[mine[t]], next_key);
       json outputs = json::object();
       for (const std::string& f : files) outputs[f] = file_sha256((fs::path(m.out) / f).string());
       line["status"] = "done";

@@ -245,7 +245,8 @@ GBuffer render_gbuffer(const Scene& scene, const RenderOptions& options) {
           photo_lums[static_cast<std::size_t>(thread)].values.push_back(
               stored_luminance(static_cast<float>(photo.x), static_cast<float>(photo.y), static_cast<float>(photo.z)));
         if (k > 1 && photoreal) {
-          // Stratified k x k jittered rays; the centre ray above feeds the G-buffer only.
+          // Stratified k x k jittered rays for the image; the centre ray above feeds the
+          // G-buffer and the exposure.
           photo = {};
           const std::uint64_t pixel = (static_cast<std::uint64_t>(y) << 32) | static_cast<std::uint32_t>(x);
           for (int j = 0; j < k * k; ++j) {
